@@ -1,0 +1,179 @@
+"""Quaternions as rotations (Lust 2001, section 3): rotate, matrices, axis-angle, angles.
+
+Unit quaternions ``q`` and ``−q`` are the same rotation; functions that return a
+quaternion pick ``w ≥ 0`` where they have to choose.
+"""
+
+import numpy as np
+
+from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times
+from .algebra import multiply, conjugate
+
+__all__ = ["rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
+           "angle_between", "make_continuous"]
+
+
+def rotate(q, v):
+    """Rotate vectors: the vector part of ``q · [0, v] · q*`` (§3), with ``q`` normalized.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape broadcast(q[..., 0], v[..., 0]) + (3,)
+    """
+    q = as_unit_quaternions(q)
+    v = as_vectors(v)
+    w = q[..., :1]
+    u = q[..., 1:]
+    # q v q* expanded: v + 2w (u × v) + 2 u × (u × v)
+    uv = np.cross(u, v)
+    return v + 2.0 * (w * uv + np.cross(u, uv))
+
+
+def to_matrix(q):
+    """Rotation matrix of ``q`` (§3.3), acting on column vectors. Shape ``(..., 3, 3)``."""
+    q = as_unit_quaternions(q)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    m = np.empty(q.shape[:-1] + (3, 3))
+    m[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    m[..., 0, 1] = 2 * (x * y - w * z)
+    m[..., 0, 2] = 2 * (x * z + w * y)
+    m[..., 1, 0] = 2 * (x * y + w * z)
+    m[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    m[..., 1, 2] = 2 * (y * z - w * x)
+    m[..., 2, 0] = 2 * (x * z - w * y)
+    m[..., 2, 1] = 2 * (y * z + w * x)
+    m[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return m
+
+
+def from_matrix(m):
+    """Unit quaternion (``w ≥ 0``) of a rotation matrix, accurate for every trace.
+
+    Shepperd's method: of the four candidates ``4w², 4x², 4y², 4z²`` read from the
+    diagonal, the largest is used as the pivot, so no division by a small number
+    occurs near 180° turns. Input that is not exactly orthonormal is projected
+    implicitly (the result is normalized).
+
+    Parameters
+    ----------
+    m : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    m = np.asarray(m, dtype=np.float64)
+    if m.ndim < 2 or m.shape[-2:] != (3, 3):
+        raise ValueError(f"m must have shape (..., 3, 3), got shape {m.shape}")
+    if not np.isfinite(m).all():
+        raise ValueError("m is not finite")
+    m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    cands = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22,
+                      1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=-1)
+    pivot = np.argmax(cands, axis=-1)
+    s = np.sqrt(np.maximum(np.take_along_axis(cands, pivot[..., None], -1)[..., 0], 1e-300))
+    a = m[..., 2, 1] - m[..., 1, 2]
+    b = m[..., 0, 2] - m[..., 2, 0]
+    c = m[..., 1, 0] - m[..., 0, 1]
+    d = m[..., 0, 1] + m[..., 1, 0]
+    e = m[..., 0, 2] + m[..., 2, 0]
+    f = m[..., 1, 2] + m[..., 2, 1]
+    rows = [np.stack([s * s, a, b, c], -1),      # pivot w
+            np.stack([a, s * s, d, e], -1),      # pivot x
+            np.stack([b, d, s * s, f], -1),      # pivot y
+            np.stack([c, e, f, s * s], -1)]      # pivot z
+    q = np.choose(pivot[..., None], rows) / (2.0 * s[..., None])
+    n = np.linalg.norm(q, axis=-1)
+    if (n == 0).any():
+        raise ValueError("m is not a rotation matrix (it maps to a zero quaternion)")
+    q = q / n[..., None]
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def from_axis_angle(axis, angle):
+    """Quaternion ``[cos(θ/2), n sin(θ/2)]`` turning ``angle`` radians about ``axis``.
+
+    The axis need not be unit length but must not be zero. Positive angles turn
+    counter-clockwise looking down the axis (right-hand rule, §3).
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+    angle : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape broadcast(axis[..., 0], angle) + (4,)
+    """
+    axis = as_vectors(axis, "axis")
+    angle = as_times(angle, "angle")
+    n = np.linalg.norm(axis, axis=-1)
+    if (n == 0).any():
+        raise ValueError("axis has zero length")
+    unit = axis / n[..., None]
+    half = 0.5 * angle
+    unit, half = np.broadcast_arrays(unit, half[..., None])
+    return np.concatenate([np.cos(half[..., :1]), np.sin(half) * unit], axis=-1)
+
+
+def to_axis_angle(q):
+    """Axis and angle of ``q``: the angle lies in ``[0, π]`` (``q`` and ``−q`` agree).
+
+    The identity rotation returns axis ``(0, 1, 0)`` and angle 0, as Blender's
+    axis-angle default does.
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3), unit length
+    angle : ndarray, shape (...)
+    """
+    q = as_unit_quaternions(q)
+    q = np.where(q[..., :1] < 0, -q, q)
+    v = q[..., 1:]
+    vn = np.linalg.norm(v, axis=-1)
+    angle = 2.0 * np.arctan2(vn, q[..., 0])
+    safe = vn > 0
+    axis = np.where(safe[..., None], v / np.where(safe, vn, 1.0)[..., None],
+                    np.array([0.0, 1.0, 0.0]))
+    return axis, angle
+
+
+def angle_between(a, b):
+    """Rotation angle in radians, in ``[0, π]``, of ``a⁻¹ · b``; ``q`` and ``−q`` are 0 apart.
+
+    Computed as ``2 atan2(‖v‖, |w|)`` of the relative quaternion, which stays
+    accurate for tiny angles where ``2 arccos(|a·b|)`` loses half its digits.
+    Shape ``broadcast(a, b)[..., 0]``.
+    """
+    a = as_unit_quaternions(a, "a")
+    b = as_unit_quaternions(b, "b")
+    r = multiply(conjugate(a), b)
+    return 2.0 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))
+
+
+def make_continuous(qs):
+    """Flip signs along axis −2 so that consecutive quaternions have ``dot ≥ 0``.
+
+    The first quaternion keeps its sign; each later one is negated where that
+    brings it into the hemisphere of its predecessor. The rotations are unchanged.
+
+    Parameters
+    ----------
+    qs : array_like, shape (..., N, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., N, 4)
+    """
+    qs = as_quaternions(qs, "qs")
+    if qs.ndim < 2:
+        raise ValueError(f"qs must have shape (..., N, 4), got shape {qs.shape}")
+    d = np.einsum("...i,...i->...", qs[..., 1:, :], qs[..., :-1, :])
+    flips = np.where(d < 0, -1.0, 1.0)
+    signs = np.concatenate([np.ones(qs.shape[:-2] + (1,)), np.cumprod(flips, axis=-1)], axis=-1)
+    return qs * signs[..., None]

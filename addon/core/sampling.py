@@ -1,0 +1,97 @@
+"""``sample``: orientations of a keyed flight at arbitrary times, by a chosen method."""
+
+import numpy as np
+
+from ._checks import as_unit_quaternions, as_key_times, as_times
+from ._tracks import great_circle, segment_of, run_slerp, run_squad
+from .rotation import make_continuous
+
+__all__ = ["METHODS", "sample", "prepare_keys"]
+
+# Method name -> the fewest keys it needs. A single key is a constant hold for every
+# method, so each needs one; the table is where a method needing more would say so.
+METHODS = {"SLERP": 1, "SQUAD": 1}
+
+
+def prepare_keys(keys, key_times, method="SLERP"):
+    """Validate and canonicalize keys: unit, sign-continuous, first key with ``w ≥ 0``.
+
+    The sign of the first nonzero component of the first key is made positive, so
+    negating any key, or all of them, leaves every result unchanged.
+
+    Returns
+    -------
+    keys : ndarray, shape (K, 4)
+    key_times : ndarray, shape (K,)
+    """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}: use one of {', '.join(METHODS)}")
+    arr = np.asarray(keys, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[-1] != 4:
+        raise ValueError(f"keys must have shape (K, 4) (w, x, y, z), got shape {arr.shape}")
+    need = METHODS[method]
+    if len(arr) < need:
+        raise ValueError(f"{method} needs at least {need} key, got {len(arr)}")
+    q = make_continuous(as_unit_quaternions(arr, "keys"))
+    lead = q[0][np.argmax(q[0] != 0)]
+    if lead < 0:
+        q = -q
+    return q, as_key_times(key_times, len(q))
+
+
+def sample(keys, key_times, times, method="SQUAD"):
+    """Orientation of a keyed flight at ``times``.
+
+    Rules, checked before anything is computed (each violation raises ``ValueError``
+    naming the argument and the first bad index):
+
+    - ``keys`` has shape (K, 4), finite, none of zero norm; keys need not be unit
+      length (they are normalized) nor sign-continuous (they are made so);
+    - ``key_times`` has shape (K,), finite and strictly increasing (frames);
+    - ``times`` is finite, of any shape;
+    - ``method`` is one of ``METHODS``, and there are at least as many keys as it needs.
+
+    Times before the first key hold the first key and times after the last key hold
+    the last key. One key is a constant hold. At a key time the result is the key.
+
+    Parameters
+    ----------
+    keys : array_like, shape (K, 4)
+    key_times : array_like, shape (K,)
+    times : array_like, shape (n,) or any shape
+    method : {'SLERP', 'SQUAD'}
+        ``'SLERP'``: great-circle segments at constant angular speed (C0 at keys).
+        ``'SQUAD'``: C1 spherical cubic (see :mod:`addon.core.squad`).
+
+    Returns
+    -------
+    ndarray, shape times.shape + (4,)
+        Unit quaternions, sign-continuous along sorted times. The array is a
+        transposed view of a component-major ``(4, n)`` buffer (F-contiguous), so
+        ``out[:, k]`` is contiguous, as per-channel F-curve writes want.
+    """
+    q, kt = prepare_keys(keys, key_times, method)
+    t_in = as_times(times)
+    shape = t_in.shape
+    t = np.clip(t_in.ravel(), kt[0], kt[-1])
+    n = len(t)
+    out = np.empty((4, n))
+    if len(q) == 1 or n == 0:
+        out[:] = q[0][:, None]
+        return out.T.reshape(shape + (4,))
+    seg = segment_of(kt, t)
+    h = np.diff(kt)
+    q0, q1 = q[:-1], q[1:]
+    p, theta = great_circle(q0, q1)
+    q0T, pT = np.ascontiguousarray(q0.T), np.ascontiguousarray(p.T)
+    if method == "SLERP":
+        run_slerp(out, t, seg, kt[:-1], 0.5 * theta / h, q0T, pT)
+    else:
+        from .squad import squad_controls
+        a, b = squad_controls(q, kt)
+        ap, theta2 = great_circle(a, b)
+        run_squad(out, t, seg, kt[:-1], 1.0 / h, 0.5 * theta, q0T, pT,
+                  0.5 * theta2, np.ascontiguousarray(a.T), np.ascontiguousarray(ap.T))
+    # The last key exactly, rather than the end of the last segment up to rounding.
+    out[:, t >= kt[-1]] = q[-1][:, None]
+    return out.T.reshape(shape + (4,))
