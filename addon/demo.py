@@ -1,0 +1,85 @@
+"""``make demo``: angular-speed figures of the default sample flight, per method.
+
+Takes the key poses of the ``gimbal_dive`` sample (a camera that dives and rolls
+through 90° while turning, so its Euler 'XYZ' middle angle passes gimbal lock),
+samples the orientation with Quaternion Flight's SLERP and SQUAD and with Blender's
+own native interpolation (Euler F-curves with Bezier handles; the four independent
+W/X/Y/Z curves of quaternion mode), and prints a table.
+
+Run it with a bpy-wheel Python (``python -m addon.demo``) or inside Blender
+(``blender -b --python-exit-code 1 --python addon/demo.py``).
+"""
+
+import os
+import sys
+
+import numpy as np
+
+if __package__ in (None, ""):                        # blender --python addon/demo.py
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    __package__ = "addon"
+
+from addon import core  # noqa: E402
+from addon.core.metrics import speed_figures  # noqa: E402
+from addon.samples.flights import gimbal_dive  # noqa: E402
+
+GIMBAL_MARGIN_DEG = 5.0
+
+
+def gimbal_frames(qs, frames, order, margin_deg=GIMBAL_MARGIN_DEG):
+    """Frames where the Euler middle angle is within ``margin_deg`` of ±90°."""
+    middle = "XYZ".index(order[1])
+    e = np.degrees(core.to_euler(qs, order))[:, middle]
+    return frames[np.abs(90.0 - np.abs(e)) <= margin_deg]
+
+
+def measure(step=0.25):
+    """Rows of figures for each method on the gimbal dive: list of dicts."""
+    import bpy  # noqa: F401  (Blender's own interpolation needs Blender)
+    from addon.blender.native import native_orientations
+
+    flight = gimbal_dive()
+    frames = np.arange(flight.frames[0], flight.frames[-1] + step / 2, step)
+    methods = {
+        "SLERP (Quaternion Flight)": core.sample(flight.quaternions, flight.frames, frames, "SLERP"),
+        "SQUAD (Quaternion Flight)": core.sample(flight.quaternions, flight.frames, frames, "SQUAD"),
+        f"Euler {flight.euler_order} (Blender)": native_orientations(
+            flight.frames, flight.quaternions, frames, flight.euler_order),
+        "Quaternion W/X/Y/Z (Blender)": native_orientations(
+            flight.frames, flight.quaternions, frames, "QUATERNION"),
+    }
+    rows = []
+    for name, qs in methods.items():
+        fig = speed_figures(qs, frames)
+        fig["method"] = name
+        fig["gimbal_frames"] = len(np.unique(np.round(gimbal_frames(qs, frames, flight.euler_order))))
+        rows.append(fig)
+    return flight, rows
+
+
+def format_table(flight, rows):
+    lines = [f"Flight '{flight.name}': {flight.description}",
+             f"{len(flight.frames)} key poses at frames {', '.join(f'{f:g}' for f in flight.frames)}; "
+             f"sampled every 1/4 frame.",
+             "",
+             f"{'method':30s} {'peak °/fr':>9s} {'at frame':>8s} {'mean °/fr':>9s} "
+             f"{'speed CV':>8s} {'max jump':>8s} {'gimbal fr':>9s}"]
+    for r in rows:
+        lines.append(f"{r['method']:30s} {r['peak']:9.2f} {r['peak_frame']:8.2f} {r['mean']:9.2f} "
+                     f"{r['speed_cv']:8.3f} {r['max_jump']:8.3f} {r['gimbal_frames']:9d}")
+    lines += ["",
+              "peak/mean: angular speed in degrees per frame; speed CV: its standard deviation over",
+              "its mean (0 = perfectly even); max jump: largest change of angular velocity between",
+              f"quarter frames; gimbal fr: frames within {GIMBAL_MARGIN_DEG:g}° of the Euler "
+              f"{flight.euler_order} gimbal lock (middle angle ±90°)."]
+    return "\n".join(lines)
+
+
+def main():
+    flight, rows = measure()
+    print(format_table(flight, rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

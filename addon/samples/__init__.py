@@ -1,0 +1,1 @@
+"""Sample flights: key poses that show each failure of Euler interpolation."""

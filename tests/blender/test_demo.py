@@ -1,0 +1,48 @@
+"""`make demo`'s job: the gimbal dive sampled by each method, Blender's own included."""
+
+import bpy
+import numpy as np
+
+from addon import core, demo
+from addon.blender.native import euler_keys, native_orientations
+from addon.samples.flights import gimbal_dive
+
+
+def test_gimbal_dive_keys_pass_through_gimbal_lock():
+    flight = gimbal_dive()
+    roll = np.degrees(core.to_euler(flight.quaternions, "XYZ"))[:, 1]
+    assert np.isclose(np.abs(roll), 90, atol=1e-6).any()
+    # and Blender's keying splits the locked key's other two angles its own way
+    e = np.degrees(euler_keys(flight.quaternions, "XYZ"))
+    assert e[2, 2] == 0.0 and not np.isclose(e[2, 0], 60)
+
+
+def test_native_curves_pass_through_the_key_poses():
+    flight = gimbal_dive()
+    for mode in ("XYZ", "QUATERNION"):
+        q = native_orientations(flight.frames, flight.quaternions, flight.frames, mode)
+        assert np.all(core.angle_between(q, flight.quaternions) < 1e-5), mode
+    assert len(bpy.data.objects) == 0 and len(bpy.data.actions) == 0      # temporary data removed
+
+
+def test_native_euler_differs_from_quaternion_paths_between_keys():
+    flight = gimbal_dive()
+    t = np.arange(1, 97.01, 0.5)
+    euler = native_orientations(flight.frames, flight.quaternions, t, "XYZ")
+    squad = core.sample(flight.quaternions, flight.frames, t, "SQUAD")
+    assert np.degrees(core.angle_between(euler, squad)).max() > 5
+
+
+def test_demo_table(capsys):
+    assert demo.main() == 0
+    out = capsys.readouterr().out
+    for name in ("SLERP (Quaternion Flight)", "SQUAD (Quaternion Flight)", "Euler XYZ (Blender)",
+                 "Quaternion W/X/Y/Z (Blender)"):
+        assert name in out
+    _, rows = demo.measure()
+    by = {r["method"].split()[0]: r for r in rows}
+    assert by["SQUAD"]["max_jump"] < by["SLERP"]["max_jump"] / 10      # C1 against C0 at the keys
+    assert by["Euler"]["gimbal_frames"] > by["SQUAD"]["gimbal_frames"]
+    # Blender's locked-key split sends the Euler curves on a detour: the camera whips round
+    assert by["Euler"]["peak"] >= 2 * by["SQUAD"]["peak"]
+    assert by["Euler"]["mean"] > 1.2 * by["SQUAD"]["mean"]           # it travels farther
