@@ -7,7 +7,7 @@ arrays of quaternions or times, the first offending index.
 
 import numpy as np
 
-__all__ = ["as_quaternions", "as_unit_quaternions", "as_vectors", "as_key_times", "as_times"]
+__all__ = ["as_quaternions", "as_unit_quaternions", "as_vectors", "as_key_times", "as_times", "vector_norm"]
 
 
 def _first_index(mask):
@@ -18,6 +18,22 @@ def _first_index(mask):
 
 def _where(name, idx):
     return f"{name}[{', '.join(map(str, idx))}]" if idx else name
+
+
+def vector_norm(a):
+    """Euclidean norm over the last axis, without underflow or overflow.
+
+    ``sqrt(Σ a²)`` loses all precision once the squares go subnormal (components
+    below about 1e-154) and overflows above 1e154; such rows are rescaled by their
+    largest component first. The common case costs one ``einsum`` and ``sqrt``.
+    """
+    n2 = np.einsum("...i,...i->...", a, a)
+    bad = (n2 < 1e-290) | (n2 > 1e290)
+    if not bad.any():
+        return np.sqrt(n2)
+    m = np.abs(a).max(axis=-1)
+    scaled = a / np.where(m > 0, m, 1.0)[..., None]
+    return np.where(bad, m * np.sqrt(np.einsum("...i,...i->...", scaled, scaled)), np.sqrt(n2))
 
 
 def as_quaternions(q, name="q"):
@@ -34,7 +50,7 @@ def as_quaternions(q, name="q"):
 def as_unit_quaternions(q, name="q"):
     """Validate like :func:`as_quaternions`, reject zero norm, and normalize."""
     arr = as_quaternions(q, name)
-    n = np.sqrt(np.einsum("...i,...i->...", arr, arr))
+    n = vector_norm(arr)
     bad = ~(n > 0.0)
     if bad.any():
         raise ValueError(f"{_where(name, _first_index(bad))} has zero norm and is no rotation")

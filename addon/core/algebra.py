@@ -6,7 +6,7 @@ every function broadcasts over the leading axes like a numpy ufunc.
 
 import numpy as np
 
-from ._checks import as_quaternions, as_unit_quaternions, as_times
+from ._checks import as_quaternions, as_unit_quaternions, as_times, vector_norm
 
 __all__ = ["multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power"]
 
@@ -46,7 +46,7 @@ def conjugate(q):
 def norm(q):
     """Length ``‖q‖ = sqrt(w² + x² + y² + z²)`` (Definition 3). Shape ``(...)``."""
     q = as_quaternions(q)
-    return np.sqrt(np.einsum("...i,...i->...", q, q))
+    return vector_norm(q)
 
 
 def normalize(q):
@@ -80,8 +80,7 @@ def dot(a, b):
 def _split(q):
     w = q[..., 0]
     v = q[..., 1:]
-    vn = np.sqrt(np.einsum("...i,...i->...", v, v))
-    return w, v, vn
+    return w, v, vector_norm(v)
 
 
 def exp(q):
@@ -109,7 +108,7 @@ def log(q):
     is returned then. Raises ``ValueError`` for a zero quaternion. Shape ``(..., 4)``.
     """
     q = as_quaternions(q)
-    n = np.sqrt(np.einsum("...i,...i->...", q, q))
+    n = vector_norm(q)
     if (n == 0).any():
         raise ValueError("q has zero norm and no logarithm")
     w, v, vn = _split(q)
@@ -117,8 +116,8 @@ def log(q):
     out = np.zeros_like(q)
     out[..., 0] = np.log(n)
     safe = vn > 0
-    scale = np.where(safe, angle / np.where(safe, vn, 1.0), 0.0)
-    out[..., 1:] = scale[..., None] * v
+    axis = v / np.where(safe, vn, 1.0)[..., None]          # unit (or 0): no overflow for tiny v
+    out[..., 1:] = axis * np.where(safe, angle, 0.0)[..., None]
     real_negative = ~safe & (w < 0)
     out[..., 1] = np.where(real_negative, np.pi, out[..., 1])
     return out

@@ -6,7 +6,7 @@ quaternion pick ``w ≥ 0`` where they have to choose.
 
 import numpy as np
 
-from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times
+from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times, vector_norm
 from .algebra import multiply, conjugate
 
 __all__ = ["rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
@@ -112,7 +112,7 @@ def from_axis_angle(axis, angle):
     """
     axis = as_vectors(axis, "axis")
     angle = as_times(angle, "angle")
-    n = np.linalg.norm(axis, axis=-1)
+    n = vector_norm(axis)
     if (n == 0).any():
         raise ValueError("axis has zero length")
     unit = axis / n[..., None]
@@ -135,7 +135,7 @@ def to_axis_angle(q):
     q = as_unit_quaternions(q)
     q = np.where(q[..., :1] < 0, -q, q)
     v = q[..., 1:]
-    vn = np.linalg.norm(v, axis=-1)
+    vn = vector_norm(v)
     angle = 2.0 * np.arctan2(vn, q[..., 0])
     safe = vn > 0
     axis = np.where(safe[..., None], v / np.where(safe, vn, 1.0)[..., None],
@@ -153,7 +153,7 @@ def angle_between(a, b):
     a = as_unit_quaternions(a, "a")
     b = as_unit_quaternions(b, "b")
     r = multiply(conjugate(a), b)
-    return 2.0 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))
+    return 2.0 * np.arctan2(vector_norm(r[..., 1:]), np.abs(r[..., 0]))
 
 
 def make_continuous(qs):

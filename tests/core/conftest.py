@@ -5,9 +5,9 @@ import pytest
 from hypothesis import HealthCheck, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
+# "ci" (the default) keeps `make test` quick; HYPOTHESIS_PROFILE=thorough searches harder.
 settings.register_profile("ci", deadline=None, max_examples=60,
                           suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 FINITE = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 
@@ -36,3 +36,6 @@ def same_rotation(a, b, atol=1e-12):
     """True where a and b are the same rotation (q or -q)."""
     a, b = np.broadcast_arrays(np.asarray(a), np.asarray(b))
     return np.minimum(np.abs(a - b).max(-1), np.abs(a + b).max(-1)) <= atol
+settings.register_profile("thorough", deadline=None, max_examples=1000,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

@@ -112,3 +112,20 @@ def test_rules_documented_in_sample_docstring():
     for phrase in ("strictly increasing", "zero norm", "hold the first key", "One key is a constant hold",
                    "normalized"):
         assert phrase in doc
+
+
+def test_interpolation_parameters_must_be_finite():
+    with pytest.raises(ValueError, match=r"t\[1\] is not finite"):
+        core.slerp([1, 0, 0, 0], [0, 1, 0, 0], [0.5, np.nan])
+    with pytest.raises(ValueError, match=r"angle is not finite"):
+        core.from_axis_angle([0, 0, 1], np.inf)
+    with pytest.raises(ValueError, match=r"t is not finite"):
+        core.power([1, 0, 0, 0], np.nan)
+
+
+def test_metrics_inputs():
+    from addon.core.metrics import angular_velocity
+    with pytest.raises(ValueError, match=r"qs \(n, 4\) and times \(n,\) must match"):
+        angular_velocity(np.tile([1.0, 0, 0, 0], (3, 1)), [0, 1])
+    with pytest.raises(ValueError, match=r"times must be strictly increasing: times\[2\]"):
+        angular_velocity(np.tile([1.0, 0, 0, 0], (3, 1)), [0, 1, 1])
