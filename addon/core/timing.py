@@ -1,0 +1,80 @@
+"""Re-timing a flight so that it turns at constant angular speed (numpy only)."""
+
+import numpy as np
+
+from ._checks import as_times
+from .sampling import prepare_keys, sample
+from .rotation import angle_between
+
+__all__ = ["TIMINGS", "ease_profile", "constant_speed_times"]
+
+TIMINGS = ("KEYED", "CONSTANT_SPEED")
+
+# Dense samples per frame used to measure the turned angle along the curve.
+_SAMPLES_PER_FRAME = 16
+_MAX_SAMPLES = 4_000_000
+
+
+def ease_profile(tau, ease_in=0.0, ease_out=0.0):
+    """Progress ``s(τ)`` of a trapezoidal speed profile on ``[0, 1]``.
+
+    The speed rises linearly from 0 over the first ``ease_in`` of the duration, stays
+    constant, and falls to 0 over the last ``ease_out``; ``s(0) = 0``, ``s(1) = 1`` and
+    ``s`` is C1. Without easing ``s(τ) = τ``.
+
+    Parameters
+    ----------
+    tau : array_like, values in [0, 1]
+    ease_in, ease_out : float, fractions of the duration, ``ease_in + ease_out ≤ 1``
+    """
+    a, b = float(ease_in), float(ease_out)
+    if not (0.0 <= a <= 1.0 and 0.0 <= b <= 1.0 and a + b <= 1.0 + 1e-12):
+        raise ValueError(f"ease_in ({a:g}) and ease_out ({b:g}) must be in [0, 1] and add up to at most 1")
+    tau = np.clip(as_times(tau, "tau"), 0.0, 1.0)
+    v = 1.0 / (1.0 - 0.5 * a - 0.5 * b)             # cruise speed, so that the area is 1
+    s = np.empty_like(tau)
+    rise = tau < a
+    fall = tau > 1.0 - b
+    mid = ~(rise | fall)
+    s[rise] = 0.5 * v * tau[rise] ** 2 / a if a > 0 else 0.0
+    s[mid] = v * (tau[mid] - 0.5 * a)
+    r = 1.0 - tau[fall]
+    s[fall] = 1.0 - (0.5 * v * r ** 2 / b if b > 0 else 0.0)
+    return s
+
+
+def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0):
+    """Curve times at which to sample so the flight turns at constant angular speed.
+
+    The curve through the keys (``method``) is measured densely; the angle turned
+    so far is inverted so that output frame ``f`` reaches the fraction
+    ``ease_profile((f − t0)/(t1 − t0))`` of the whole turn, over the same total
+    duration ``[t0, t1]`` as the keys. Key poses are passed at other frames than
+    their keyed ones, which is the point. A flight that does not turn keeps its timing.
+
+    Parameters
+    ----------
+    keys, key_times : as for :func:`addon.core.sample`
+    frames : array_like, shape (n,), output frames
+    method : str
+
+    Returns
+    -------
+    ndarray, shape (n,), curve times in ``[t0, t1]`` to pass to ``sample`` (and to the
+    location path, so position stays in step with orientation)
+    """
+    q, kt = prepare_keys(keys, key_times, method)
+    frames = as_times(frames, "frames")
+    t0, t1 = kt[0], kt[-1]
+    if len(kt) < 2:
+        return np.full(frames.shape, t0)
+    m = int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (t1 - t0))))
+    grid = np.linspace(t0, t1, m)
+    dense = sample(q, kt, grid, method)
+    arc = np.concatenate([[0.0], np.cumsum(angle_between(dense[:-1], dense[1:]))])
+    total = arc[-1]
+    tau = np.clip((frames - t0) / (t1 - t0), 0.0, 1.0)
+    progress = ease_profile(tau, ease_in, ease_out)
+    if total <= 1e-12:
+        return t0 + progress * (t1 - t0)
+    return np.interp(progress * total, arc, grid)
