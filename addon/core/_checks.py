@@ -7,7 +7,7 @@ arrays of quaternions or times, the first offending index.
 
 import numpy as np
 
-__all__ = ["as_quaternions", "as_unit_quaternions", "as_vectors", "as_key_times", "as_times", "vector_norm"]
+__all__ = ["as_quaternions", "as_unit_quaternions", "as_vectors", "as_key_times", "as_times", "vector_norm", "unit_and_norm"]
 
 
 def _first_index(mask):
@@ -34,6 +34,26 @@ def vector_norm(a):
     m = np.abs(a).max(axis=-1)
     scaled = a / np.where(m > 0, m, 1.0)[..., None]
     return np.where(bad, m * np.sqrt(np.einsum("...i,...i->...", scaled, scaled)), np.sqrt(n2))
+
+
+def unit_and_norm(v):
+    """Unit vectors along the last axis and their norms, accurate down to subnormals.
+
+    Dividing by the largest component first keeps full precision for vectors whose
+    components are tiny (a rotation within 1e-150 rad of the identity, or of a half
+    turn). Zero vectors give a zero "unit" vector and norm 0.
+
+    Returns
+    -------
+    unit : ndarray, same shape as ``v``
+    norm : ndarray, shape ``v.shape[:-1]``
+    """
+    m = np.abs(v).max(axis=-1)
+    safe = m > 0
+    s = v / np.where(safe, m, 1.0)[..., None]
+    ns = np.sqrt(np.einsum("...i,...i->...", s, s))
+    unit = s / np.where(safe, ns, 1.0)[..., None]
+    return unit, m * ns
 
 
 def as_quaternions(q, name="q"):

@@ -6,7 +6,7 @@ every function broadcasts over the leading axes like a numpy ufunc.
 
 import numpy as np
 
-from ._checks import as_quaternions, as_unit_quaternions, as_times, vector_norm
+from ._checks import as_quaternions, as_unit_quaternions, as_times, vector_norm, unit_and_norm
 
 __all__ = ["multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power"]
 
@@ -78,9 +78,9 @@ def dot(a, b):
 
 
 def _split(q):
-    w = q[..., 0]
-    v = q[..., 1:]
-    return w, v, vector_norm(v)
+    """Scalar part, unit axis (0 for a real quaternion) and length of the vector part."""
+    axis, vn = unit_and_norm(q[..., 1:])
+    return q[..., 0], axis, vn
 
 
 def exp(q):
@@ -91,12 +91,11 @@ def exp(q):
     Shape ``(..., 4)``.
     """
     q = as_quaternions(q)
-    w, v, vn = _split(q)
-    # sin(x)/x without 0/0: np.sinc(x/pi) = sin(x)/x and is 1 at 0.
+    w, axis, vn = _split(q)
     out = np.empty_like(q)
     ew = np.exp(w)
     out[..., 0] = ew * np.cos(vn)
-    out[..., 1:] = (ew * np.sinc(vn / np.pi))[..., None] * v
+    out[..., 1:] = (ew * np.sin(vn))[..., None] * axis
     return out
 
 
@@ -111,12 +110,11 @@ def log(q):
     n = vector_norm(q)
     if (n == 0).any():
         raise ValueError("q has zero norm and no logarithm")
-    w, v, vn = _split(q)
+    w, axis, vn = _split(q)
     angle = np.arctan2(vn, w)
     out = np.zeros_like(q)
     out[..., 0] = np.log(n)
     safe = vn > 0
-    axis = v / np.where(safe, vn, 1.0)[..., None]          # unit (or 0): no overflow for tiny v
     out[..., 1:] = axis * np.where(safe, angle, 0.0)[..., None]
     real_negative = ~safe & (w < 0)
     out[..., 1] = np.where(real_negative, np.pi, out[..., 1])

@@ -6,7 +6,7 @@ quaternion pick ``w ≥ 0`` where they have to choose.
 
 import numpy as np
 
-from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times, vector_norm
+from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times, vector_norm, unit_and_norm
 from .algebra import multiply, conjugate
 
 __all__ = ["rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
@@ -112,10 +112,9 @@ def from_axis_angle(axis, angle):
     """
     axis = as_vectors(axis, "axis")
     angle = as_times(angle, "angle")
-    n = vector_norm(axis)
+    unit, n = unit_and_norm(axis)
     if (n == 0).any():
         raise ValueError("axis has zero length")
-    unit = axis / n[..., None]
     half = 0.5 * angle
     unit, half = np.broadcast_arrays(unit, half[..., None])
     return np.concatenate([np.cos(half[..., :1]), np.sin(half) * unit], axis=-1)
@@ -134,12 +133,9 @@ def to_axis_angle(q):
     """
     q = as_unit_quaternions(q)
     q = np.where(q[..., :1] < 0, -q, q)
-    v = q[..., 1:]
-    vn = vector_norm(v)
+    unit, vn = unit_and_norm(q[..., 1:])
     angle = 2.0 * np.arctan2(vn, q[..., 0])
-    safe = vn > 0
-    axis = np.where(safe[..., None], v / np.where(safe, vn, 1.0)[..., None],
-                    np.array([0.0, 1.0, 0.0]))
+    axis = np.where((vn > 0)[..., None], unit, np.array([0.0, 1.0, 0.0]))
     return axis, angle
 
 
