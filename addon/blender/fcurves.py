@@ -1,16 +1,22 @@
-"""F-curve access that works on Blender 4.2 (legacy actions) and 4.4+ (slotted actions).
+"""F-curve access on Blender 4.2 (legacy actions) and 4.4+ (slotted actions).
 
 On 5.0 ``Action.fcurves`` is gone; curves live in a channelbag per action slot
-(../shared/blender-api-notes.md section 2). This is the one module that touches
-F-curves directly.
+(../shared/blender-api-notes.md section 2). This is the one module that creates,
+writes and removes F-curves; the rest of the add-on calls it.
 """
 
 import bpy
 import numpy as np
 
-__all__ = ["object_fcurves", "rotation_channel", "evaluate_channel", "key_property", "keyed_rotations"]
+__all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "evaluate_channel",
+           "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
+           "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
+           "rotations_to_quaternions"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
+ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
+_SLOTTED = hasattr(bpy.types, "ActionSlot")
+_INTERP = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items
 
 
 def rotation_channel(obj):
@@ -18,38 +24,128 @@ def rotation_channel(obj):
     return _ROT_PATH.get(obj.rotation_mode, ("rotation_euler", 3))
 
 
+def _channelbag(action, slot_ident, ensure=False):
+    if slot_ident is None:
+        return None
+    slot = next((s for s in action.slots if s.identifier == slot_ident), None)
+    if slot is None:
+        return None
+    for layer in action.layers:
+        for strip in layer.strips:
+            bag = strip.channelbag(slot, ensure=ensure) if ensure else strip.channelbag(slot)
+            if bag is not None:
+                return bag
+    return None
+
+
+def action_fcurves(action, slot_ident=None):
+    """F-curves of ``action`` (for the slot ``slot_ident`` on 4.4+)."""
+    if action is None:
+        return []
+    if not _SLOTTED:
+        return list(action.fcurves)
+    bag = _channelbag(action, slot_ident)
+    return list(bag.fcurves) if bag is not None else []
+
+
+def slot_identifier(obj):
+    """Identifier of the action slot ``obj`` uses (None on 4.2 or when unassigned)."""
+    ad = obj.animation_data
+    if not _SLOTTED or ad is None or ad.action_slot is None:
+        return None
+    return ad.action_slot.identifier
+
+
 def object_fcurves(obj):
     """F-curves that animate ``obj`` (empty list when it has none)."""
     ad = obj.animation_data
     if ad is None or ad.action is None:
         return []
-    if not hasattr(ad, "action_slot"):               # 4.2: legacy action
-        return list(ad.action.fcurves)
-    slot = ad.action_slot
-    if slot is None:
-        return []
-    for layer in ad.action.layers:
-        for strip in layer.strips:
-            bag = strip.channelbag(slot)
-            if bag is not None:
-                return list(bag.fcurves)
-    return []
+    return action_fcurves(ad.action, slot_identifier(obj))
 
 
-def evaluate_channel(obj, data_path, length, frames):
-    """Values of ``obj.<data_path>`` F-curves at ``frames``: array (len(frames), length).
+def assign_action(obj, action, slot_ident=None):
+    """Make ``action`` (or None) animate ``obj``, with the slot ``slot_ident`` on 4.4+."""
+    ad = obj.animation_data or obj.animation_data_create()
+    ad.action = action
+    if _SLOTTED and action is not None and slot_ident is not None:
+        slot = next((s for s in action.slots if s.identifier == slot_ident), None)
+        if slot is not None:
+            ad.action_slot = slot
 
-    Channels without an F-curve keep the property's current value. ``fc.evaluate``
-    costs about 0.3 µs a call and has no bulk form, so this loops per frame and
-    channel; it reads Blender's own interpolation, which is the point.
+
+def remove_fcurves(obj, data_paths):
+    """Remove ``obj``'s F-curves for ``data_paths`` from its assigned action."""
+    ad = obj.animation_data
+    if ad is None or ad.action is None:
+        return
+    if _SLOTTED:
+        bag = _channelbag(ad.action, slot_identifier(obj))
+        if bag is None:
+            return
+        collection = bag.fcurves
+    else:
+        collection = ad.action.fcurves
+    for fc in [fc for fc in collection if fc.data_path in data_paths]:
+        collection.remove(fc)
+
+
+def _ensure_fcurve(obj, data_path, index, group):
+    action = obj.animation_data.action
+    if hasattr(action, "fcurve_ensure_for_datablock"):      # 4.4+: creates layer, strip, slot
+        kw = {"group_name": group} if bpy.app.version >= (5, 0, 0) else {}
+        fc = action.fcurve_ensure_for_datablock(obj, data_path, index=index, **kw)
+        if bpy.app.version < (5, 0, 0) and fc.group is None:
+            bag = _channelbag(action, slot_identifier(obj))
+            grp = bag.groups.get(group) or bag.groups.new(group)
+            fc.group = grp
+        return fc
+    fc = action.fcurves.find(data_path, index=index)          # 4.2 legacy
+    return fc or action.fcurves.new(data_path, index=index, action_group=group)
+
+
+def write_channels(obj, data_path, frames, values, group="Object Transforms"):
+    """Replace the keys of ``obj.<data_path>[i]`` with LINEAR keys, in bulk.
+
+    ``frames`` (n,) and ``values`` (n, channels). ``keyframe_points.add`` ignores the
+    user's interpolation preference and defaults to BEZIER, so LINEAR is set
+    explicitly (as enum ints: ``foreach_set`` rejects strings). ``fc.update()`` is
+    required after ``foreach_set``, or handles stay at (0, 0) and ``evaluate`` is wrong.
     """
-    curves = {fc.array_index: fc for fc in object_fcurves(obj) if fc.data_path == data_path}
-    current = list(getattr(obj, data_path))
+    frames = np.asarray(frames, dtype=np.float32)
+    values = np.asarray(values)
+    n = len(frames)
+    co = np.empty(2 * n, dtype=np.float32)
+    co[0::2] = frames
+    linear = np.full(n, _INTERP["LINEAR"].value, dtype=np.int32)
+    for i in range(values.shape[1]):
+        fc = _ensure_fcurve(obj, data_path, i, group)
+        fc.keyframe_points.clear()
+        fc.keyframe_points.add(n)
+        co[1::2] = values[:, i]
+        fc.keyframe_points.foreach_set("co", co)
+        fc.keyframe_points.foreach_set("interpolation", linear)
+        fc.update()
+
+
+def evaluate_curves(curves, length, frames, current):
+    """Values of F-curves (dict index -> fcurve) at ``frames``: array (n, length).
+
+    ``fc.evaluate`` costs about 0.3 µs a call and has no bulk form; this is Blender's
+    own interpolation, which is what is being measured or read.
+    """
     out = np.empty((len(frames), length))
     for i in range(length):
         fc = curves.get(i)
         out[:, i] = [fc.evaluate(f) for f in frames] if fc else current[i]
     return out
+
+
+def evaluate_channel(obj, data_path, length, frames, curves=None):
+    """Values of ``obj.<data_path>`` F-curves at ``frames`` (current value where unkeyed)."""
+    pool = object_fcurves(obj) if curves is None else curves
+    found = {fc.array_index: fc for fc in pool if fc.data_path == data_path}
+    return evaluate_curves(found, length, list(map(float, frames)), list(getattr(obj, data_path)))
 
 
 def key_property(obj, data_path, frames, values):
@@ -64,38 +160,44 @@ def key_property(obj, data_path, frames, values):
         obj.keyframe_insert(data_path, frame=float(f))
 
 
-def keyed_rotations(obj):
-    """Key frames of ``obj``'s rotation channel and the orientation keyed at each.
+def rotations_to_quaternions(path, mode, values, frames):
+    """Quaternions (K, 4) from rotation channel values (K, 3 or 4) keyed at ``frames``.
 
-    Reads the local rotation in whatever mode the object uses (quaternion, any of
-    the six Euler orders, axis-angle) and converts it with ``addon.core``.
-
-    Returns
-    -------
-    frames : ndarray, shape (K,), sorted
-    quats : ndarray, shape (K, 4)
-
-    Raises
-    ------
-    ValueError
-        When a keyed value is no rotation (a zero quaternion or axis).
+    Raises ``ValueError`` naming the frame when a value is no rotation (a zero
+    quaternion or axis).
     """
     from .. import core
 
-    path, length = rotation_channel(obj)
-    curves = [fc for fc in object_fcurves(obj) if fc.data_path == path]
-    frames = sorted({kp.co[0] for fc in curves for kp in fc.keyframe_points})
-    if not frames:
-        return np.zeros(0), np.zeros((0, 4))
-    values = evaluate_channel(obj, path, length, frames)
-    frames = np.array(frames, dtype=np.float64)
     if path == "rotation_euler":
-        return frames, core.from_euler(values, obj.rotation_mode)
+        return core.from_euler(values, mode)
     norms = np.linalg.norm(values if path == "rotation_quaternion" else values[:, 1:], axis=1)
     if (norms == 0).any():
         f = frames[int(np.argmax(norms == 0))]
         what = "quaternion" if path == "rotation_quaternion" else "axis"
         raise ValueError(f"the {path} key at frame {f:g} has a zero {what} and is no rotation")
     if path == "rotation_quaternion":
-        return frames, core.normalize(values)
-    return frames, core.from_axis_angle(values[:, 1:], values[:, 0])
+        return core.normalize(values)
+    return core.from_axis_angle(values[:, 1:], values[:, 0])
+
+
+def keyed_rotations(obj, curves=None, mode=None):
+    """Key frames of ``obj``'s rotation channel and the orientation keyed at each.
+
+    Reads the local rotation in rotation ``mode`` (default: the object's; quaternion,
+    any of the six Euler orders, axis-angle) from ``curves`` (default: its own
+    F-curves) and converts it with ``addon.core``.
+
+    Returns
+    -------
+    frames : ndarray, shape (K,), sorted
+    quats : ndarray, shape (K, 4)
+    """
+    mode = mode or obj.rotation_mode
+    pool = object_fcurves(obj) if curves is None else curves
+    path, length = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    frames = sorted({kp.co[0] for fc in pool if fc.data_path == path for kp in fc.keyframe_points})
+    if not frames:
+        return np.zeros(0), np.zeros((0, 4))
+    values = evaluate_channel(obj, path, length, frames, pool)
+    frames = np.array(frames, dtype=np.float64)
+    return frames, rotations_to_quaternions(path, mode, values, frames)

@@ -2,16 +2,27 @@
 
 import bpy
 
-from .operators import QFLIGHT_OT_measure
-from .properties import QFLIGHT_PG_object
-from .ui import QFLIGHT_PT_flight
+from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
+from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
+                             QFLIGHT_OT_remove_key)
+from .operators.measure import QFLIGHT_OT_measure
+from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from .ui import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
 __all__ = ["classes", "register", "unregister"]
 
-# PropertyGroups first: the pointer property below refers to them.
+# PropertyGroups first, the key pose before the group that holds a collection of it.
 classes = (
+    QFLIGHT_PG_key_pose,
     QFLIGHT_PG_object,
+    QFLIGHT_OT_capture_keys,
+    QFLIGHT_OT_add_key,
+    QFLIGHT_OT_remove_key,
+    QFLIGHT_OT_jump_to_key,
+    QFLIGHT_OT_bake,
+    QFLIGHT_OT_restore_keys,
     QFLIGHT_OT_measure,
+    QFLIGHT_UL_key_poses,
     QFLIGHT_PT_flight,
 )
 

@@ -2,7 +2,14 @@
 
 import bpy
 
-__all__ = ["QFLIGHT_PT_flight"]
+__all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight"]
+
+
+class QFLIGHT_UL_key_poses(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        row.prop(item, "frame", text="", emboss=False)
+        row.label(text="({:.2f}, {:.2f}, {:.2f})".format(*item.location))
 
 
 class QFLIGHT_PT_flight(bpy.types.Panel):
@@ -16,13 +23,44 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
         layout = self.layout
         obj = context.active_object
         if obj is None:
-            layout.label(text="Select an object with rotation keys", icon="INFO")
+            layout.label(text="Select the camera (or object) to fly", icon="INFO")
             return
-        settings = obj.qflight
-        layout.prop(settings, "method")
-        layout.prop(settings, "subframes")
-        layout.operator("qflight.measure", icon="DRIVER_ROTATIONAL_DIFFERENCE")
-        if settings.last_report:
+        s = obj.qflight
+        layout.label(text="Key Poses")
+        row = layout.row()
+        row.template_list("QFLIGHT_UL_key_poses", "", s, "keys", s, "active_key", rows=4)
+        col = row.column(align=True)
+        col.operator("qflight.add_key", icon="ADD", text="")
+        col.operator("qflight.remove_key", icon="REMOVE", text="")
+        col.separator()
+        col.operator("qflight.jump_to_key", icon="TIME", text="")
+        row = layout.row(align=True)
+        row.operator("qflight.capture_keys", icon="IMPORT")
+        row.operator("qflight.add_key", text="From View", icon="VIEW_CAMERA").source = "VIEW"
+        layout.prop(s, "aim_target")
+
+        col = layout.column()
+        col.prop(s, "method")
+        col.prop(s, "timing")
+        if s.timing == "CONSTANT_SPEED":
+            sub = col.row(align=True)
+            sub.prop(s, "ease_in")
+            sub.prop(s, "ease_out")
+        col.prop(s, "location_interpolation")
+        col.prop(s, "subframes")
+        col.prop(s, "tolerance_deg")
+        if s.tolerance_deg > 0:
+            col.prop(s, "location_tolerance")
+        row = layout.row(align=True)
+        row.scale_y = 1.3
+        row.operator("qflight.bake", icon="RENDER_ANIMATION")
+        row.operator("qflight.restore_keys", icon="LOOP_BACK")
+        if s.is_baked:
             box = layout.box()
-            for line in settings.last_report.split(", "):
+            box.label(text=f"{s.last_keys} keys for {s.last_samples} samples", icon="KEYFRAME")
+            box.label(text=f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms")
+        layout.operator("qflight.measure", icon="DRIVER_ROTATIONAL_DIFFERENCE")
+        if s.last_report:
+            box = layout.box()
+            for line in s.last_report.split(", "):
                 box.label(text=line)

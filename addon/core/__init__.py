@@ -7,7 +7,7 @@ times are in frames. Everything here is importable from plain CPython as
 
 from .algebra import multiply, conjugate, norm, normalize, inverse, dot, exp, log, power
 from .rotation import (rotate, to_matrix, from_matrix, from_axis_angle, to_axis_angle,
-                       angle_between, make_continuous)
+                       angle_between, make_continuous, look_at)
 from .euler import ORDERS, from_euler, to_euler
 from .slerp import slerp
 from .squad import squad
@@ -16,7 +16,7 @@ from .sampling import METHODS, sample
 __all__ = [
     "multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power",
     "rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
-    "angle_between", "make_continuous",
+    "angle_between", "make_continuous", "look_at",
     "ORDERS", "from_euler", "to_euler",
     "slerp", "squad", "METHODS", "sample",
 ]

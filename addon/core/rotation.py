@@ -10,7 +10,7 @@ from ._checks import as_quaternions, as_unit_quaternions, as_vectors, as_times, 
 from .algebra import multiply, conjugate
 
 __all__ = ["rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
-           "angle_between", "make_continuous"]
+           "angle_between", "make_continuous", "look_at"]
 
 
 def rotate(q, v):
@@ -173,3 +173,35 @@ def make_continuous(qs):
     flips = np.where(d < 0, -1.0, 1.0)
     signs = np.concatenate([np.ones(qs.shape[:-2] + (1,)), np.cumprod(flips, axis=-1)], axis=-1)
     return qs * signs[..., None]
+
+
+def look_at(forward, up=(0.0, 0.0, 1.0)):
+    """Orientation of a camera (looking along local −Z, local +Y up) facing ``forward``.
+
+    The horizon stays level: local X is perpendicular to ``up``. Looking straight
+    along ``−up`` gives the identity (as Blender's ``to_track_quat('-Z', 'Y')``), and
+    straight along ``up`` gives local +Y along world +Y.
+
+    Parameters
+    ----------
+    forward : array_like, shape (..., 3), not zero
+    up : array_like, shape (3,)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    f, n = unit_and_norm(as_vectors(forward, "forward"))
+    if (n == 0).any():
+        raise ValueError("forward has zero length: the target is at the camera's position")
+    u, un = unit_and_norm(as_vectors(up, "up"))
+    if (un == 0).any():
+        raise ValueError("up has zero length")
+    x = np.cross(f, u)
+    xn = np.linalg.norm(x, axis=-1, keepdims=True)
+    along_up = np.sum(f * u, axis=-1, keepdims=True) > 0
+    x = np.where(xn > 1e-12, x / np.where(xn > 1e-12, xn, 1.0),
+                 np.where(along_up, [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]))
+    z = -f
+    y = np.cross(z, x)
+    return from_matrix(np.stack([x, y, z], axis=-1))

@@ -1,11 +1,11 @@
-"""Operators: thin adapters that read properties, call the library and report."""
+"""qflight.measure: angular-speed figures of the keyed rotation, re-interpolated."""
 
 import bpy
 import numpy as np
 
-from .. import core
-from ..core.metrics import speed_figures
-from .fcurves import keyed_rotations
+from ... import core
+from ...core.metrics import speed_figures
+from ..fcurves import keyed_rotations
 
 __all__ = ["QFLIGHT_OT_measure", "measure_flight"]
 
@@ -38,6 +38,9 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
     method: bpy.props.EnumProperty(
         name="Method", items=[(m, m, "") for m in core.METHODS],
         description="Interpolation to measure (defaults to the object's Flight method)")
+    samples_per_frame: bpy.props.IntProperty(
+        name="Samples per Frame", default=4, min=1, max=64,
+        description="More samples show shorter spikes of angular speed")
 
     @classmethod
     def poll(cls, context):
@@ -58,7 +61,7 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
         if not self.properties.is_property_set("method"):
             self.method = obj.qflight.method
         try:
-            _, message = measure_flight(obj, self.method, obj.qflight.subframes)
+            _, message = measure_flight(obj, self.method, self.samples_per_frame)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}

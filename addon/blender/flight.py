@@ -1,0 +1,220 @@
+"""The bake library: key poses in, ordinary keyframes out, the user's animation kept.
+
+Operators are thin adapters over these functions (as Blender's ``NLA_OT_bake`` over
+``bpy_extras.anim_utils``). Non-destructive: the bake goes into its own action, a
+copy of the user's (so channels other than rotation and location keep animating);
+the user's action is kept with a fake user and remembered, and :func:`restore`
+puts it back exactly.
+"""
+
+import time
+
+import bpy
+import numpy as np
+
+from .. import core
+from ..core.paths import interpolate_locations
+from ..core.sparse import location_span_error, reduce_keys, rotation_span_error
+from ..core.timing import constant_speed_times
+from . import fcurves
+
+__all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
+           "rotation_constraints", "bake", "restore"]
+
+# Above this many samples a bake is refused (a million frames would need ~0.6 GB of
+# keyframes and many seconds); the limit is the reason given to the user.
+MAX_SAMPLES = 1_000_000
+# Constraints that decide or change the rotation after the F-curves.
+_ROTATION_CONSTRAINTS = {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_ROTATION",
+                         "COPY_TRANSFORMS", "CHILD_OF", "LIMIT_ROTATION", "TRANSFORM",
+                         "FOLLOW_PATH", "ACTION", "PIVOT", "ARMATURE", "TRANSFORM_CACHE"}
+
+
+class BakeRequest:
+    """What to bake; defaults as ``Object.qflight``'s."""
+
+    def __init__(self, method="SQUAD", timing="KEYED", tolerance_deg=0.0, subframes=1,
+                 location_interpolation="SMOOTH", ease_in=0.0, ease_out=0.0,
+                 location_tolerance=0.001):
+        self.method, self.timing = method, timing
+        self.tolerance_deg, self.location_tolerance = float(tolerance_deg), float(location_tolerance)
+        self.subframes = int(subframes)
+        self.location_interpolation = location_interpolation
+        self.ease_in, self.ease_out = float(ease_in), float(ease_out)
+
+    @classmethod
+    def from_settings(cls, s, **overrides):
+        kw = dict(method=s.method, timing=s.timing, tolerance_deg=s.tolerance_deg,
+                  subframes=s.subframes, location_interpolation=s.location_interpolation,
+                  ease_in=s.ease_in, ease_out=s.ease_out, location_tolerance=s.location_tolerance)
+        kw.update(overrides)
+        return cls(**kw)
+
+
+class BakeResult:
+    def __init__(self):
+        self.samples = 0
+        self.rotation_keys = 0
+        self.location_keys = 0
+        self.max_error_deg = 0.0
+        self.seconds = 0.0
+        self.warnings = []
+
+
+def editable_problem(obj):
+    """Why ``obj`` cannot be baked (a sentence), or None."""
+    if obj.library is not None or obj.override_library is not None:
+        kind = "linked from a library" if obj.library else "a library override"
+        return f"'{obj.name}' is {kind} and cannot be edited: make it local first"
+    ad = obj.animation_data
+    if ad is not None:
+        if ad.use_tweak_mode:
+            return f"'{obj.name}' is in NLA tweak mode: leave tweak mode first"
+        if ad.action is not None and ad.action.library is not None:
+            return f"the action '{ad.action.name}' of '{obj.name}' is linked from a library: make it local first"
+    return None
+
+
+def rotation_constraints(obj):
+    """Names of enabled constraints that will override or change the baked rotation."""
+    return [c.name for c in obj.constraints if c.type in _ROTATION_CONSTRAINTS and not c.mute
+            and c.influence > 0]
+
+
+def key_poses(obj):
+    """Key poses of ``obj`` sorted by frame, with poses on one frame merged.
+
+    Returns ``(frames (K,), locations (K, 3), quats (K, 4), notes)``; the later pose
+    in the list wins on a shared frame, and ``notes`` says which frames were merged.
+    Raises ``ValueError`` naming the pose for a NaN or zero rotation.
+    """
+    poses = list(obj.qflight.keys)
+    frames = np.array([p.frame for p in poses], dtype=np.float64)
+    locs = np.array([tuple(p.location) for p in poses], dtype=np.float64).reshape(-1, 3)
+    quats = np.array([tuple(p.rotation) for p in poses], dtype=np.float64).reshape(-1, 4)
+    for i, (f, q, loc) in enumerate(zip(frames, quats, locs)):
+        if not (np.isfinite(q).all() and np.isfinite(loc).all() and np.isfinite(f)):
+            raise ValueError(f"key pose {i + 1} (frame {f:g}) has a value that is not a number")
+        if not np.any(q):
+            raise ValueError(f"key pose {i + 1} (frame {f:g}) has a zero rotation quaternion")
+    order = np.argsort(frames, kind="stable")
+    frames, locs, quats = frames[order], locs[order], quats[order]
+    last_of_frame = np.append(frames[1:] != frames[:-1], True)
+    notes = []
+    merged = np.unique(frames[~last_of_frame])
+    if len(merged):
+        notes.append("merged key poses sharing frame " + ", ".join(f"{f:g}" for f in merged)
+                     + " (the later one in the list is used)")
+    return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
+
+
+def _sample_times(first, last, subframes):
+    n = int(round((last - first) * subframes)) + 1
+    return first + np.arange(n) / subframes
+
+
+def _ensure_flight_action(obj):
+    """Assign the object's flight action (created from its current action if needed)."""
+    s = obj.qflight
+    if not s.is_baked:
+        ad = obj.animation_data
+        original = ad.action if ad else None
+        s.original_action = original
+        s.original_slot = fcurves.slot_identifier(obj) or ""
+        s.original_rotation_mode = obj.rotation_mode
+        s.original_fake_user = bool(original and original.use_fake_user)
+        flight = original.copy() if original else bpy.data.actions.new(f"{obj.name} Flight")
+        flight.name = f"{obj.name} Flight"
+        if original is not None:
+            original.use_fake_user = True          # kept in the .blend while unassigned
+        s.flight_action = flight
+        s.is_baked = True
+        fcurves.assign_action(obj, flight, s.original_slot or None)
+    elif obj.animation_data is None or obj.animation_data.action != s.flight_action:
+        fcurves.assign_action(obj, s.flight_action, s.original_slot or None)
+    fcurves.remove_fcurves(obj, fcurves.ROTATION_PATHS + ("location",))
+
+
+def bake(obj, request, progress=None):
+    """Bake ``obj``'s key poses into its flight action. Returns a :class:`BakeResult`.
+
+    Raises ``ValueError`` with the reason, before changing anything, when the object
+    cannot be baked or the request is invalid.
+    """
+    say = progress or (lambda msg: None)
+    t_start = time.perf_counter()
+    problem = editable_problem(obj)
+    if problem:
+        raise ValueError(problem)
+    if request.method not in core.METHODS:
+        raise ValueError(f"unknown method {request.method!r}")
+    if request.subframes < 1:
+        raise ValueError(f"subframes must be at least 1, got {request.subframes}")
+    frames, locs, quats, notes = key_poses(obj)
+    if len(frames) == 0:
+        raise ValueError(f"'{obj.name}' has no key poses: capture them from its animation "
+                         "or add them first")
+    result = BakeResult()
+    result.warnings += notes
+    span = frames[-1] - frames[0]
+    n = int(round(span * request.subframes)) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"the key range spans {span:g} frames; at {request.subframes} sample(s) per frame "
+                         f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
+    if len(frames) == 1:
+        result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
+    constrained = rotation_constraints(obj)
+    if constrained:
+        result.warnings.append("constraints override the baked rotation: " + ", ".join(constrained))
+
+    say(f"sampling {n} times with {request.method}")
+    t = _sample_times(frames[0], frames[-1], request.subframes)
+    curve_t = t
+    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
+        curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out)
+    elif request.timing not in ("KEYED", "CONSTANT_SPEED"):
+        raise ValueError(f"unknown timing {request.timing!r}")
+    q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
+    p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
+
+    rot_idx = loc_idx = np.arange(n)
+    if request.tolerance_deg > 0 and n > 2:
+        say("choosing sparse keys")
+        keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
+        rot_idx = reduce_keys(n, rotation_span_error(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
+        loc_idx = reduce_keys(n, location_span_error(t, p), max(request.location_tolerance, 1e-6), keyed)
+
+    say(f"writing {len(rot_idx)} rotation and {len(loc_idx)} location keys")
+    _ensure_flight_action(obj)
+    fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
+    fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
+    obj.rotation_mode = "QUATERNION"
+
+    say("measuring the written curves")
+    held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
+    result.max_error_deg = float(np.degrees(core.angle_between(held, q)).max())
+    result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), len(loc_idx)
+    result.seconds = time.perf_counter() - t_start
+    return result
+
+
+def restore(obj):
+    """Put back the animation, rotation mode and fake-user state the first bake replaced."""
+    s = obj.qflight
+    if not s.is_baked:
+        raise ValueError(f"'{obj.name}' has no bake to restore")
+    problem = editable_problem(obj)
+    if problem:
+        raise ValueError(problem)
+    original, flight = s.original_action, s.flight_action
+    fcurves.assign_action(obj, original, s.original_slot or None)
+    if original is None and obj.animation_data is not None:
+        obj.animation_data.action = None
+    if original is not None:
+        original.use_fake_user = s.original_fake_user
+    obj.rotation_mode = s.original_rotation_mode or obj.rotation_mode
+    s.is_baked = False
+    s.flight_action = None
+    s.original_action = None
+    if flight is not None and flight.users == 0:
+        bpy.data.actions.remove(flight)

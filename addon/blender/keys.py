@@ -1,0 +1,107 @@
+"""Key poses: captured from an object's animation, or added from a transform or view."""
+
+import bpy
+import numpy as np
+
+from .. import core
+from . import fcurves
+
+__all__ = ["capture", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local"]
+
+_ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
+
+
+def _source(obj):
+    """The user's own animation: the remembered original while a bake is assigned."""
+    s = obj.qflight
+    if s.is_baked:
+        return fcurves.action_fcurves(s.original_action, s.original_slot or None), \
+            s.original_rotation_mode or obj.rotation_mode
+    return fcurves.object_fcurves(obj), obj.rotation_mode
+
+
+def capture(obj):
+    """Replace ``obj.qflight.keys`` by one pose per frame that holds a rotation or location key.
+
+    Returns the number of poses. Raises ``ValueError`` when the object has no such
+    keys or a keyed rotation is no rotation; the key poses are then left unchanged.
+    """
+    curves, mode = _source(obj)
+    path, length = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    frames = sorted({kp.co[0] for fc in curves if fc.data_path in (path, "location")
+                     for kp in fc.keyframe_points})
+    if not frames:
+        raise ValueError(f"'{obj.name}' has no rotation or location keys to capture")
+    values = fcurves.evaluate_channel(obj, path, length, frames, curves)
+    quats = fcurves.rotations_to_quaternions(path, mode, values, np.array(frames))
+    locs = fcurves.evaluate_channel(obj, "location", 3, frames, curves)
+    keys = obj.qflight.keys
+    keys.clear()
+    for f, loc, q in zip(frames, locs, core.make_continuous(quats)):
+        pose = keys.add()
+        pose.frame, pose.location, pose.rotation = f, tuple(loc), tuple(q)
+    obj.qflight.active_key = 0
+    return len(frames)
+
+
+def current_pose(obj):
+    """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform."""
+    mode = obj.rotation_mode
+    path, _ = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    values = np.array([tuple(getattr(obj, path))], dtype=np.float64)
+    q = fcurves.rotations_to_quaternions(path, mode, values, np.zeros(1))[0]
+    return np.array(obj.location, dtype=np.float64), q
+
+
+def world_to_local(obj, world):
+    """Local 4×4 matrix of ``obj`` that gives ``world`` (4×4) under its parent."""
+    world = np.asarray(world, dtype=np.float64)
+    if obj.parent is None:
+        return world
+    parent = np.array(obj.parent.matrix_world) @ np.array(obj.matrix_parent_inverse)
+    return np.linalg.solve(parent, world)
+
+
+def _pose_of_matrix(m):
+    rot = m[:3, :3] / np.linalg.norm(m[:3, :3], axis=0)       # drop scale
+    return m[:3, 3].copy(), core.from_matrix(rot)
+
+
+def view_pose(obj, region_3d):
+    """Local pose that puts ``obj`` where the 3D view's eye is, looking where it looks."""
+    world = np.linalg.inv(np.array(region_3d.view_matrix, dtype=np.float64))
+    return _pose_of_matrix(world_to_local(obj, world))
+
+
+def aimed_rotation(obj, location, target):
+    """Local rotation that aims ``obj`` (at local ``location``) at ``target`` with a level horizon."""
+    world = np.eye(4)
+    world[:3, 3] = location
+    if obj.parent is not None:
+        parent = np.array(obj.parent.matrix_world) @ np.array(obj.matrix_parent_inverse)
+        world = parent @ world
+    eye = world[:3, 3]
+    goal = np.array(target.matrix_world.translation, dtype=np.float64)
+    if np.linalg.norm(goal - eye) < 1e-9:
+        raise ValueError(f"'{target.name}' is at the camera's position: there is nothing to aim at")
+    world[:3, :3] = core.to_matrix(core.look_at(goal - eye))
+    return _pose_of_matrix(world_to_local(obj, world))[1]
+
+
+def add_pose(obj, frame, location, quat):
+    """Insert a key pose at ``frame`` (replacing one already there). Returns True if replaced."""
+    keys = obj.qflight.keys
+    q = core.normalize(quat)
+    existing = [i for i, p in enumerate(keys) if abs(p.frame - frame) < 1e-6]
+    if existing:
+        pose, replaced = keys[existing[0]], True
+    else:
+        pose, replaced = keys.add(), False
+    pose.frame, pose.location, pose.rotation = float(frame), tuple(map(float, location)), tuple(q)
+    # keep the list in frame order: move the new pose up to its place
+    idx = existing[0] if replaced else len(keys) - 1
+    while idx > 0 and keys[idx - 1].frame > keys[idx].frame:
+        keys.move(idx, idx - 1)
+        idx -= 1
+    obj.qflight.active_key = idx
+    return replaced

@@ -1,0 +1,1 @@
+"""Operators: thin adapters that read properties, call the library and report."""

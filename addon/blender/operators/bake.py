@@ -1,0 +1,110 @@
+"""qflight.bake and qflight.restore_keys."""
+
+import bpy
+
+from .. import flight
+from ..properties import _LOCATION_ITEMS, _METHOD_ITEMS, _TIMING_ITEMS
+
+__all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
+
+_SETTINGS = ("method", "timing", "tolerance_deg", "subframes", "location_interpolation",
+             "ease_in", "ease_out", "location_tolerance")
+
+
+def _active_editable(op, context):
+    obj = context.active_object
+    if obj is None:
+        op.report({"ERROR"}, "No active object: select the object to bake")
+        return None
+    return obj
+
+
+class QFLIGHT_OT_bake(bpy.types.Operator):
+    """Bake the key poses into ordinary keyframes with Quaternion Flight's SLERP or SQUAD (the original animation is kept)"""
+    bl_idname = "qflight.bake"
+    bl_label = "Bake Flight"
+    bl_options = {"REGISTER", "UNDO"}
+
+    method: bpy.props.EnumProperty(name="Method", items=_METHOD_ITEMS, default="SQUAD")
+    timing: bpy.props.EnumProperty(name="Timing", items=_TIMING_ITEMS, default="KEYED")
+    tolerance_deg: bpy.props.FloatProperty(name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3)
+    subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16)
+    location_interpolation: bpy.props.EnumProperty(name="Location", items=_LOCATION_ITEMS, default="SMOOTH")
+    ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5)
+    ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5)
+    location_tolerance: bpy.props.FloatProperty(name="Location Tolerance", default=0.001, min=0.0,
+                                                precision=4, subtype="DISTANCE")
+
+    @classmethod
+    def poll(cls, context):
+        if context.active_object is None:
+            cls.poll_message_set("No active object")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        settings = context.active_object.qflight
+        for name in _SETTINGS:
+            setattr(self, name, getattr(settings, name))
+        return self.execute(context)
+
+    def execute(self, context):
+        obj = _active_editable(self, context)
+        if obj is None:
+            return {"CANCELLED"}
+        settings = obj.qflight
+        values = {n: getattr(self, n) if self.properties.is_property_set(n) else getattr(settings, n)
+                  for n in _SETTINGS}
+        request = flight.BakeRequest(**values)
+        wm = context.window_manager
+        wm.progress_begin(0, 4)
+        steps = iter(range(1, 5))
+
+        def progress(message):
+            wm.progress_update(next(steps, 4))
+            if bpy.app.background:           # the progress bar is a no-op headless
+                print(f"qflight.bake: {message}")
+        try:
+            result = flight.bake(obj, request, progress)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        settings.last_keys, settings.last_samples = result.rotation_keys, result.samples
+        settings.last_error_deg, settings.last_time_ms = result.max_error_deg, result.seconds * 1e3
+        for w in result.warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Baked {request.method} into '{settings.flight_action.name}': "
+                              f"{result.rotation_keys} rotation and {result.location_keys} location keys "
+                              f"for {result.samples} samples, max error {result.max_error_deg:.4f}° "
+                              f"(measured on the written curves), {result.seconds * 1e3:.0f} ms")
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_restore_keys(bpy.types.Operator):
+    """Put back the animation the bake replaced, exactly as it was"""
+    bl_idname = "qflight.restore_keys"
+    bl_label = "Restore Original"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or not obj.qflight.is_baked:
+            cls.poll_message_set("The active object has no bake to restore")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = _active_editable(self, context)
+        if obj is None:
+            return {"CANCELLED"}
+        try:
+            flight.restore(obj)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Restored the original animation of '{obj.name}'")
+        return {"FINISHED"}
+

@@ -1,0 +1,128 @@
+"""Key pose operators: capture, add, remove, jump to."""
+
+import bpy
+
+from .. import keys
+
+__all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
+           "QFLIGHT_OT_jump_to_key"]
+
+
+def _poll_active(cls, context):
+    if context.active_object is None:
+        cls.poll_message_set("No active object")
+        return False
+    return True
+
+
+def _view_region(context):
+    """The 3D view to read: the one the operator runs in, else the window's first."""
+    space = context.space_data
+    if space is not None and space.type == "VIEW_3D":
+        return space.region_3d
+    screen = context.window.screen if context.window else None
+    for area in (screen.areas if screen else ()):
+        if area.type == "VIEW_3D":
+            return area.spaces.active.region_3d
+    return None
+
+
+class QFLIGHT_OT_capture_keys(bpy.types.Operator):
+    """Turn the object's existing animation into key poses: one per frame holding a rotation or location key"""
+    bl_idname = "qflight.capture_keys"
+    bl_label = "Capture Key Poses"
+    bl_options = {"REGISTER", "UNDO"}
+    poll = classmethod(_poll_active)
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            n = keys.capture(obj)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Captured {n} key pose{'s' if n != 1 else ''} from '{obj.name}'")
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_add_key(bpy.types.Operator):
+    """Add a key pose at the current frame from the object's transform or from the 3D view"""
+    bl_idname = "qflight.add_key"
+    bl_label = "Add Key Pose"
+    bl_options = {"REGISTER", "UNDO"}
+
+    source: bpy.props.EnumProperty(
+        name="From", default="OBJECT",
+        items=(("OBJECT", "Object", "The object's current location and rotation"),
+               ("VIEW", "3D View", "Where the 3D view's eye is and where it looks: fly there, then add")))
+    aim: bpy.props.BoolProperty(
+        name="Aim at Target", default=False,
+        description="Aim at the Flight tab's Aim At object with a level horizon")
+    frame: bpy.props.FloatProperty(name="Frame", description="Frame of the pose (default: the current frame)")
+    poll = classmethod(_poll_active)
+
+    def execute(self, context):
+        obj = context.active_object
+        frame = self.frame if self.properties.is_property_set("frame") else context.scene.frame_current
+        try:
+            if self.source == "VIEW":
+                region = _view_region(context)
+                if region is None:
+                    raise ValueError("no 3D view to read the pose from")
+                location, quat = keys.view_pose(obj, region)
+            else:
+                location, quat = keys.current_pose(obj)
+            if self.aim:
+                target = obj.qflight.aim_target
+                if target is None or target == obj:
+                    raise ValueError("set an Aim At object (other than this one) in the Flight tab first")
+                quat = keys.aimed_rotation(obj, location, target)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        replaced = keys.add_pose(obj, frame, location, quat)
+        verb = "Replaced the key pose" if replaced else "Added a key pose"
+        self.report({"INFO"}, f"{verb} at frame {frame:g} ({len(obj.qflight.keys)} in all)")
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_remove_key(bpy.types.Operator):
+    """Remove the selected key pose"""
+    bl_idname = "qflight.remove_key"
+    bl_label = "Remove Key Pose"
+    bl_options = {"REGISTER", "UNDO"}
+
+    index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to remove (-1: the active one)")
+    poll = classmethod(_poll_active)
+
+    def execute(self, context):
+        s = context.active_object.qflight
+        i = s.active_key if self.index < 0 else self.index
+        if not 0 <= i < len(s.keys):
+            self.report({"ERROR"}, f"there is no key pose {i + 1} (the list has {len(s.keys)})")
+            return {"CANCELLED"}
+        frame = s.keys[i].frame
+        s.keys.remove(i)
+        s.active_key = max(0, min(i, len(s.keys) - 1))
+        self.report({"INFO"}, f"Removed the key pose at frame {frame:g}")
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
+    """Go to the frame of the selected key pose"""
+    bl_idname = "qflight.jump_to_key"
+    bl_label = "Jump to Key Pose"
+    bl_options = {"REGISTER"}
+
+    index: bpy.props.IntProperty(name="Index", default=-1)
+    poll = classmethod(_poll_active)
+
+    def execute(self, context):
+        s = context.active_object.qflight
+        i = s.active_key if self.index < 0 else self.index
+        if not 0 <= i < len(s.keys):
+            self.report({"ERROR"}, f"there is no key pose {i + 1} (the list has {len(s.keys)})")
+            return {"CANCELLED"}
+        frame = s.keys[i].frame
+        context.scene.frame_set(int(frame), subframe=frame - int(frame))
+        return {"FINISHED"}
