@@ -46,8 +46,7 @@ def test_keyed_rotations_in_every_mode(mode):
 @pytest.mark.parametrize("method", list(core.METHODS))
 def test_report_matches_the_core_figures(registered, method):
     obj = keyed_object("XYZ")
-    obj.qflight.subframes = 2
-    assert run_measure(obj, method=method) == {"FINISHED"}
+    assert run_measure(obj, method=method, samples_per_frame=2) == {"FINISHED"}
     frames, quats = keyed_rotations(obj)
     t = np.arange(1, 42.25, 0.5)
     peak = core.metrics.speed_figures(core.sample(quats, frames, t, method), t)["peak"]
