@@ -89,6 +89,8 @@ def key_poses(obj):
     Raises ``ValueError`` naming the pose for a NaN or zero rotation.
     """
     poses = list(obj.qflight.keys)
+    if not poses:
+        return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 4)), []
     frames = np.array([p.frame for p in poses], dtype=np.float64)
     locs = np.array([tuple(p.location) for p in poses], dtype=np.float64).reshape(-1, 3)
     quats = np.array([tuple(p.rotation) for p in poses], dtype=np.float64).reshape(-1, 4)

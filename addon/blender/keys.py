@@ -68,8 +68,15 @@ def _pose_of_matrix(m):
 
 
 def view_pose(obj, region_3d):
-    """Local pose that puts ``obj`` where the 3D view's eye is, looking where it looks."""
-    world = np.linalg.inv(np.array(region_3d.view_matrix, dtype=np.float64))
+    """Local pose that puts ``obj`` where the 3D view's eye is, looking where it looks.
+
+    The eye is built from the view's pivot, rotation and distance rather than read from
+    ``view_matrix``, which is only refreshed on a redraw (never, in background mode).
+    """
+    rot = core.to_matrix(tuple(region_3d.view_rotation))
+    world = np.eye(4)
+    world[:3, :3] = rot
+    world[:3, 3] = np.array(region_3d.view_location) + rot @ [0.0, 0.0, region_3d.view_distance]
     return _pose_of_matrix(world_to_local(obj, world))
 
 
