@@ -53,6 +53,7 @@ build: $(call ready,bpy-$(DEMO_BPY))
 
 bench: $(call ready,bench)
 	$(call py,bench) bench/bench_sample.py
+	$(call py,bench) bench/bench_bake.py
 
 clean-venvs:
 	rm -rf $(VENVS)

@@ -11,7 +11,7 @@ import numpy as np
 __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "evaluate_channel",
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
-           "rotations_to_quaternions"]
+           "rotations_to_quaternions", "read_keys"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
@@ -126,6 +126,18 @@ def write_channels(obj, data_path, frames, values, group="Object Transforms"):
         fc.keyframe_points.foreach_set("co", co)
         fc.keyframe_points.foreach_set("interpolation", linear)
         fc.update()
+
+
+def read_keys(obj, data_path, length):
+    """Key values of ``obj.<data_path>[0..length)`` in bulk: array (n_keys, length)."""
+    found = {fc.array_index: fc for fc in object_fcurves(obj) if fc.data_path == data_path}
+    n = len(found[0].keyframe_points)
+    buf = np.empty(2 * n, dtype=np.float32)
+    out = np.empty((n, length))
+    for i in range(length):
+        found[i].keyframe_points.foreach_get("co", buf)
+        out[:, i] = buf[1::2]
+    return out
 
 
 def evaluate_curves(curves, length, frames, current):

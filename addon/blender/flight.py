@@ -88,12 +88,15 @@ def key_poses(obj):
     in the list wins on a shared frame, and ``notes`` says which frames were merged.
     Raises ``ValueError`` naming the pose for a NaN or zero rotation.
     """
-    poses = list(obj.qflight.keys)
-    if not poses:
+    poses = obj.qflight.keys
+    k = len(poses)
+    if not k:
         return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 4)), []
-    frames = np.array([p.frame for p in poses], dtype=np.float64)
-    locs = np.array([tuple(p.location) for p in poses], dtype=np.float64).reshape(-1, 3)
-    quats = np.array([tuple(p.rotation) for p in poses], dtype=np.float64).reshape(-1, 4)
+    frames, locs, quats = np.empty(k, np.float32), np.empty(3 * k, np.float32), np.empty(4 * k, np.float32)
+    poses.foreach_get("frame", frames)
+    poses.foreach_get("location", locs)
+    poses.foreach_get("rotation", quats)
+    frames, locs, quats = frames.astype(float), locs.reshape(k, 3).astype(float), quats.reshape(k, 4).astype(float)
     for i, (f, q, loc) in enumerate(zip(frames, quats, locs)):
         if not (np.isfinite(q).all() and np.isfinite(loc).all() and np.isfinite(f)):
             raise ValueError(f"key pose {i + 1} (frame {f:g}) has a value that is not a number")
@@ -108,6 +111,12 @@ def key_poses(obj):
         notes.append("merged key poses sharing frame " + ", ".join(f"{f:g}" for f in merged)
                      + " (the later one in the list is used)")
     return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
+
+
+def _max_angle_deg(held, exact):
+    """Largest rotation angle between held (not normalized, as Blender normalizes) and exact."""
+    d = np.abs(np.einsum("ij,ij->i", held, exact)) / np.linalg.norm(held, axis=1)
+    return float(np.degrees(2.0 * np.arccos(np.minimum(d.min(), 1.0))))
 
 
 def _sample_times(first, last, subframes):
@@ -134,7 +143,9 @@ def _ensure_flight_action(obj):
         fcurves.assign_action(obj, flight, s.original_slot or None)
     elif obj.animation_data is None or obj.animation_data.action != s.flight_action:
         fcurves.assign_action(obj, s.flight_action, s.original_slot or None)
-    fcurves.remove_fcurves(obj, fcurves.ROTATION_PATHS + ("location",))
+    # rotation_quaternion and location curves are rewritten in place; the user's other
+    # rotation channels would only confuse whoever opens the flight action.
+    fcurves.remove_fcurves(obj, ("rotation_euler", "rotation_axis_angle"))
 
 
 def bake(obj, request, progress=None):
@@ -192,9 +203,14 @@ def bake(obj, request, progress=None):
     fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
     obj.rotation_mode = "QUATERNION"
 
-    say("measuring the written curves")
-    held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
-    result.max_error_deg = float(np.degrees(core.angle_between(held, q)).max())
+    if len(rot_idx) == n:
+        # Every sample is a key and a curve evaluated at a key returns it: what Blender
+        # holds is the float32 value written, so the error is that rounding.
+        held = q.astype(np.float32).astype(np.float64)
+    else:
+        say("measuring the written curves")
+        held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
+    result.max_error_deg = _max_angle_deg(held, q)
     result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), len(loc_idx)
     result.seconds = time.perf_counter() - t_start
     return result

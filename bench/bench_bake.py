@@ -1,0 +1,147 @@
+"""Benchmark ``qflight.bake`` against the bare bulk write and Blender's own Bake Action.
+
+Run with ``make bench-bake`` (the bpy 5.0.1 venv), or any bpy Python:
+``python bench/bench_bake.py``. A 10,000-frame flight with 50 key poses, SQUAD,
+every frame; medians of 5 repeats, all in this one process:
+
+- bare bulk write: ``keyframe_points.add`` + ``foreach_set`` of the same 7 channels
+  (4 rotation, 3 location), precomputed, into a fresh action: the floor for any bake;
+- ``qflight.bake`` (EXEC_DEFAULT, tolerance 0): sampling, location path, the flight
+  action, the bulk write and the read-back of what Blender holds;
+- ``nla.bake`` (Bake Action) over the same frames and channels, of the user's own
+  Euler animation: what Blender offers instead;
+- the sparse bake at 0.01°: keys written, Blender-evaluated error and time.
+"""
+
+import os
+import statistics
+import sys
+import time
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import addon  # noqa: E402
+from addon import core  # noqa: E402
+from addon.blender import fcurves  # noqa: E402
+
+FRAMES, POSES, REPEATS = 10_000, 50, 5
+
+
+def median(fn, repeats=REPEATS, setup=None):
+    times = []
+    for _ in range(repeats):
+        if setup:
+            setup()
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def scene():
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rng = np.random.default_rng(3)
+    frames = np.linspace(1, FRAMES + 1, POSES).round()
+    euler = np.cumsum(rng.uniform(-0.3, 0.3, (POSES, 3)), axis=0) + [1.3, 0, 0]
+    locs = np.cumsum(rng.uniform(-2, 2, (POSES, 3)), axis=0)
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    fcurves.key_property(cam, "rotation_euler", frames, euler)
+    fcurves.key_property(cam, "location", frames, locs)
+    bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, FRAMES + 1
+    return cam
+
+
+def op(name, obj, **kw):
+    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj],
+                                   selected_editable_objects=[obj]):
+        return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
+
+
+def main():
+    addon.register()
+    try:
+        cam = scene()
+        op("capture_keys", cam)
+        s = cam.qflight
+        kf = np.array([p.frame for p in s.keys])
+        kq = np.array([tuple(p.rotation) for p in s.keys])
+        kl = np.array([tuple(p.location) for p in s.keys])
+        t = np.arange(kf[0], kf[-1] + 1)
+        q = np.ascontiguousarray(core.sample(kq, kf, t, "SQUAD"))
+        p = core.paths.interpolate_locations(kl, kf, t, "SMOOTH")
+
+        bare_obj = bpy.data.objects.new("Bare", None)
+        bpy.context.scene.collection.objects.link(bare_obj)
+
+        def fresh_action():
+            ad = bare_obj.animation_data or bare_obj.animation_data_create()
+            old = ad.action
+            ad.action = bpy.data.actions.new("Bare")
+            if old is not None:
+                bpy.data.actions.remove(old)
+
+        def bare():
+            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
+            fcurves.write_channels(bare_obj, "location", t, p)
+        t_bare = median(bare, setup=fresh_action)
+
+        t_bake = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
+        keys = s.last_keys
+
+        def restore():
+            if s.is_baked:
+                op("restore_keys", cam)
+            for o in bpy.data.objects:
+                o.select_set(o == cam)
+            bpy.context.view_layer.objects.active = cam
+        kw = dict(frame_start=int(kf[0]), frame_end=int(kf[-1]), only_selected=True,
+                  visual_keying=False, bake_types={"OBJECT"})
+        kw_same = dict(kw)
+        if "channel_types" in bpy.ops.nla.bake.get_rna_type().properties:
+            kw_same["channel_types"] = {"LOCATION", "ROTATION"}
+        nla_copy = {}
+
+        def nla_setup():
+            restore()
+            if "copy" in nla_copy:
+                bpy.data.objects.remove(nla_copy.pop("copy"))
+            c = cam.copy()
+            c.animation_data.action = cam.animation_data.action.copy()
+            bpy.context.scene.collection.objects.link(c)
+            for o in bpy.data.objects:
+                o.select_set(o == c)
+            bpy.context.view_layer.objects.active = c
+            nla_copy["copy"] = c
+
+        def nla(options):
+            with bpy.context.temp_override(active_object=nla_copy["copy"], selected_objects=[nla_copy["copy"]],
+                                           selected_editable_objects=[nla_copy["copy"]]):
+                bpy.ops.nla.bake(**options)
+        t_nla = median(lambda: nla(kw_same), repeats=3, setup=nla_setup)
+        t_nla_default = median(lambda: nla(kw), repeats=3, setup=nla_setup)
+
+        restore()
+        t_sparse = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.01), repeats=3)
+        print(f"\nBlender {bpy.app.version_string}: {FRAMES:,}-frame flight, {POSES} key poses, SQUAD, every frame")
+        print(f"  bare bulk write (7 channels)  {t_bare * 1e3:8.1f} ms")
+        print(f"  qflight.bake                  {t_bake * 1e3:8.1f} ms  {keys} rotation keys   "
+              f"{t_bake / t_bare:5.2f}x the bare write (target <= 1.5x)")
+        print(f"  nla.bake, location+rotation   {t_nla * 1e3:8.1f} ms              "
+              f"{t_nla / t_bake:5.1f}x slower than qflight.bake (target >= 30x)")
+        print(f"  nla.bake, default channels    {t_nla_default * 1e3:8.1f} ms              "
+              f"{t_nla_default / t_bake:5.1f}x slower than qflight.bake")
+        print(f"  (the bare write alone is {t_nla / t_bare:.1f}x faster than nla.bake on the same channels)")
+        print(f"  sparse bake at 0.01 deg       {t_sparse * 1e3:8.1f} ms  {s.last_keys} rotation keys, "
+              f"max error {s.last_error_deg:.4f} deg (evaluated on the written F-curves)")
+    finally:
+        addon.unregister()
+    return 0
+
+
+if __name__ == "__main__":
+    code = main()
+    sys.stdout.flush()
+    os._exit(code)
