@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import core
 from ..core.paths import interpolate_locations
-from ..core.sparse import location_span_error, reduce_keys, rotation_span_error
+from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
 from ..core.timing import constant_speed_times
 from . import fcurves
 
@@ -194,8 +194,8 @@ def bake(obj, request, progress=None):
     if request.tolerance_deg > 0 and n > 2:
         say("choosing sparse keys")
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
-        rot_idx = reduce_keys(n, rotation_span_error(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        loc_idx = reduce_keys(n, location_span_error(t, p), max(request.location_tolerance, 1e-6), keyed)
+        rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
+        loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
     say(f"writing {len(rot_idx)} rotation and {len(loc_idx)} location keys")
     _ensure_flight_action(obj)

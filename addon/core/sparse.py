@@ -6,58 +6,78 @@ section 3), from keys stored as float32. Given a densely sampled exact curve, th
 functions choose the fewest samples to key such that what Blender evaluates from
 those keys stays within a tolerance of the exact curve at every sample.
 
-Greedy furthest reach: from each kept key, the next kept key is the farthest sample
-whose straight segment (in Blender's sense) stays within the tolerance over every
-sample in between, found by doubling then bisection. Each test is one vectorized
-check over the span; the Python loop runs once per written key, not per frame.
+Greedy reach: from each kept key, the next kept key is the last sample before the
+first span (in Blender's sense) that leaves the tolerance. All candidate spans of a
+window are checked in one vectorized call, so the Python loop runs about once per
+written key, not per frame.
 """
 
 import numpy as np
 
-__all__ = ["reduce_keys", "rotation_span_error", "location_span_error", "nlerp_error_deg"]
+__all__ = ["reduce_keys", "rotation_span_errors", "location_span_errors"]
 
 
 def _f32(a):
     return np.asarray(a, dtype=np.float32).astype(np.float64)
 
 
-def nlerp_error_deg(t, q, a, b, q32=None):
-    """Largest angle (degrees) between the exact ``q[a:b+1]`` and NLERP of float32 keys a, b."""
-    q32 = _f32(q) if q32 is None else q32
-    u = ((t[a:b + 1] - t[a]) / (t[b] - t[a]))[:, None]
-    lin = q32[a] + u * (q32[b] - q32[a])
-    lin /= np.linalg.norm(lin, axis=1, keepdims=True)
-    d = np.abs(np.einsum("ij,ij->i", lin, q[a:b + 1]))
-    return float(np.degrees(2.0 * np.arccos(np.minimum(d.min(), 1.0))))
+def _window(t, a, b_max):
+    """Local parameters u[j, k] of sample a+k on the span a → a+1+j, with a validity mask."""
+    w = b_max - a
+    dt = t[a:b_max + 1] - t[a]                        # (w + 1,)
+    u = dt[None, :] / dt[1:, None]                   # (w, w + 1)
+    valid = np.arange(w + 1)[None, :] <= np.arange(1, w + 1)[:, None]
+    return u, valid
 
 
-def rotation_span_error(t, q):
-    """Span check for quaternion samples ``q`` (n, 4), sign-continuous: degrees."""
+def rotation_span_errors(t, q):
+    """Batch span check for quaternion samples ``q`` (n, 4), sign-continuous.
+
+    Returns ``errors(a, b_max)``: for every end ``b`` in ``a+1..b_max``, the largest
+    angle (degrees) between the exact samples ``a..b`` and what Blender evaluates from
+    float32 keys at ``a`` and ``b`` only (per-channel linear, then normalized).
+    """
     q32 = _f32(q)
-    return lambda a, b: nlerp_error_deg(t, q, a, b, q32)
+
+    def errors(a, b_max):
+        u, valid = _window(t, a, b_max)
+        ends = q32[a + 1:b_max + 1]                                      # (w, 4)
+        lin = q32[a] + u[..., None] * (ends - q32[a])[:, None, :]         # (w, w+1, 4)
+        d = np.abs(np.einsum("jkc,kc->jk", lin, q[a:b_max + 1])) / np.linalg.norm(lin, axis=-1)
+        d = np.where(valid, d, 1.0).min(axis=1)
+        return np.degrees(2.0 * np.arccos(np.minimum(d, 1.0)))
+    return errors
 
 
-def location_span_error(t, p):
-    """Span check for positions ``p`` (n, 3) under linear interpolation: distance."""
+def location_span_errors(t, p):
+    """Batch span check for positions ``p`` (n, 3) under linear interpolation: distance."""
     p32 = _f32(p)
 
-    def err(a, b):
-        u = ((t[a:b + 1] - t[a]) / (t[b] - t[a]))[:, None]
-        lin = p32[a] + u * (p32[b] - p32[a])
-        return float(np.sqrt(((lin - p[a:b + 1]) ** 2).sum(axis=1).max()))
-    return err
+    def errors(a, b_max):
+        u, valid = _window(t, a, b_max)
+        ends = p32[a + 1:b_max + 1]
+        lin = p32[a] + u[..., None] * (ends - p32[a])[:, None, :]
+        e = np.linalg.norm(lin - p[a:b_max + 1][None], axis=-1)
+        return np.where(valid, e, 0.0).max(axis=1)
+    return errors
 
 
-def reduce_keys(n, span_error, tolerance, must_keep=()):
+def reduce_keys(n, span_errors, tolerance, must_keep=(), window=8, max_window=512):
     """Indices of the samples to key, first and last always included.
+
+    From each kept key ``a`` the next one is the last ``b`` such that every span
+    ``a → a+1 … a → b`` stays within ``tolerance``; candidates are checked a window at a
+    time in one vectorized call, the window doubling while all of it fits, up to
+    ``max_window`` samples (memory grows with its square: 512 needs about 8 MB), so a
+    long hold gets a key every ``max_window`` samples.
 
     Parameters
     ----------
     n : int, number of samples
-    span_error : callable ``(a, b) -> float``, largest error over samples ``a..b`` when
-        only ``a`` and ``b`` are keyed
+    span_errors : callable ``(a, b_max) -> ndarray (b_max − a,)``, the largest error over
+        samples ``a..b`` for each end ``b`` when only ``a`` and ``b`` are keyed
     tolerance : float; 0 keeps every sample
-    must_keep : iterable of int, indices that are kept regardless (spans never cross them)
+    must_keep : iterable of int, indices kept regardless (spans never cross them)
 
     Returns
     -------
@@ -69,26 +89,19 @@ def reduce_keys(n, span_error, tolerance, must_keep=()):
         return np.arange(n)
     stops = sorted({0, n - 1, *(int(i) for i in must_keep if 0 <= i < n)})
     keep = [0]
-    for lo, hi in zip(stops[:-1], stops[1:]):
-        a = lo
+    for hi in stops[1:]:
+        a = keep[-1]
+        w = window
         while a < hi:
-            step, good = 1, a + 1                    # a neighbour is always exact
-            while True:                              # doubling
-                b = min(hi, a + 2 * step)
-                if b == good or span_error(a, b) > tolerance:
-                    bad = b if b != good else None
-                    break
-                good, step = b, 2 * step
-                if b == hi:
-                    bad = None
-                    break
-            if bad is not None:                      # bisection between good and bad
-                while bad - good > 1:
-                    mid = (good + bad) // 2
-                    if span_error(a, mid) <= tolerance:
-                        good = mid
-                    else:
-                        bad = mid
-            keep.append(good)
-            a = good
+            b_max = min(hi, a + w)
+            err = span_errors(a, b_max)
+            over = np.flatnonzero(err > tolerance)
+            if len(over) == 0 and b_max < hi and w < max_window:
+                w = min(2 * w, max_window)               # all of it fits: look farther
+                continue
+            b = a + (int(over[0]) if len(over) else len(err))   # last end before the first miss
+            b = max(b, a + 1)                            # a neighbour is always exact
+            keep.append(b)
+            a = b
+            w = min(max_window, max(window, 2 * (b - keep[-2])))
     return np.array(keep)

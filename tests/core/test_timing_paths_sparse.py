@@ -6,7 +6,7 @@ import pytest
 from addon import core
 from addon.core.metrics import speed_figures
 from addon.core.paths import interpolate_locations
-from addon.core.sparse import location_span_error, reduce_keys, rotation_span_error
+from addon.core.sparse import location_span_errors, reduce_keys, rotation_span_errors
 from addon.core.timing import constant_speed_times, ease_profile
 from addon.samples.flights import gimbal_dive
 from flight_helpers import turn
@@ -106,7 +106,7 @@ def blender_style_error(t, q, keep):
 def test_sparse_rotation_keys_stay_within_tolerance(dive, tol):
     t = np.arange(1, 97.001, 0.25)
     q = core.sample(dive.quaternions, dive.frames, t, "SQUAD")
-    keep = reduce_keys(len(t), rotation_span_error(t, q), tol)
+    keep = reduce_keys(len(t), rotation_span_errors(t, q), tol)
     assert keep[0] == 0 and keep[-1] == len(t) - 1 and np.all(np.diff(keep) > 0)
     assert blender_style_error(t, q, keep) <= tol
     if tol >= 0.01:
@@ -116,29 +116,29 @@ def test_sparse_rotation_keys_stay_within_tolerance(dive, tol):
 def test_sparse_keys_shrink_with_looser_tolerance(dive):
     t = np.arange(1, 97.001, 0.25)
     q = core.sample(dive.quaternions, dive.frames, t, "SQUAD")
-    counts = [len(reduce_keys(len(t), rotation_span_error(t, q), tol)) for tol in (0.001, 0.01, 0.1, 1.0)]
+    counts = [len(reduce_keys(len(t), rotation_span_errors(t, q), tol)) for tol in (0.001, 0.01, 0.1, 1.0)]
     assert counts == sorted(counts, reverse=True) and counts[-1] < counts[0] / 4
 
 
 def test_zero_tolerance_keeps_every_sample_and_must_keep_is_kept(dive):
     t = np.arange(1, 97.001, 1.0)
     q = core.sample(dive.quaternions, dive.frames, t, "SLERP")
-    assert np.array_equal(reduce_keys(len(t), rotation_span_error(t, q), 0.0), np.arange(len(t)))
-    keep = reduce_keys(len(t), rotation_span_error(t, q), 5.0, must_keep=[24, 48])
+    assert np.array_equal(reduce_keys(len(t), rotation_span_errors(t, q), 0.0), np.arange(len(t)))
+    keep = reduce_keys(len(t), rotation_span_errors(t, q), 5.0, must_keep=[24, 48])
     assert {24, 48} <= set(keep.tolist())
     with pytest.raises(ValueError, match="tolerance must be >= 0"):
-        reduce_keys(10, rotation_span_error(t, q), -1)
+        reduce_keys(10, rotation_span_errors(t, q), -1)
 
 
 def test_sparse_locations(dive):
     t = np.arange(1, 97.001, 0.5)
     p = interpolate_locations(dive.locations, dive.frames, t, "SMOOTH")
-    keep = reduce_keys(len(t), location_span_error(t, p), 1e-2)
+    keep = reduce_keys(len(t), location_span_errors(t, p), 1e-2)
     lin = np.stack([np.interp(t, t[keep], p[keep, c].astype(np.float32)) for c in range(3)], axis=1)
     assert np.linalg.norm(lin - p, axis=1).max() <= 1e-2 and len(keep) < len(t) / 2
     # straight segments need only their ends
     p_lin = interpolate_locations(dive.locations, dive.frames, t, "LINEAR")
-    keep = reduce_keys(len(t), location_span_error(t, p_lin), 1e-4)
+    keep = reduce_keys(len(t), location_span_errors(t, p_lin), 1e-4)
     assert len(keep) == len(dive.frames)
 
 
@@ -146,5 +146,12 @@ def test_sparse_on_a_turn_chain():
     q_keys = turn([([0, 0, 1], 90), ([1, 0, 0], 90)])
     t = np.arange(0, 40.001, 0.5)
     q = core.sample(q_keys, [0, 20, 40], t, "SLERP")
-    keep = reduce_keys(len(t), rotation_span_error(t, q), 0.05)
+    keep = reduce_keys(len(t), rotation_span_errors(t, q), 0.05)
     assert blender_style_error(t, q, keep) <= 0.05
+
+
+def test_a_long_hold_needs_few_keys_and_bounded_memory():
+    t = np.arange(0, 20_001.0)
+    q = np.tile([1.0, 0, 0, 0], (len(t), 1))
+    keep = reduce_keys(len(t), rotation_span_errors(t, q), 0.01)
+    assert len(keep) <= len(t) // 512 + 2
