@@ -11,7 +11,7 @@ import numpy as np
 __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "evaluate_channel",
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
-           "rotations_to_quaternions", "read_keys"]
+           "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
@@ -72,6 +72,35 @@ def assign_action(obj, action, slot_ident=None):
         slot = next((s for s in action.slots if s.identifier == slot_ident), None)
         if slot is not None:
             ad.action_slot = slot
+
+
+def ensure_action(obj, name):
+    """The action animating ``obj``, created (named ``name``) if there is none."""
+    ad = obj.animation_data or obj.animation_data_create()
+    if ad.action is None:
+        ad.action = bpy.data.actions.new(name)
+    return ad.action
+
+
+_KEY_FIELDS = (("co", 2, np.float32), ("handle_left", 2, np.float32), ("handle_right", 2, np.float32),
+               ("interpolation", 1, np.int32), ("handle_left_type", 1, np.int32),
+               ("handle_right_type", 1, np.int32), ("easing", 1, np.int32))
+
+
+def copy_curves(curves, obj, data_path, group="Object Transforms"):
+    """Copy F-curves (``data_path``'s, from any action) exactly into ``obj``'s action:
+    keys, handles, handle types, interpolation and easing, in bulk."""
+    for src in (fc for fc in curves if fc.data_path == data_path):
+        n = len(src.keyframe_points)
+        dst = _ensure_fcurve(obj, data_path, src.array_index, group)
+        dst.keyframe_points.clear()
+        dst.keyframe_points.add(n)
+        for name, width, dtype in _KEY_FIELDS:
+            buf = np.empty(width * n, dtype=dtype)
+            src.keyframe_points.foreach_get(name, buf)
+            dst.keyframe_points.foreach_set(name, buf)
+        dst.extrapolation = src.extrapolation
+        dst.update()
 
 
 def remove_fcurves(obj, data_paths):

@@ -76,3 +76,5 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     last_error_deg: bpy.props.FloatProperty(name="Max Error", precision=5)
     last_time_ms: bpy.props.FloatProperty(name="Time", precision=1)
     last_report: bpy.props.StringProperty(name="Last Measurement", default="")
+    comparison: bpy.props.StringProperty(name="Comparison", default="",
+                                         description="JSON record of the last Compare (metrics per twin)")

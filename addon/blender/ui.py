@@ -1,6 +1,10 @@
 """The Flight tab in the 3D viewport's sidebar."""
 
+import json
+
 import bpy
+
+from .gimbal import near_gimbal_lock
 
 __all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight"]
 
@@ -64,3 +68,30 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
             box = layout.box()
             for line in s.last_report.split(", "):
                 box.label(text=line)
+        self.draw_comparison(layout, obj)
+
+    @staticmethod
+    def draw_comparison(layout, obj):
+        layout.separator()
+        warning = near_gimbal_lock(obj)
+        if warning:
+            box = layout.box()
+            box.label(text=warning, icon="ERROR")
+            box.label(text="Compare shows what it does to the camera")
+        row = layout.row(align=True)
+        row.operator("qflight.compare", icon="MOD_INSTANCE")
+        row.operator("qflight.export_metrics", icon="EXPORT", text="Export")
+        if not obj.qflight.comparison:
+            return
+        doc = json.loads(obj.qflight.comparison)
+        grid = layout.grid_flow(row_major=True, columns=4, even_columns=True, align=True)
+        for head in ("Twin", "Peak °/fr", "Key jump", "Gimbal fr"):
+            grid.label(text=head)
+        for kind, m in doc["twins"].items():
+            grid.label(text=kind.title())
+            grid.label(text=f"{m['peak_speed_deg_per_frame']:.2f}")
+            grid.label(text=f"{m['max_key_velocity_jump_deg_per_frame']:.2f}")
+            grid.label(text=str(m["gimbal_frame_count"]) if kind == "EULER" else "–")
+        box = layout.box()
+        for m in doc["twins"].values():
+            box.label(text=m["verdict"])

@@ -1,0 +1,152 @@
+"""Twin cameras that share a location path and differ only in rotation interpolation.
+
+Blender's own interpolation is made by Blender itself (``keyframe_insert`` with its
+default Bezier, auto-clamped handles; or the user's own Euler curves, copied), and
+Quaternion Flight's by the bake. Every figure comes from what Blender evaluates.
+"""
+
+import bpy
+import numpy as np
+
+from .. import core
+from ..core.metrics import flight_metrics
+from ..core.paths import interpolate_locations
+from . import fcurves, flight
+from .native import euler_keys
+
+__all__ = ["COLLECTION", "TWINS", "CompareRequest", "build_twins", "twins_of", "evaluate_twin",
+           "measure_twins", "remove_comparison"]
+
+COLLECTION = "Flight Comparison"
+# kind -> label; the order is the order of panels and rows everywhere.
+TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD": "SQUAD"}
+
+
+class CompareRequest:
+    def __init__(self, euler_order="XYZ", location_interpolation="SMOOTH", subframes=4, margin_deg=5.0):
+        if euler_order not in core.ORDERS:
+            raise ValueError(f"unknown Euler order {euler_order!r}: use one of {', '.join(core.ORDERS)}")
+        self.euler_order = euler_order
+        self.location_interpolation = location_interpolation
+        self.subframes = int(subframes)
+        self.margin_deg = float(margin_deg)
+
+
+def twins_of(source_name):
+    """The comparison twins of the object named ``source_name``: dict kind -> object."""
+    coll = bpy.data.collections.get(COLLECTION)
+    found = {}
+    for o in (coll.objects if coll else ()):
+        if o.get("qflight_twin_of") == source_name and o.get("qflight_twin") in TWINS:
+            found[o["qflight_twin"]] = o
+    return {k: found[k] for k in TWINS if k in found}
+
+
+def remove_comparison():
+    """Remove the comparison collection, its twins and their actions."""
+    coll = bpy.data.collections.get(COLLECTION)
+    if coll is None:
+        return
+    for o in list(coll.objects):
+        actions = {o.animation_data.action} if o.animation_data and o.animation_data.action else set()
+        actions.add(o.qflight.flight_action)
+        bpy.data.objects.remove(o)
+        for a in actions:
+            if a is not None and a.users == 0:
+                bpy.data.actions.remove(a)
+    bpy.data.collections.remove(coll)
+
+
+def _user_euler_curves(obj, order):
+    """The user's own rotation_euler curves when they are keyed in ``order``, else None."""
+    s = obj.qflight
+    if s.is_baked:
+        curves, mode = fcurves.action_fcurves(s.original_action, s.original_slot or None), s.original_rotation_mode
+    else:
+        curves, mode = fcurves.object_fcurves(obj), obj.rotation_mode
+    euler = [fc for fc in curves if fc.data_path == "rotation_euler"]
+    return euler if mode == order and euler else None
+
+
+def _new_twin(obj, kind, coll):
+    twin = bpy.data.objects.new(f"{obj.name} {TWINS[kind]}", obj.data)
+    coll.objects.link(twin)
+    twin["qflight_twin_of"] = obj.name
+    twin["qflight_twin"] = kind
+    twin.parent = obj.parent
+    twin.matrix_parent_inverse = obj.matrix_parent_inverse.copy()
+    twin.scale = obj.scale
+    for pose in obj.qflight.keys:
+        p = twin.qflight.keys.add()
+        p.frame, p.location, p.rotation = pose.frame, pose.location, pose.rotation
+    return twin
+
+
+def build_twins(obj, request):
+    """(Re)build the comparison collection for ``obj``. Returns dict kind -> twin.
+
+    Raises ``ValueError`` before changing anything when ``obj`` has no key poses or
+    cannot be read.
+    """
+    problem = flight.editable_problem(obj)
+    if problem:
+        raise ValueError(problem)
+    frames, locs, quats, _ = flight.key_poses(obj)
+    if len(frames) < 2:
+        raise ValueError(f"'{obj.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
+                         "Compare needs two or more (capture or add them first)")
+    user_euler = _user_euler_curves(obj, request.euler_order)
+    remove_comparison()
+    coll = bpy.data.collections.new(COLLECTION)
+    bpy.context.scene.collection.children.link(coll)
+    t = np.arange(frames[0], frames[-1] + 0.5)
+    path = interpolate_locations(locs, frames, t, request.location_interpolation)
+    twins = {}
+    for kind in TWINS:
+        twin = _new_twin(obj, kind, coll)
+        if kind in ("SLERP", "SQUAD"):
+            flight.bake(twin, flight.BakeRequest(method=kind, location_interpolation=request.location_interpolation))
+        else:
+            fcurves.ensure_action(twin, f"{twin.name} Action")
+            if kind == "EULER":
+                twin.rotation_mode = request.euler_order
+                if user_euler is not None:
+                    fcurves.copy_curves(user_euler, twin, "rotation_euler")
+                else:
+                    fcurves.key_property(twin, "rotation_euler", frames, euler_keys(quats, request.euler_order))
+            else:
+                twin.rotation_mode = "QUATERNION"
+                fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
+            fcurves.write_channels(twin, "location", t, path)
+        twins[kind] = twin
+    return twins
+
+
+def evaluate_twin(twin, times):
+    """What Blender evaluates for a twin's rotation at ``times``.
+
+    Returns ``(quats (n, 4), euler (n, 3) or None, raw_norms (n,) or None)``: Euler
+    twins give their channel values, quaternion-mode twins the length of the
+    per-channel interpolated quaternion before Blender normalizes it.
+    """
+    path, length = fcurves.rotation_channel(twin)
+    values = fcurves.evaluate_channel(twin, path, length, times)
+    if path == "rotation_euler":
+        return core.make_continuous(core.from_euler(values, twin.rotation_mode)), values, None
+    norms = np.linalg.norm(values, axis=1)
+    return core.make_continuous(values / norms[:, None]), None, norms
+
+
+def measure_twins(twins, key_frames, request):
+    """Metrics of every twin (dict kind -> dict), evaluated at frames and subframes."""
+    kf = np.asarray(key_frames, dtype=np.float64)
+    t = kf[0] + np.arange(int(round((kf[-1] - kf[0]) * request.subframes)) + 1) / request.subframes
+    evaluated = {kind: evaluate_twin(tw, t) for kind, tw in twins.items()}
+    reference = evaluated["SQUAD"][0] if "SQUAD" in evaluated else None
+    out = {}
+    for kind, (q, euler, norms) in evaluated.items():
+        m = flight_metrics(q, t, kf, reference, request.euler_order, request.margin_deg, euler,
+                           norms if kind == "QUATERNION" else None)
+        m["name"] = twins[kind].name
+        out[kind] = m
+    return out, t, evaluated

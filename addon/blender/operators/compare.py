@@ -1,0 +1,105 @@
+"""qflight.compare and qflight.export_metrics."""
+
+import json
+
+import bpy
+
+from ... import core
+from .. import compare, report
+
+__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics"]
+
+_ORDER_ITEMS = [(o, o, f"Euler order {o}") for o in core.ORDERS]
+
+
+def _run_comparison(obj, request):
+    twins = compare.build_twins(obj, request)
+    frames = [p.frame for p in sorted(obj.qflight.keys, key=lambda p: p.frame)]
+    metrics, times, evaluated = compare.measure_twins(twins, frames, request)
+    _, _, quats, _ = compare.flight.key_poses(obj)
+    doc = report.comparison_document(obj.name, request, frames, quats, metrics)
+    obj.qflight.comparison = json.dumps(doc)
+    return doc, times, evaluated
+
+
+class QFLIGHT_OT_compare(bpy.types.Operator):
+    """Build twin cameras that differ only in rotation interpolation (Blender Euler, Blender quaternion, SLERP, SQUAD) and measure them"""
+    bl_idname = "qflight.compare"
+    bl_label = "Compare"
+    bl_options = {"REGISTER", "UNDO"}
+
+    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ")
+    subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16)
+    margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0)
+
+    @classmethod
+    def poll(cls, context):
+        if context.active_object is None:
+            cls.poll_message_set("No active object")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        obj = context.active_object
+        mode = obj.qflight.original_rotation_mode if obj.qflight.is_baked else obj.rotation_mode
+        if mode in core.ORDERS:
+            self.euler_order = mode
+        return self.execute(context)
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.get("qflight_twin"):
+            self.report({"ERROR"}, "Select the flight's own object, not a comparison twin")
+            return {"CANCELLED"}
+        request = compare.CompareRequest(self.euler_order, obj.qflight.location_interpolation,
+                                         self.subframes, self.margin_deg)
+        try:
+            doc, _, _ = _run_comparison(obj, request)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        for m in doc["twins"].values():
+            self.report({"INFO"}, m["verdict"])
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_export_metrics(bpy.types.Operator):
+    """Write the comparison metrics as JSON and CSV, with PNG plots of angular speed and view direction"""
+    bl_idname = "qflight.export_metrics"
+    bl_label = "Export Metrics"
+    bl_options = {"REGISTER"}
+
+    filepath: bpy.props.StringProperty(name="File Path", subtype="FILE_PATH", default="//flight_metrics.json")
+    plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
+    filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"})
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or not obj.qflight.comparison:
+            cls.poll_message_set("Run Compare on the active object first")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {"RUNNING_MODAL"}
+
+    def execute(self, context):
+        obj = context.active_object
+        stored = json.loads(obj.qflight.comparison)
+        twins = compare.twins_of(obj.name)
+        if set(twins) != set(stored["twins"]):
+            self.report({"ERROR"}, "The comparison twins are gone: run Compare again")
+            return {"CANCELLED"}
+        request = compare.CompareRequest(stored["euler_order"], obj.qflight.location_interpolation,
+                                         stored["samples_per_frame"], stored["gimbal_margin_deg"])
+        metrics, times, evaluated = compare.measure_twins(twins, stored["key_frames"], request)
+        stored["twins"] = {k: dict(metrics[k], verdict=stored["twins"][k]["verdict"]) for k in metrics}
+        try:
+            paths = report.write_metrics(stored, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
+        except (ValueError, OSError) as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, "Wrote " + ", ".join(paths))
+        return {"FINISHED"}

@@ -1,0 +1,66 @@
+"""Comparison results: the metrics document, its CSV table and the plots."""
+
+import csv
+import json
+import os
+
+import numpy as np
+
+from .. import core
+from ..core.claims import seed_claims
+from ..core.metrics import verdict
+from ..render.plots import speed_chart, trace_chart
+from .compare import TWINS
+from .images import save_png
+
+__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
+
+# Scalar columns of the CSV, one row per twin; units are in the names.
+CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
+              "rms_acceleration_deg_per_frame2", "max_key_velocity_jump_deg_per_frame", "travelled_deg",
+              "geodesic_key_to_key_deg", "travel_ratio", "gimbal_frame_count",
+              "max_deviation_from_squad_deg", "mean_deviation_from_squad_deg",
+              "max_euler_channel_step_deg", "min_quaternion_norm", "verdict")
+
+
+def comparison_document(source_name, request, key_frames, key_quats, metrics):
+    """The JSON-ready record of one comparison."""
+    return {
+        "source": source_name,
+        "euler_order": request.euler_order,
+        "samples_per_frame": request.subframes,
+        "gimbal_margin_deg": request.margin_deg,
+        "key_frames": [float(f) for f in key_frames],
+        "twins": {k: dict(metrics[k], verdict=verdict(TWINS[k], metrics[k], euler=(k == "EULER")))
+                  for k in metrics},
+        "seed_claims": seed_claims(key_quats, metrics),
+    }
+
+
+def write_metrics(doc, evaluated, times, base_path, plots=True):
+    """Write ``<base>.json``, ``<base>.csv`` and (optionally) ``<base>_speed.png`` and
+    ``<base>_trace.png``. Returns the list of paths written."""
+    folder = os.path.dirname(os.path.abspath(base_path))
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"cannot create the folder {folder}: {exc.strerror}") from None
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"cannot write to the folder {folder}")
+    base = os.path.splitext(os.path.abspath(base_path))[0]
+    paths = [base + ".json", base + ".csv"]
+    with open(paths[0], "w") as f:
+        json.dump(doc, f, indent=2)
+    with open(paths[1], "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=CSV_FIELDS, extrasaction="ignore")
+        w.writeheader()
+        for kind, m in doc["twins"].items():
+            w.writerow(dict(m, twin=kind, object=m["name"]))
+    if plots:
+        labels = {k: TWINS[k] for k in evaluated}
+        speeds = {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q, times), axis=1))
+                  for k, (q, _, _) in evaluated.items()}
+        paths.append(save_png(speed_chart(times[:-1], speeds, labels), base + "_speed.png"))
+        dirs = {k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()}
+        paths.append(save_png(trace_chart(dirs, labels), base + "_trace.png"))
+    return paths

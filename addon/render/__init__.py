@@ -1,0 +1,1 @@
+"""Pictures and clips: numpy rasterized charts (this package), Blender renders (later)."""
