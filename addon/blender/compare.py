@@ -57,15 +57,16 @@ def remove_comparison():
     bpy.data.collections.remove(coll)
 
 
-def _user_euler_curves(obj, order):
-    """The user's own rotation_euler curves when they are keyed in ``order``, else None."""
+def _user_rotation_curves(obj, mode_wanted):
+    """The user's own rotation curves when they are keyed in rotation ``mode_wanted``, else None."""
     s = obj.qflight
     if s.is_baked:
         curves, mode = fcurves.action_fcurves(s.original_action, s.original_slot or None), s.original_rotation_mode
     else:
         curves, mode = fcurves.object_fcurves(obj), obj.rotation_mode
-    euler = [fc for fc in curves if fc.data_path == "rotation_euler"]
-    return euler if mode == order and euler else None
+    path = "rotation_quaternion" if mode_wanted == "QUATERNION" else "rotation_euler"
+    own = [fc for fc in curves if fc.data_path == path]
+    return own if mode == mode_wanted and own else None
 
 
 def _new_twin(obj, kind, coll):
@@ -95,7 +96,10 @@ def build_twins(obj, request):
     if len(frames) < 2:
         raise ValueError(f"'{obj.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
                          "Compare needs two or more (capture or add them first)")
-    user_euler = _user_euler_curves(obj, request.euler_order)
+    # The user's own curves where they are in the twin's mode: then the twin is exactly
+    # the user's animation (hemisphere flips and hand-edited handles included).
+    user_euler = _user_rotation_curves(obj, request.euler_order)
+    user_quat = _user_rotation_curves(obj, "QUATERNION")
     remove_comparison()
     coll = bpy.data.collections.new(COLLECTION)
     bpy.context.scene.collection.children.link(coll)
@@ -116,7 +120,10 @@ def build_twins(obj, request):
                     fcurves.key_property(twin, "rotation_euler", frames, euler_keys(quats, request.euler_order))
             else:
                 twin.rotation_mode = "QUATERNION"
-                fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
+                if user_quat is not None:
+                    fcurves.copy_curves(user_quat, twin, "rotation_quaternion")
+                else:
+                    fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
             fcurves.write_channels(twin, "location", t, path)
         twins[kind] = twin
     return twins
