@@ -54,6 +54,7 @@ build: $(call ready,bpy-$(DEMO_BPY))
 bench: $(call ready,bench)
 	$(call py,bench) bench/bench_sample.py
 	$(call py,bench) bench/bench_bake.py
+	$(call py,bench) bench/bench_metrics.py
 
 clean-venvs:
 	rm -rf $(VENVS)

@@ -176,9 +176,23 @@ def evaluate_curves(curves, length, frames, current):
     own interpolation, which is what is being measured or read.
     """
     out = np.empty((len(frames), length))
+    times = np.asarray(frames, dtype=np.float64)
     for i in range(length):
         fc = curves.get(i)
-        out[:, i] = [fc.evaluate(f) for f in frames] if fc else current[i]
+        if fc is None:
+            out[:, i] = current[i]
+            continue
+        n = len(fc.keyframe_points)
+        if n == len(times) and n > 1:
+            # A curve keyed at exactly these times (a dense bake): evaluate() at a key
+            # returns the key, so read them in bulk.
+            co = np.empty(2 * n, dtype=np.float32)
+            fc.keyframe_points.foreach_get("co", co)
+            if (np.array_equal(co[0::2], times.astype(np.float32)) and fc.extrapolation == "CONSTANT"
+                    and len(fc.modifiers) == 0):
+                out[:, i] = co[1::2]
+                continue
+        out[:, i] = list(map(fc.evaluate, frames))
     return out
 
 

@@ -25,8 +25,11 @@ def multiply(a, b):
     -------
     ndarray, shape broadcast(a, b)
     """
-    a = as_quaternions(a, "a")
-    b = as_quaternions(b, "b")
+    return hamilton(as_quaternions(a, "a"), as_quaternions(b, "b"))
+
+
+def hamilton(a, b):
+    """:func:`multiply` without validation, for callers that validated already."""
     aw, ax, ay, az = np.moveaxis(a, -1, 0)
     bw, bx, by, bz = np.moveaxis(b, -1, 0)
     return np.stack([

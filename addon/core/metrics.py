@@ -7,9 +7,8 @@ F-curves, in the comparison) and measures them; nothing re-interpolates.
 import numpy as np
 
 from ._checks import as_unit_quaternions, as_times
-from .algebra import multiply, conjugate
+from .algebra import hamilton
 from .euler import to_euler
-from .rotation import angle_between
 
 __all__ = ["angular_velocity", "speed_figures", "flight_metrics", "gimbal_frames", "verdict"]
 
@@ -36,7 +35,19 @@ def angular_velocity(qs, times):
     dt = np.diff(t)
     if (dt <= 0).any():
         raise ValueError(f"times must be strictly increasing: times[{int(np.argmax(dt <= 0)) + 1}]")
-    r = multiply(q[1:], conjugate(q[:-1]))
+    return _velocity(q, t)
+
+
+def _angles_deg(a, b):
+    """Rotation angles (degrees) between validated unit quaternions, q ≡ −q."""
+    d = np.abs(np.einsum("...i,...i->...", a, b))
+    return np.degrees(2.0 * np.arccos(np.minimum(d, 1.0)))
+
+
+def _velocity(q, t):
+    """:func:`angular_velocity` for validated unit ``q`` (n, 4) and times (n,)."""
+    dt = np.diff(t)
+    r = hamilton(q[1:], q[:-1] * [1.0, -1.0, -1.0, -1.0])
     r = np.where(r[:, :1] < 0, -r, r)
     vn = np.linalg.norm(r[:, 1:], axis=1)
     ang = 2.0 * np.arctan2(vn, r[:, 0])
@@ -100,7 +111,9 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
     """
     t = as_times(times)
     q = as_unit_quaternions(qs, "qs")
-    w = np.degrees(angular_velocity(q, t))                      # °/frame, (n-1, 3)
+    if q.ndim != 2 or t.shape != (len(q),) or (np.diff(t) <= 0).any():
+        raise ValueError(f"qs (n, 4) and strictly increasing times (n,) must match, got {q.shape}, {t.shape}")
+    w = np.degrees(_velocity(q, t))                             # °/frame, (n-1, 3)
     speed = np.linalg.norm(w, axis=1)
     mid = 0.5 * (t[1:] + t[:-1])
     acc = np.diff(w, axis=0) / np.diff(mid)[:, None]            # °/frame², (n-2, 3)
@@ -111,8 +124,8 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         if 0 < k < len(t) - 1 and abs(t[k] - f) < 1e-6:
             jumps.append(float(np.linalg.norm(w[k] - w[k - 1])))
     key_q = q[np.clip(np.searchsorted(t, kf), 0, len(t) - 1)]
-    geodesic = float(np.degrees(angle_between(key_q[:-1], key_q[1:])).sum()) if len(kf) > 1 else 0.0
-    travelled = float(np.degrees(angle_between(q[:-1], q[1:])).sum())
+    geodesic = float(_angles_deg(key_q[:-1], key_q[1:]).sum()) if len(kf) > 1 else 0.0
+    travelled = float(_angles_deg(q[:-1], q[1:]).sum())
     k_peak = int(np.argmax(speed))
     out = {
         "peak_speed_deg_per_frame": float(speed[k_peak]),
@@ -130,7 +143,7 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
     out["gimbal_frames"] = sorted({float(np.round(f)) for f in g})
     out["gimbal_frame_count"] = len(out["gimbal_frames"])
     if reference is not None:
-        dev = np.degrees(angle_between(q, as_unit_quaternions(reference, "reference")))
+        dev = _angles_deg(q, as_unit_quaternions(reference, "reference"))
         out["max_deviation_from_squad_deg"] = float(dev.max())
         out["mean_deviation_from_squad_deg"] = float(dev.mean())
     if euler is not None:
