@@ -16,7 +16,7 @@ export PYTEST_OPTS ?= -q
 .PHONY: demo test test-core test-blender test-blender-binary setup build bench sysdeps clean-venvs
 
 demo: $(call ready,bpy-$(DEMO_BPY))
-	$(call py,bpy-$(DEMO_BPY)) -m addon.demo
+	$(call py,bpy-$(DEMO_BPY)) -m addon.cli demo --sample gimbal_dive --out out/gimbal_dive
 
 test: test-core test-blender test-blender-binary
 

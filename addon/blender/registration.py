@@ -4,6 +4,7 @@ import bpy
 
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
 from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
+from .operators.render import QFLIGHT_OT_render_comparison
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
@@ -25,6 +26,7 @@ classes = (
     QFLIGHT_OT_measure,
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
+    QFLIGHT_OT_render_comparison,
     QFLIGHT_UL_key_poses,
     QFLIGHT_PT_flight,
 )

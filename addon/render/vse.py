@@ -1,0 +1,63 @@
+"""Sequencer and output settings that differ between Blender 4.2, 4.5 and 5.0.
+
+../shared/blender-api-notes.md sections 0, 5 and 6: strip collection names, the
+``new_effect`` signature, text placement, the video ``media_type`` and EEVEE's id.
+"""
+
+import bpy
+
+__all__ = ["V5", "eevee_id", "strips_of", "add_text", "set_png", "set_mp4"]
+
+V5 = bpy.app.version >= (5, 0, 0)
+
+
+def eevee_id():
+    return "BLENDER_EEVEE" if V5 else "BLENDER_EEVEE_NEXT"
+
+
+def strips_of(scene):
+    sed = scene.sequence_editor or scene.sequence_editor_create()
+    return sed.strips if hasattr(sed, "strips") else sed.sequences
+
+
+def add_text(scene, name, text, channel, frame_start, length, x, y, size, color=(1, 1, 1, 1),
+             box=(0, 0, 0, 0.6)):
+    """A text strip at normalized (x, y), centred, on [frame_start, frame_start + length)."""
+    strips = strips_of(scene)
+    if V5:
+        t = strips.new_effect(name=name, type="TEXT", channel=channel, frame_start=frame_start, length=length)
+    else:
+        t = strips.new_effect(name=name, type="TEXT", channel=channel, frame_start=frame_start,
+                              frame_end=frame_start + length)
+    t.text, t.font_size, t.color = text, size, color
+    t.use_box = box is not None
+    if box is not None:
+        t.box_color = box
+    t.location = (x, y)
+    if hasattr(t, "anchor_x"):
+        t.anchor_x, t.anchor_y = "CENTER", "CENTER"
+    else:
+        t.align_x, t.align_y = "CENTER", "CENTER"
+    t.blend_type = "ALPHA_OVER"
+    return t
+
+
+def set_png(scene, prefix):
+    """Render PNG stills (RGB) to ``prefix####.png``."""
+    if V5:
+        scene.render.image_settings.media_type = "IMAGE"
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.image_settings.color_mode = "RGB"
+    scene.render.filepath = prefix
+
+
+def set_mp4(scene, path):
+    """Render an H.264 MP4 to exactly ``path`` (every ffmpeg field set explicitly)."""
+    if V5:
+        scene.render.image_settings.media_type = "VIDEO"     # must come before FFMPEG on 5.0
+    scene.render.image_settings.file_format = "FFMPEG"
+    ff = scene.render.ffmpeg
+    ff.format, ff.codec, ff.audio_codec = "MPEG4", "H264", "NONE"
+    ff.constant_rate_factor, ff.ffmpeg_preset = "HIGH", "GOOD"
+    ff.gopsize = 12
+    scene.render.filepath = path
