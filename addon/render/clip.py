@@ -47,8 +47,10 @@ class ClipRequest:
             raise ValueError(f"unknown engine {self.engine!r}: use BLENDER_WORKBENCH, EEVEE or CYCLES")
         folder = os.path.dirname(self.output)
         probe = folder
-        while not os.path.isdir(probe):
+        while not os.path.exists(probe):
             probe = os.path.dirname(probe)
+        if not os.path.isdir(probe):
+            raise ValueError(f"the output folder {folder} cannot be made: {probe} is a file")
         if not os.access(probe, os.W_OK):
             raise ValueError(f"the output folder {folder} is not writable")
 
@@ -150,10 +152,14 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
             s.transform.offset_x = (col + 0.5) * panel_width - width / 2
             s.transform.offset_y = height / 2 - TITLE_H - (row + 0.5) * panel_height
             s.blend_type = "ALPHA_OVER"
-            add_text(sc, "label_" + kind, labels[kind], 10 + i, 1, n,
-                     (col + 0.5) * panel_width / width,
-                     1 - (TITLE_H + (row + 1) * panel_height - 18) / height, 20)
-        add_text(sc, "title", title, 20, 1, n, 0.5, 1 - TITLE_H / 2 / height, 24, box=None)
+            size = max(8, min(20, panel_height // 13))
+            text = labels[kind]
+            if len(text) * 0.6 * size > 0.9 * panel_width:          # too wide: the short name
+                text = text.split(" (")[0]
+            add_text(sc, "label_" + kind, text, 10 + i, 1, n, (col + 0.5) * panel_width / width,
+                     1 - (TITLE_H + (row + 1) * panel_height - size) / height, size)
+        title_size = max(8, min(24, int(width / max(len(title), 1) / 0.6)))
+        add_text(sc, "title", title, 20, 1, n, 0.5, 1 - TITLE_H / 2 / height, title_size, box=None)
         set_mp4(sc, tmp)
         bpy.ops.render.render(animation=True, scene=sc.name)
         os.replace(tmp, output)

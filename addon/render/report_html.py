@@ -47,7 +47,11 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
         if os.path.abspath(os.path.dirname(clip_path)) != os.path.abspath(folder):
             shutil.copyfile(clip_path, os.path.join(folder, name))
         parts.append(f"<h2>Comparison clip</h2><video id=clip src='{e(name)}' controls muted playsinline "
-                     "preload=auto width=960></video>")
+                     "preload=auto width=960></video><p class=muted>Duration: <span id=duration>…</span> s "
+                     "(<span id=size>…</span>)</p><script>var v=document.getElementById('clip');"
+                     "v.addEventListener('loadedmetadata',function(){document.getElementById('duration')"
+                     ".textContent=v.duration.toFixed(3);document.getElementById('size').textContent="
+                     "v.videoWidth+'×'+v.videoHeight});</script>")
     parts.append("<h2>Verdicts</h2>")
     parts += [f"<p class=verdict>{e(m['verdict'])}</p>" for m in doc["twins"].values()]
     parts.append("<h2>Metrics</h2><table><tr><th>Twin</th>"
