@@ -5,6 +5,7 @@ import bpy
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
 from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
 from .operators.render import QFLIGHT_OT_render_comparison
+from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, menu_func
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
@@ -27,6 +28,8 @@ classes = (
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
     QFLIGHT_OT_render_comparison,
+    QFLIGHT_OT_add_sample,
+    QFLIGHT_MT_add_sample,
     QFLIGHT_UL_key_poses,
     QFLIGHT_PT_flight,
 )
@@ -37,8 +40,10 @@ _register_classes, _unregister_classes = bpy.utils.register_classes_factory(clas
 def register():
     _register_classes()
     bpy.types.Object.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
+    bpy.types.VIEW3D_MT_add.append(menu_func)
 
 
 def unregister():
+    bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
     del bpy.types.Object.qflight
     _unregister_classes()

@@ -81,6 +81,7 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
         row = layout.row(align=True)
         row.operator("qflight.compare", icon="MOD_INSTANCE")
         row.operator("qflight.export_metrics", icon="EXPORT", text="Export")
+        layout.operator("qflight.render_comparison", icon="RENDER_ANIMATION")
         if not obj.qflight.comparison:
             return
         doc = json.loads(obj.qflight.comparison)

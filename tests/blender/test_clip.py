@@ -168,3 +168,11 @@ def test_each_sample_builds_bakes_compares_and_renders(registered, tmp_path, nam
     out = tmp_path / f"{name}.mp4"
     assert render(cam, out, frame_start=first, frame_end=first + 1, panel_width=64, panel_height=36) == {"FINISHED"}
     assert bpy.data.movieclips.load(str(out)).frame_duration == 2
+
+
+def test_add_menu_builds_a_sample_scene(registered):
+    assert bpy.ops.qflight.add_sample("EXEC_DEFAULT", sample="orbit") == {"FINISHED"}
+    scene = bpy.data.scenes["orbit"]
+    assert bpy.context.window.scene == scene and scene.camera.qflight.keys
+    assert "Subject" in scene.objects
+    assert any(getattr(f, "__name__", "") == "menu_func" for f in bpy.types.VIEW3D_MT_add._dyn_ui_initialize())
