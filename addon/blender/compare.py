@@ -103,13 +103,17 @@ def build_twins(obj, request):
     remove_comparison()
     coll = bpy.data.collections.new(COLLECTION)
     bpy.context.scene.collection.children.link(coll)
-    t = np.arange(frames[0], frames[-1] + 0.5)
+    # Bake and key the location at the measuring resolution, so that the baked twins are
+    # measured on their exact curve, not on the kinks between per-frame linear keys.
+    sub = request.subframes
+    t = frames[0] + np.arange(int(round((frames[-1] - frames[0]) * sub)) + 1) / sub
     path = interpolate_locations(locs, frames, t, request.location_interpolation)
     twins = {}
     for kind in TWINS:
         twin = _new_twin(obj, kind, coll)
         if kind in ("SLERP", "SQUAD"):
-            flight.bake(twin, flight.BakeRequest(method=kind, location_interpolation=request.location_interpolation))
+            flight.bake(twin, flight.BakeRequest(method=kind, location_interpolation=request.location_interpolation,
+                                                 subframes=sub))
         else:
             fcurves.ensure_action(twin, f"{twin.name} Action")
             if kind == "EULER":

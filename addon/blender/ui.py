@@ -89,7 +89,7 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
         for head in ("Twin", "Peak °/fr", "Key jump", "Gimbal fr"):
             grid.label(text=head)
         for kind, m in doc["twins"].items():
-            grid.label(text=kind.title())
+            grid.label(text=kind if kind in ("SLERP", "SQUAD") else kind.title())
             grid.label(text=f"{m['peak_speed_deg_per_frame']:.2f}")
             grid.label(text=f"{m['max_key_velocity_jump_deg_per_frame']:.2f}")
             grid.label(text=str(m["gimbal_frame_count"]) if kind == "EULER" else "–")

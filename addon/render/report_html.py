@@ -57,7 +57,8 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
     parts.append("<h2>Metrics</h2><table><tr><th>Twin</th>"
                  + "".join(f"<th>{e(h)}</th>" for _, h, _ in _COLUMNS) + "</tr>")
     for kind, m in doc["twins"].items():
-        parts.append(f"<tr><td>{e(kind.title())}</td>" + "".join(
+        label = kind if kind in ("SLERP", "SQUAD") else kind.title()
+        parts.append(f"<tr><td>{e(label)}</td>" + "".join(
             f"<td>{_cell(m, k, f) if k != 'gimbal_frame_count' or kind == 'EULER' else '–'}</td>"
             for k, _, f in _COLUMNS) + "</tr>")
     parts.append("</table><p class=muted>Measured from what Blender evaluates for each twin.</p>")
