@@ -55,6 +55,7 @@ bench: $(call ready,bench)
 	$(call py,bench) bench/bench_sample.py
 	$(call py,bench) bench/bench_bake.py
 	$(call py,bench) bench/bench_metrics.py
+	$(call py,bench) bench/bench_compose.py
 
 clean-venvs:
 	rm -rf $(VENVS)
