@@ -103,11 +103,17 @@ def cmd_samples(args):
     _save(args.output)
 
 
-def cmd_bake(args):
+def _flight_object(args):
+    """Open ``--blend``, pick the object, capture its key poses if it has none yet."""
     _open(args)
     obj = _object(args)
     if not obj.qflight.keys:
         _op("capture_keys", obj)
+    return obj
+
+
+def cmd_bake(args):
+    obj = _flight_object(args)
     kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
                                 subframes=args.subframes).items() if v is not None}
     _op("bake", obj, **kw)
@@ -116,10 +122,7 @@ def cmd_bake(args):
 
 
 def cmd_compare(args):
-    _open(args)
-    obj = _object(args)
-    if not obj.qflight.keys:
-        _op("capture_keys", obj)
+    obj = _flight_object(args)
     _op("compare", obj, euler_order=args.euler_order)
     import json
     for m in json.loads(obj.qflight.comparison)["twins"].values():

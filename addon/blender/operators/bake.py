@@ -3,6 +3,7 @@
 import bpy
 
 from .. import flight
+from . import poll_active_object
 from ..properties import _LOCATION_ITEMS, _METHOD_ITEMS, _TIMING_ITEMS
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
@@ -35,12 +36,7 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     location_tolerance: bpy.props.FloatProperty(name="Location Tolerance", default=0.001, min=0.0,
                                                 precision=4, subtype="DISTANCE")
 
-    @classmethod
-    def poll(cls, context):
-        if context.active_object is None:
-            cls.poll_message_set("No active object")
-            return False
-        return True
+    poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
         settings = context.active_object.qflight

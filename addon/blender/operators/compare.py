@@ -6,6 +6,7 @@ import bpy
 
 from ... import core
 from .. import compare, report
+from . import poll_active_object
 
 __all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics"]
 
@@ -32,12 +33,7 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16)
     margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0)
 
-    @classmethod
-    def poll(cls, context):
-        if context.active_object is None:
-            cls.poll_message_set("No active object")
-            return False
-        return True
+    poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
         obj = context.active_object

@@ -3,16 +3,10 @@
 import bpy
 
 from .. import keys
+from . import poll_active_object
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
            "QFLIGHT_OT_jump_to_key"]
-
-
-def _poll_active(cls, context):
-    if context.active_object is None:
-        cls.poll_message_set("No active object")
-        return False
-    return True
 
 
 def _view_region(context):
@@ -32,7 +26,7 @@ class QFLIGHT_OT_capture_keys(bpy.types.Operator):
     bl_idname = "qflight.capture_keys"
     bl_label = "Capture Key Poses"
     bl_options = {"REGISTER", "UNDO"}
-    poll = classmethod(_poll_active)
+    poll = classmethod(poll_active_object)
 
     def execute(self, context):
         obj = context.active_object
@@ -59,7 +53,7 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
         name="Aim at Target", default=False,
         description="Aim at the Flight tab's Aim At object with a level horizon")
     frame: bpy.props.FloatProperty(name="Frame", description="Frame of the pose (default: the current frame)")
-    poll = classmethod(_poll_active)
+    poll = classmethod(poll_active_object)
 
     def execute(self, context):
         obj = context.active_object
@@ -93,7 +87,7 @@ class QFLIGHT_OT_remove_key(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to remove (-1: the active one)")
-    poll = classmethod(_poll_active)
+    poll = classmethod(poll_active_object)
 
     def execute(self, context):
         s = context.active_object.qflight
@@ -115,7 +109,7 @@ class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     index: bpy.props.IntProperty(name="Index", default=-1)
-    poll = classmethod(_poll_active)
+    poll = classmethod(poll_active_object)
 
     def execute(self, context):
         s = context.active_object.qflight

@@ -6,6 +6,7 @@ import numpy as np
 from ... import core
 from ...core.metrics import speed_figures
 from ..fcurves import keyed_rotations
+from . import poll_active_object
 
 __all__ = ["QFLIGHT_OT_measure", "measure_flight"]
 
@@ -42,12 +43,7 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
         name="Samples per Frame", default=4, min=1, max=64,
         description="More samples show shorter spikes of angular speed")
 
-    @classmethod
-    def poll(cls, context):
-        if context.active_object is None:
-            cls.poll_message_set("No active object")
-            return False
-        return True
+    poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
         self.method = context.active_object.qflight.method
