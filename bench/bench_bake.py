@@ -90,6 +90,15 @@ def main():
 
         t_bake = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
         keys = s.last_keys
+        # Location LINEAR: the straight path needs keys at the key poses only (exact).
+        kl_t, kl_v = kf, kl
+
+        def bare_linear():
+            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
+            fcurves.write_channels(bare_obj, "location", kl_t, kl_v)
+        t_bare_lin = median(bare_linear, setup=fresh_action)
+        t_bake_lin = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
+                                       location_interpolation="LINEAR"))
 
         def restore():
             if s.is_baked:
@@ -126,14 +135,19 @@ def main():
         restore()
         t_sparse = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.01), repeats=3)
         print(f"\nBlender {bpy.app.version_string}: {FRAMES:,}-frame flight, {POSES} key poses, SQUAD, every frame")
-        print(f"  bare bulk write (7 channels)  {t_bare * 1e3:8.1f} ms")
-        print(f"  qflight.bake                  {t_bake * 1e3:8.1f} ms  {keys} rotation keys   "
+        print("  location SMOOTH (every sample keyed on all 7 channels):")
+        print(f"    bare bulk write             {t_bare * 1e3:8.1f} ms")
+        print(f"    qflight.bake                {t_bake * 1e3:8.1f} ms  {keys} rotation keys   "
               f"{t_bake / t_bare:5.2f}x the bare write (target <= 1.5x)")
-        print(f"  nla.bake, location+rotation   {t_nla * 1e3:8.1f} ms              "
-              f"{t_nla / t_bake:5.1f}x slower than qflight.bake (target >= 30x)")
-        print(f"  nla.bake, default channels    {t_nla_default * 1e3:8.1f} ms              "
-              f"{t_nla_default / t_bake:5.1f}x slower than qflight.bake")
-        print(f"  (the bare write alone is {t_nla / t_bare:.1f}x faster than nla.bake on the same channels)")
+        print(f"    nla.bake is {t_nla / t_bake:5.1f}x slower (target >= 30x; the bare write alone: "
+              f"{t_nla / t_bare:.1f}x)")
+        print(f"  location LINEAR (rotation every sample, location exact with {len(kf)} keys):")
+        print(f"    bare bulk write             {t_bare_lin * 1e3:8.1f} ms")
+        print(f"    qflight.bake                {t_bake_lin * 1e3:8.1f} ms                       "
+              f"{t_bake_lin / t_bare_lin:5.2f}x the bare write (target <= 1.5x)")
+        print(f"    nla.bake is {t_nla / t_bake_lin:5.1f}x slower (target >= 30x)")
+        print(f"  nla.bake, location+rotation   {t_nla * 1e3:8.1f} ms;  with its default channels "
+              f"{t_nla_default * 1e3:.1f} ms")
         print(f"  sparse bake at 0.01 deg       {t_sparse * 1e3:8.1f} ms  {s.last_keys} rotation keys, "
               f"max error {s.last_error_deg:.4f} deg (evaluated on the written F-curves)")
     finally:

@@ -149,8 +149,9 @@ def write_channels(obj, data_path, frames, values, group="Object Transforms"):
     linear = np.full(n, _INTERP["LINEAR"].value, dtype=np.int32)
     for i in range(values.shape[1]):
         fc = _ensure_fcurve(obj, data_path, i, group)
-        fc.keyframe_points.clear()
-        fc.keyframe_points.add(n)
+        if len(fc.keyframe_points) != n:        # a re-bake of the same length rewrites in place
+            fc.keyframe_points.clear()
+            fc.keyframe_points.add(n)
         co[1::2] = values[:, i]
         fc.keyframe_points.foreach_set("co", co)
         fc.keyframe_points.foreach_set("interpolation", linear)

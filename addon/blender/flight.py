@@ -97,11 +97,14 @@ def key_poses(obj):
     poses.foreach_get("location", locs)
     poses.foreach_get("rotation", quats)
     frames, locs, quats = frames.astype(float), locs.reshape(k, 3).astype(float), quats.reshape(k, 4).astype(float)
-    for i, (f, q, loc) in enumerate(zip(frames, quats, locs)):
-        if not (np.isfinite(q).all() and np.isfinite(loc).all() and np.isfinite(f)):
-            raise ValueError(f"key pose {i + 1} (frame {f:g}) has a value that is not a number")
-        if not np.any(q):
-            raise ValueError(f"key pose {i + 1} (frame {f:g}) has a zero rotation quaternion")
+    nan = ~(np.isfinite(quats).all(axis=1) & np.isfinite(locs).all(axis=1) & np.isfinite(frames))
+    if nan.any():
+        i = int(np.argmax(nan))
+        raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a value that is not a number")
+    zero = ~quats.any(axis=1)
+    if zero.any():
+        i = int(np.argmax(zero))
+        raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a zero rotation quaternion")
     order = np.argsort(frames, kind="stable")
     frames, locs, quats = frames[order], locs[order], quats[order]
     last_of_frame = np.append(frames[1:] != frames[:-1], True)
@@ -188,19 +191,27 @@ def bake(obj, request, progress=None):
     elif request.timing not in ("KEYED", "CONSTANT_SPEED"):
         raise ValueError(f"unknown timing {request.timing!r}")
     q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
-    p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
-
     rot_idx = loc_idx = np.arange(n)
+    if request.location_interpolation == "LINEAR" and request.timing == "KEYED":
+        # Straight segments between the key locations: LINEAR keys at the key frames
+        # reproduce them exactly at every frame and subframe, with K keys, not n.
+        loc_t, loc_v = frames, locs
+    else:
+        p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
+        loc_t, loc_v = t, p
     if request.tolerance_deg > 0 and n > 2:
         say("choosing sparse keys")
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
         rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
+        if loc_t is t:
+            loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
-    say(f"writing {len(rot_idx)} rotation and {len(loc_idx)} location keys")
+    if loc_t is t:
+        loc_t, loc_v = t[loc_idx], p[loc_idx]
+    say(f"writing {len(rot_idx)} rotation and {len(loc_t)} location keys")
     _ensure_flight_action(obj)
     fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
-    fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
+    fcurves.write_channels(obj, "location", loc_t, loc_v)
     obj.rotation_mode = "QUATERNION"
 
     if len(rot_idx) == n:
@@ -211,7 +222,7 @@ def bake(obj, request, progress=None):
         say("measuring the written curves")
         held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
     result.max_error_deg = _max_angle_deg(held, q)
-    result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), len(loc_idx)
+    result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), len(loc_t)
     result.seconds = time.perf_counter() - t_start
     return result
 
