@@ -123,7 +123,7 @@ def cmd_bake(args):
 
 def cmd_compare(args):
     obj = _flight_object(args)
-    _op("compare", obj, euler_order=args.euler_order)
+    _op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
     import json
     for m in json.loads(obj.qflight.comparison)["twins"].values():
         print(m["verdict"])
@@ -167,9 +167,11 @@ def cmd_render(args):
         except ValueError as exc:
             raise CliError(str(exc)) from None
         return
-    keep = {"filepath": req.output, "engine": args.engine if args.engine != "EEVEE" else "EEVEE",
-            "panel_width": w, "panel_height": h, "fps": args.fps, "frame_start": first, "frame_end": last,
-            "keep_panels": args.keep_panels}
+    keep = {"filepath": req.output, "engine": args.engine, "panel_width": w, "panel_height": h,
+            "fps": args.fps, "frame_start": first, "frame_end": last, "keep_panels": args.keep_panels,
+            "show_speed": args.speed}
+    if args.panels:
+        keep["panels"] = {p.strip().upper() for p in args.panels.split(",")}
     _op("render_comparison", obj, **keep)
     print(req.output)
 
@@ -243,6 +245,7 @@ def parser():
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
+    c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
     c.add_argument("--metrics", help="also write metrics (JSON, CSV, PNG plots) to this .json path")
     c.add_argument("--save", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
@@ -256,6 +259,8 @@ def parser():
     r.add_argument("--compose", action="store_true", help="only compose already rendered panels")
     r.add_argument("--prepare", metavar="FILE", help="save FILE with one scene per panel, for a farm")
     r.add_argument("--keep-panels", action="store_true", help="keep the panel images of a one-shot render")
+    r.add_argument("--panels", help="2 to 4 of euler,quaternion,slerp,squad (default: all)")
+    r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel")
     rp = sub.add_parser("report", help="write the HTML report folder")
     common(rp)
     rp.add_argument("--output", default="report")

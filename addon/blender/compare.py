@@ -23,13 +23,15 @@ TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD"
 
 
 class CompareRequest:
-    def __init__(self, euler_order="XYZ", location_interpolation="SMOOTH", subframes=4, margin_deg=5.0):
+    def __init__(self, euler_order="XYZ", location_interpolation="SMOOTH", subframes=4, margin_deg=5.0,
+                 euler_filter=False):
         if euler_order not in core.ORDERS:
             raise ValueError(f"unknown Euler order {euler_order!r}: use one of {', '.join(core.ORDERS)}")
         self.euler_order = euler_order
         self.location_interpolation = location_interpolation
         self.subframes = int(subframes)
         self.margin_deg = float(margin_deg)
+        self.euler_filter = bool(euler_filter)
 
 
 def twins_of(source_name):
@@ -67,6 +69,40 @@ def _user_rotation_curves(obj, mode_wanted):
     path = "rotation_quaternion" if mode_wanted == "QUATERNION" else "rotation_euler"
     own = [fc for fc in curves if fc.data_path == path]
     return own if mode == mode_wanted and own else None
+
+
+def euler_filter(obj):
+    """Run Blender's own Discontinuity (Euler) Filter on ``obj``'s rotation curves.
+
+    ``graph.euler_filter`` works on the Graph Editor's selected channels, so for the
+    call one area of the window is switched to a Graph Editor and only ``obj`` is
+    selected; the area type, selection and active object are put back afterwards.
+    """
+    ctx = bpy.context
+    if ctx.window is None or ctx.window.screen is None or not ctx.window.screen.areas:
+        raise ValueError("the Euler filter needs a window with an editor area")
+    area = ctx.window.screen.areas[0]
+    view_layer = ctx.view_layer
+    view_layer.update()                    # the twins just removed and added are in its bases
+    selected = [o for o in ctx.scene.objects if o is not None and o.select_get()]
+    active, old_type = view_layer.objects.active, area.type
+    try:
+        for o in selected:
+            o.select_set(False)
+        obj.select_set(True)
+        view_layer.objects.active = obj
+        area.type = "GRAPH_EDITOR"
+        region = next(r for r in area.regions if r.type == "WINDOW")
+        with ctx.temp_override(area=area, region=region, space_data=area.spaces.active, active_object=obj,
+                               selected_objects=[obj], selected_editable_objects=[obj]):
+            bpy.ops.graph.select_all(action="SELECT")
+            bpy.ops.graph.euler_filter()
+    finally:
+        area.type = old_type
+        obj.select_set(False)
+        for o in selected:
+            o.select_set(True)
+        view_layer.objects.active = active
 
 
 def _new_twin(obj, kind, coll):
@@ -122,6 +158,8 @@ def build_twins(obj, request):
                     fcurves.copy_curves(user_euler, twin, "rotation_euler")
                 else:
                     fcurves.key_property(twin, "rotation_euler", frames, euler_keys(quats, request.euler_order))
+                if request.euler_filter:
+                    euler_filter(twin)
             else:
                 twin.rotation_mode = "QUATERNION"
                 if user_quat is not None:

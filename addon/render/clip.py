@@ -14,6 +14,7 @@ way :class:`Session` puts every changed scene and setting back.
 import os
 
 import bpy
+import numpy as np
 
 from .vse import add_text, eevee_id, set_mp4, set_png, strips_of
 
@@ -27,17 +28,23 @@ TITLE_H = 40
 
 class ClipRequest:
     def __init__(self, output, frame_start, frame_end, engine="BLENDER_WORKBENCH", panel_width=480,
-                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25):
+                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25, speeds=None):
         self.output = os.path.abspath(output)
         self.frame_start, self.frame_end = int(frame_start), int(frame_end)
         self.engine = eevee_id() if engine in ("BLENDER_EEVEE", "BLENDER_EEVEE_NEXT", "EEVEE") else engine
         self.panel_width, self.panel_height = int(panel_width), int(panel_height)
         self.fps, self.title, self.panels = int(fps), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
+        self.speeds = speeds          # kind -> {frame: °/frame} to print on each panel, or None
 
     def validate(self, twins):
         if not twins:
             raise ValueError("no comparison twins: run Compare first")
+        if self.panels is not None:
+            unknown = sorted(set(self.panels) - set(twins))
+            if unknown or not 2 <= len(self.panels) <= 4:
+                raise ValueError(f"panels must be 2 to 4 of {', '.join(k.lower() for k in twins)}, "
+                                 f"got {', '.join(p.lower() for p in self.panels) or 'none'}")
         if self.frame_end < self.frame_start:
             raise ValueError(f"the frame range {self.frame_start}-{self.frame_end} is empty")
         if self.panel_width % 2 or self.panel_height % 2 or self.panel_width < 16 or self.panel_height < 16:
@@ -188,6 +195,28 @@ class Session:
             shutil.rmtree(os.path.splitext(req.output)[0] + "_panels", ignore_errors=True)
 
 
+def annotate_speed(path, text, scale=2):
+    """Print ``text`` (the live angular speed) into the top-left corner of a panel PNG."""
+    from .raster import Canvas
+
+    img = bpy.data.images.load(path)
+    try:
+        w, h = img.size
+        px = np.empty(w * h * 4, dtype=np.float32)
+        img.pixels.foreach_get(px)
+        canvas = Canvas.from_pixels(px.reshape(h, w, 4)[::-1].copy())
+        scale = max(1, min(scale, h // 60))
+        tw, th = canvas.text_size(text, scale)
+        canvas.rect(4, 4, 10 + tw, 10 + th, (0.0, 0.0, 0.0, 1.0))
+        canvas.text(7, 7, text, (1.0, 1.0, 1.0, 1.0), scale)
+        img.pixels.foreach_set(canvas.blender_pixels())
+        img.filepath_raw = path
+        img.file_format = "PNG"
+        img.save()
+    finally:
+        bpy.data.images.remove(img)
+
+
 def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
@@ -199,6 +228,10 @@ def render_steps(source, twins, labels, req):
     for i, (kind, first, last) in enumerate(chunks):
         yield i, total, f"rendering {labels[kind]} frames {first}-{last}"
         render_chunk(scenes[kind], first, last)
+        if req.speeds is not None:
+            for f in range(first, last + 1):
+                annotate_speed(os.path.join(panel_dir(req.output, kind), f"f_{f:04d}.png"),
+                               f"{req.speeds[kind][f]:5.2f} DEG/FRAME")
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
             req.fps, req.title)

@@ -19,6 +19,14 @@ class Canvas:
         self.pixels = np.empty((self.height, self.width, 4), dtype=np.float32)
         self.pixels[:] = background
 
+    @classmethod
+    def from_pixels(cls, pixels):
+        """Wrap an existing (height, width, 4) float32 array, row 0 at the top (no copy)."""
+        c = cls.__new__(cls)
+        c.pixels = pixels
+        c.height, c.width = pixels.shape[:2]
+        return c
+
     def rect(self, x0, y0, x1, y1, color):
         """Fill the pixel rectangle [x0, x1) × [y0, y1) (clipped)."""
         x0, x1 = sorted((int(max(0, x0)), int(min(self.width, x1))))

@@ -176,3 +176,16 @@ def test_add_menu_builds_a_sample_scene(registered):
     assert bpy.context.window.scene == scene and scene.camera.qflight.keys
     assert "Subject" in scene.objects
     assert any(getattr(f, "__name__", "") == "menu_func" for f in bpy.types.VIEW3D_MT_add._dyn_ui_initialize())
+
+
+def test_two_panels_with_live_speed(registered, tmp_path):
+    scene, cam = sample_with_twins()
+    out = tmp_path / "two.mp4"
+    assert render(cam, out, panels={"EULER", "SQUAD"}, show_speed=True) == {"FINISHED"}
+    mc = bpy.data.movieclips.load(str(out))
+    assert tuple(mc.size) == (2 * PW, PH + clip.TITLE_H)               # side by side
+    f = clip_frame(str(out), 37 - FRAMES[0] + 1)
+    corner = f[clip.TITLE_H + 4:clip.TITLE_H + 16, 4:60]                # the speed readout
+    assert (corner < 0.1).mean() > 0.3 and (corner > 0.9).mean() > 0.05  # white text on black
+    with pytest.raises(RuntimeError, match="panels must be 2 to 4 of"):
+        render(cam, tmp_path / "one.mp4", panels={"SQUAD"})

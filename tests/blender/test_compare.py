@@ -184,3 +184,24 @@ def test_gimbal_warning_for_the_users_euler_animation(registered):
     assert "reaches gimbal lock" in near_gimbal_lock(keyed_camera("Dive"))
     calm = keyed_camera("Calm", mode="QUATERNION")
     assert near_gimbal_lock(calm) is None
+
+
+def test_optional_euler_filter_is_blenders_own(registered):
+    # The user's Euler keys jump from 170° to -170° (a 340° swing the long way round);
+    # Blender's Discontinuity (Euler) Filter on the twin makes it the short 20°.
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    other = bpy.data.objects.new("Other", None)
+    bpy.context.scene.collection.objects.link(other)
+    other.select_set(True)
+    fcurves.key_property(cam, "rotation_euler", [1, 21, 41, 61],
+                         np.radians([(90, 0, 0), (90, 0, 170), (90, 0, -170), (90, 0, -100)]))
+    raw, _ = compared(cam)
+    assert run("compare", cam, euler_filter=True) == {"FINISHED"}
+    filtered = json.loads(cam.qflight.comparison)
+    assert raw["twins"]["EULER"]["travelled_deg"] > filtered["twins"]["EULER"]["travelled_deg"] + 300
+    zf = next(f for f in fcurves.object_fcurves(compare.twins_of("Cam")["EULER"])
+              if f.data_path == "rotation_euler" and f.array_index == 2)
+    assert np.degrees(zf.keyframe_points[2].co[1]) == pytest.approx(190, abs=1e-3)
+    assert other.select_get() and not cam.select_get()                 # selection put back
+    assert [a.type for a in bpy.context.window.screen.areas][0] != "GRAPH_EDITOR"

@@ -32,6 +32,9 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ")
     subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16)
     margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0)
+    euler_filter: bpy.props.BoolProperty(
+        name="Euler Filter", default=False,
+        description="Run Blender's Discontinuity (Euler) Filter on the Euler twin, as an animator might")
 
     poll = classmethod(poll_active_object)
 
@@ -47,9 +50,9 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         if obj is None or obj.get("qflight_twin"):
             self.report({"ERROR"}, "Select the flight's own object, not a comparison twin")
             return {"CANCELLED"}
-        request = compare.CompareRequest(self.euler_order, obj.qflight.location_interpolation,
-                                         self.subframes, self.margin_deg)
         try:
+            request = compare.CompareRequest(self.euler_order, obj.qflight.location_interpolation,
+                                             self.subframes, self.margin_deg, self.euler_filter)
             doc, _, _ = _run_comparison(obj, request)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))

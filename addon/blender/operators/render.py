@@ -7,7 +7,7 @@ import bpy
 from ...render import clip
 from .. import compare
 
-__all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "source_of"]
+__all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "source_of", "frame_speeds"]
 
 _ENGINES = (("BLENDER_WORKBENCH", "Workbench", "Fast, headless-friendly solid shading"),
             ("EEVEE", "EEVEE", "Blender's real-time renderer"),
@@ -18,6 +18,22 @@ def source_of(obj):
     """The flight's own object for ``obj`` (itself, or the source of a twin)."""
     name = obj.get("qflight_twin_of") if obj is not None else None
     return bpy.data.objects.get(name) if name else obj
+
+
+def frame_speeds(twins, first, last):
+    """kind -> {frame: angular speed in °/frame}, from what Blender evaluates half a frame
+    either side of each frame."""
+    import numpy as np
+
+    from ...core.metrics import angular_velocity
+    frames = np.arange(first, last + 1)
+    t = np.arange(first - 0.5, last + 1.0)                 # interval i is centred on frames[i]
+    out = {}
+    for kind, twin in twins.items():
+        q, _, _ = compare.evaluate_twin(twin, t)
+        speed = np.degrees(np.linalg.norm(angular_velocity(q, t), axis=1))
+        out[kind] = dict(zip(frames.tolist(), speed.tolist()))
+    return out
 
 
 def clip_labels(source):
@@ -42,6 +58,12 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     frame_start: bpy.props.IntProperty(name="Start", default=0, description="0: the first key pose")
     frame_end: bpy.props.IntProperty(name="End", default=0, description="0: the last key pose")
     keep_panels: bpy.props.BoolProperty(name="Keep Panel Images", default=False)
+    panels: bpy.props.EnumProperty(
+        name="Panels", options={"ENUM_FLAG"}, default={"EULER", "QUATERNION", "SLERP", "SQUAD"},
+        items=[(k, v, f"Show the {v} twin") for k, v in compare.TWINS.items()],
+        description="Which twins to show (2 to 4)")
+    show_speed: bpy.props.BoolProperty(name="Live Angular Speed", default=False,
+                                       description="Print each twin's angular speed on its panel, frame by frame")
 
     _steps = None
     _timer = None
@@ -62,10 +84,13 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         frames = sorted(p.frame for p in src.qflight.keys)
         first = self.frame_start or (int(frames[0]) if frames else 1)
         last = self.frame_end or (int(frames[-1]) if frames else 0)
+        panels = [k for k in compare.TWINS if k in self.panels]
         req = clip.ClipRequest(bpy.path.abspath(self.filepath), first, last, self.engine, self.panel_width,
                                self.panel_height, self.fps, f"{context.scene.name}: {src.name}",
-                               keep_panels=self.keep_panels)
+                               panels=panels, keep_panels=self.keep_panels)
         req.validate(twins)
+        if self.show_speed:
+            req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)
         return src, twins, req
 
     def execute(self, context):
