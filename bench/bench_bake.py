@@ -4,10 +4,11 @@ Run with ``make bench-bake`` (the bpy 5.0.1 venv), or any bpy Python:
 ``python bench/bench_bake.py``. A 10,000-frame flight with 50 key poses, SQUAD,
 every frame; medians of 5 repeats, all in this one process:
 
-- bare bulk write: ``keyframe_points.add`` + ``foreach_set`` of the same 7 channels
-  (4 rotation, 3 location), precomputed, into a fresh action: the floor for any bake;
-- ``qflight.bake`` (EXEC_DEFAULT, tolerance 0): sampling, location path, the flight
-  action, the bulk write and the read-back of what Blender holds;
+- bare bulk write: ``keyframe_points.add`` + ``foreach_set`` (+ ``update``) of the same
+  keys the bake writes (rotation at every frame on 4 channels; location at the 50 key
+  poses on 3, Bezier for SMOOTH), precomputed, into a fresh action: the floor for any bake;
+- ``qflight.bake`` (EXEC_DEFAULT, tolerance 0), for both location modes: sampling, the
+  location path, the flight action, the bulk write and the error of what Blender holds;
 - ``nla.bake`` (Bake Action) over the same frames and channels, of the user's own
   Euler animation: what Blender offers instead;
 - the sparse bake at 0.01°: keys written, Blender-evaluated error and time.
@@ -83,22 +84,20 @@ def main():
             if old is not None:
                 bpy.data.actions.remove(old)
 
-        def bare():
-            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
-            fcurves.write_channels(bare_obj, "location", t, p)
-        t_bare = median(bare, setup=fresh_action)
+        vel = core.paths.key_velocities(kl, kf)
 
-        t_bake = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
+        def bare(mode):
+            """The same keys as the bake writes, written bare: rotation every sample,
+            location at the key poses (Bezier handles for SMOOTH, LINEAR otherwise)."""
+            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
+            if mode == "SMOOTH":
+                fcurves.write_bezier_channels(bare_obj, "location", kf, kl, vel)
+            else:
+                fcurves.write_channels(bare_obj, "location", kf, kl)
+        t_bare = {m: median(lambda m=m: bare(m), setup=fresh_action) for m in ("SMOOTH", "LINEAR")}
+        t_bake = {m: median(lambda m=m: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
+                                            location_interpolation=m)) for m in ("SMOOTH", "LINEAR")}
         keys = s.last_keys
-        # Location LINEAR: the straight path needs keys at the key poses only (exact).
-        kl_t, kl_v = kf, kl
-
-        def bare_linear():
-            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
-            fcurves.write_channels(bare_obj, "location", kl_t, kl_v)
-        t_bare_lin = median(bare_linear, setup=fresh_action)
-        t_bake_lin = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
-                                       location_interpolation="LINEAR"))
 
         def restore():
             if s.is_baked:
@@ -135,19 +134,13 @@ def main():
         restore()
         t_sparse = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.01), repeats=3)
         print(f"\nBlender {bpy.app.version_string}: {FRAMES:,}-frame flight, {POSES} key poses, SQUAD, every frame")
-        print("  location SMOOTH (every sample keyed on all 7 channels):")
-        print(f"    bare bulk write             {t_bare * 1e3:8.1f} ms")
-        print(f"    qflight.bake                {t_bake * 1e3:8.1f} ms  {keys} rotation keys   "
-              f"{t_bake / t_bare:5.2f}x the bare write (target <= 1.5x)")
-        print(f"    nla.bake is {t_nla / t_bake:5.1f}x slower (target >= 30x; the bare write alone: "
-              f"{t_nla / t_bare:.1f}x)")
-        print(f"  location LINEAR (rotation every sample, location exact with {len(kf)} keys):")
-        print(f"    bare bulk write             {t_bare_lin * 1e3:8.1f} ms")
-        print(f"    qflight.bake                {t_bake_lin * 1e3:8.1f} ms                       "
-              f"{t_bake_lin / t_bare_lin:5.2f}x the bare write (target <= 1.5x)")
-        print(f"    nla.bake is {t_nla / t_bake_lin:5.1f}x slower (target >= 30x)")
-        print(f"  nla.bake, location+rotation   {t_nla * 1e3:8.1f} ms;  with its default channels "
-              f"{t_nla_default * 1e3:.1f} ms")
+        print(f"  ({keys} rotation keys on 4 channels; location exact with {len(kf)} keys on 3 channels)")
+        for m in ("SMOOTH", "LINEAR"):
+            print(f"  location {m}: bare bulk write of the same keys {t_bare[m] * 1e3:6.1f} ms, qflight.bake "
+                  f"{t_bake[m] * 1e3:6.1f} ms = {t_bake[m] / t_bare[m]:4.2f}x (target <= 1.5x); "
+                  f"nla.bake {t_nla / t_bake[m]:5.1f}x slower (target >= 30x)")
+        print(f"  nla.bake (Bake Action), location+rotation {t_nla * 1e3:.1f} ms; "
+              f"its default channels {t_nla_default * 1e3:.1f} ms")
         print(f"  sparse bake at 0.01 deg       {t_sparse * 1e3:8.1f} ms  {s.last_keys} rotation keys, "
               f"max error {s.last_error_deg:.4f} deg (evaluated on the written F-curves)")
     finally:

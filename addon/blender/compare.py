@@ -10,7 +10,6 @@ import numpy as np
 
 from .. import core
 from ..core.metrics import flight_metrics
-from ..core.paths import interpolate_locations
 from . import fcurves, flight
 from .native import euler_keys
 
@@ -139,11 +138,11 @@ def build_twins(obj, request):
     remove_comparison()
     coll = bpy.data.collections.new(COLLECTION)
     bpy.context.scene.collection.children.link(coll)
-    # Bake and key the location at the measuring resolution, so that the baked twins are
-    # measured on their exact curve, not on the kinks between per-frame linear keys.
+    # Bake at the measuring resolution, so that the baked twins are measured on their
+    # exact curve, not on the kinks between per-frame linear keys. The location path is
+    # written once, the same way, for every twin.
     sub = request.subframes
-    t = frames[0] + np.arange(int(round((frames[-1] - frames[0]) * sub)) + 1) / sub
-    path = interpolate_locations(locs, frames, t, request.location_interpolation)
+    path = flight.key_poses_path(frames, locs, request.location_interpolation)
     twins = {}
     for kind in TWINS:
         twin = _new_twin(obj, kind, coll)
@@ -166,7 +165,7 @@ def build_twins(obj, request):
                     fcurves.copy_curves(user_quat, twin, "rotation_quaternion")
                 else:
                     fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
-            fcurves.write_channels(twin, "location", t, path)
+            flight.write_key_pose_path(twin, path)
         twins[kind] = twin
     return twins
 

@@ -11,7 +11,7 @@ import numpy as np
 __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "evaluate_channel",
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
-           "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves"]
+           "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves", "write_bezier_channels"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
@@ -155,6 +155,42 @@ def write_channels(obj, data_path, frames, values, group="Object Transforms"):
         co[1::2] = values[:, i]
         fc.keyframe_points.foreach_set("co", co)
         fc.keyframe_points.foreach_set("interpolation", linear)
+        fc.update()
+
+
+def write_bezier_channels(obj, data_path, frames, values, velocities, group="Object Transforms"):
+    """Replace the keys of ``obj.<data_path>[i]`` with Bezier keys whose FREE handles sit a
+    third of each interval away along ``velocities`` (per frame): every segment is then
+    exactly the cubic Hermite curve through the keys with those velocities.
+
+    ``frames`` (K,), ``values`` and ``velocities`` (K, channels).
+    """
+    frames = np.asarray(frames, dtype=np.float64)
+    values, vel = np.asarray(values, dtype=np.float64), np.asarray(velocities, dtype=np.float64)
+    k = len(frames)
+    h = np.diff(frames)
+    left_dt = np.concatenate([[h[0] if k > 1 else 1.0], h]) / 3.0       # to the key before
+    right_dt = np.concatenate([h, [h[-1] if k > 1 else 1.0]]) / 3.0     # to the key after
+    free = np.full(k, bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items["FREE"].value,
+                   dtype=np.int32)
+    bezier = np.full(k, _INTERP["BEZIER"].value, dtype=np.int32)
+    co, hl, hr = (np.empty(2 * k, dtype=np.float32) for _ in range(3))
+    co[0::2], hl[0::2], hr[0::2] = frames, frames - left_dt, frames + right_dt
+    for i in range(values.shape[1]):
+        fc = _ensure_fcurve(obj, data_path, i, group)
+        if len(fc.keyframe_points) != k:
+            fc.keyframe_points.clear()
+            fc.keyframe_points.add(k)
+        co[1::2] = values[:, i]
+        hl[1::2] = values[:, i] - vel[:, i] * left_dt
+        hr[1::2] = values[:, i] + vel[:, i] * right_dt
+        kp = fc.keyframe_points
+        kp.foreach_set("co", co)
+        kp.foreach_set("handle_left_type", free)
+        kp.foreach_set("handle_right_type", free)
+        kp.foreach_set("handle_left", hl)
+        kp.foreach_set("handle_right", hr)
+        kp.foreach_set("interpolation", bezier)
         fc.update()
 
 

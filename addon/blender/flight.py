@@ -13,13 +13,13 @@ import bpy
 import numpy as np
 
 from .. import core
-from ..core.paths import interpolate_locations
+from ..core.paths import interpolate_locations, key_velocities
 from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
 from ..core.timing import constant_speed_times
 from . import fcurves
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
-           "rotation_constraints", "bake", "restore"]
+           "rotation_constraints", "bake", "restore", "key_poses_path", "write_key_pose_path"]
 
 # Above this many samples a bake is refused (a million frames would need ~0.6 GB of
 # keyframes and many seconds); the limit is the reason given to the user.
@@ -116,6 +116,21 @@ def key_poses(obj):
     return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
 
 
+def key_poses_path(frames, locs, mode):
+    """What the location curves need on the keys' timing: (mode, frames, locs, velocities)."""
+    vel = key_velocities(locs, frames) if mode == "SMOOTH" else None
+    return mode, frames, locs, vel
+
+
+def write_key_pose_path(obj, path):
+    """Write the location path through the key poses (see :func:`key_poses_path`)."""
+    mode, frames, locs, vel = path
+    if mode == "SMOOTH":
+        fcurves.write_bezier_channels(obj, "location", frames, locs, vel)
+    else:
+        fcurves.write_channels(obj, "location", frames, locs)
+
+
 def _max_angle_deg(held, exact):
     """Largest rotation angle between held (not normalized, as Blender normalizes) and exact."""
     d = np.abs(np.einsum("ij,ij->i", held, exact)) / np.linalg.norm(held, axis=1)
@@ -192,10 +207,13 @@ def bake(obj, request, progress=None):
         raise ValueError(f"unknown timing {request.timing!r}")
     q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
     rot_idx = loc_idx = np.arange(n)
-    if request.location_interpolation == "LINEAR" and request.timing == "KEYED":
-        # Straight segments between the key locations: LINEAR keys at the key frames
-        # reproduce them exactly at every frame and subframe, with K keys, not n.
-        loc_t, loc_v = frames, locs
+    loc_keys = None
+    if request.timing == "KEYED" and len(frames) > 1:
+        # On the keys' own timing the location path needs keys at the key poses only:
+        # LINEAR keys for straight segments, Bezier keys with handles a third of the way
+        # along the spline's velocity for SMOOTH (exactly its cubic), at any frame or subframe.
+        loc_keys = key_poses_path(frames, locs, request.location_interpolation)
+        loc_t = loc_v = None
     else:
         p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
         loc_t, loc_v = t, p
@@ -203,15 +221,19 @@ def bake(obj, request, progress=None):
         say("choosing sparse keys")
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
         rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        if loc_t is t:
+        if loc_keys is None:
             loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
-    if loc_t is t:
+    if loc_keys is None:
         loc_t, loc_v = t[loc_idx], p[loc_idx]
-    say(f"writing {len(rot_idx)} rotation and {len(loc_t)} location keys")
+    n_loc = len(frames) if loc_keys is not None else len(loc_t)
+    say(f"writing {len(rot_idx)} rotation and {n_loc} location keys")
     _ensure_flight_action(obj)
     fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
-    fcurves.write_channels(obj, "location", loc_t, loc_v)
+    if loc_keys is not None:
+        write_key_pose_path(obj, loc_keys)
+    else:
+        fcurves.write_channels(obj, "location", loc_t, loc_v)
     obj.rotation_mode = "QUATERNION"
 
     if len(rot_idx) == n:
@@ -222,7 +244,7 @@ def bake(obj, request, progress=None):
         say("measuring the written curves")
         held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
     result.max_error_deg = _max_angle_deg(held, q)
-    result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), len(loc_t)
+    result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), n_loc
     result.seconds = time.perf_counter() - t_start
     return result
 

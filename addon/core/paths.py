@@ -4,7 +4,7 @@ import numpy as np
 
 from ._checks import as_times, as_key_times
 
-__all__ = ["LOCATION_INTERPOLATIONS", "interpolate_locations"]
+__all__ = ["LOCATION_INTERPOLATIONS", "interpolate_locations", "key_velocities"]
 
 LOCATION_INTERPOLATIONS = ("LINEAR", "SMOOTH")
 
@@ -57,6 +57,24 @@ def interpolate_locations(points, key_times, times, mode="LINEAR"):
     p0, p1 = p[seg], p[seg + 1]
     if mode == "LINEAR":
         return p0 + u * (p1 - p0)
+    vel = key_velocities(p, kt)
+    m0, m1 = vel[seg] * h[seg, None], vel[seg + 1] * h[seg, None]
+    u2, u3 = u * u, u * u * u
+    return ((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0
+            + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1)
+
+
+def key_velocities(points, key_times):
+    """Velocities (K, 3), per frame, of the SMOOTH path at its keys.
+
+    ``(P_{i+1} − P_{i−1}) / (t_{i+1} − t_{i−1})`` inside, limited to twice the slower
+    neighbouring chord speed; the chord speed at the end keys. With these, segment
+    ``i`` is the cubic Hermite curve, which is also the Bezier curve with handles a third
+    of the interval away along the velocity: that is how the bake writes it.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    kt = np.asarray(key_times, dtype=np.float64)
+    h = np.diff(kt)
     chord = np.diff(p, axis=0)
     vel = np.empty_like(p)
     vel[0], vel[-1] = chord[0] / h[0], chord[-1] / h[-1]
@@ -66,7 +84,4 @@ def interpolate_locations(points, key_times, times, mode="LINEAR"):
                                np.linalg.norm(chord[1:], axis=1) / h[1:])
         vn = np.linalg.norm(v, axis=1)
         vel[1:-1] = np.where((vn > cap)[:, None], v * (cap / np.where(vn > 0, vn, 1.0))[:, None], v)
-    m0, m1 = vel[seg] * h[seg, None], vel[seg + 1] * h[seg, None]
-    u2, u3 = u * u, u * u * u
-    return ((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0
-            + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1)
+    return vel

@@ -11,6 +11,7 @@ import pytest
 
 from addon import core
 from addon.blender import fcurves
+from addon.core.paths import interpolate_locations
 from addon.samples.flights import gimbal_dive
 from flight_scene import curve_snapshot, evaluated_rotations, keyed_camera, run
 
@@ -109,6 +110,12 @@ def test_location_follows_the_key_locations(cam, mode):
     mid = np.array([fcs[i].evaluate(13.0) for i in range(3)])
     linear_mid = (flight.locations[0] + flight.locations[1]) / 2
     assert np.allclose(mid, linear_mid, atol=1e-5) == (mode == "LINEAR")
+    # exact at every frame and subframe, with keys at the key poses only
+    t = np.arange(1, 97.01, 0.25)
+    held = np.array([[fcs[i].evaluate(f) for i in range(3)] for f in t])
+    exact = interpolate_locations(flight.locations, flight.frames, t, mode)
+    assert np.abs(held - exact).max() < 1e-4
+    assert {len(fc.keyframe_points) for fc in fcs.values()} == {len(flight.frames)}
 
 
 def test_original_kept_restore_exact_rebake_idempotent(cam):
