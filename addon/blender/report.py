@@ -11,7 +11,7 @@ from ..core.claims import seed_claims
 from ..core.metrics import verdict
 from ..render.plots import speed_chart, trace_chart
 from .compare import TWINS
-from .images import save_png
+from ..render.images import save_png
 
 __all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
 

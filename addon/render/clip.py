@@ -14,7 +14,6 @@ way :class:`Session` puts every changed scene and setting back.
 import os
 
 import bpy
-import numpy as np
 
 from .vse import add_text, eevee_id, set_mp4, set_png, strips_of
 
@@ -197,24 +196,14 @@ class Session:
 
 def annotate_speed(path, text, scale=2):
     """Print ``text`` (the live angular speed) into the top-left corner of a panel PNG."""
-    from .raster import Canvas
+    from .images import load_canvas, save_png
 
-    img = bpy.data.images.load(path)
-    try:
-        w, h = img.size
-        px = np.empty(w * h * 4, dtype=np.float32)
-        img.pixels.foreach_get(px)
-        canvas = Canvas.from_pixels(px.reshape(h, w, 4)[::-1].copy())
-        scale = max(1, min(scale, h // 60))
-        tw, th = canvas.text_size(text, scale)
-        canvas.rect(4, 4, 10 + tw, 10 + th, (0.0, 0.0, 0.0, 1.0))
-        canvas.text(7, 7, text, (1.0, 1.0, 1.0, 1.0), scale)
-        img.pixels.foreach_set(canvas.blender_pixels())
-        img.filepath_raw = path
-        img.file_format = "PNG"
-        img.save()
-    finally:
-        bpy.data.images.remove(img)
+    canvas = load_canvas(path)
+    scale = max(1, min(scale, canvas.height // 60))
+    tw, th = canvas.text_size(text, scale)
+    canvas.rect(4, 4, 10 + tw, 10 + th, (0.0, 0.0, 0.0, 1.0))
+    canvas.text(7, 7, text, (1.0, 1.0, 1.0, 1.0), scale)
+    save_png(canvas, path)
 
 
 def render_steps(source, twins, labels, req):
