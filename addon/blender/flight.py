@@ -13,9 +13,9 @@ import bpy
 import numpy as np
 
 from .. import core
-from ..core.paths import interpolate_locations, key_velocities
+from ..core.paths import LOCATION_INTERPOLATIONS, interpolate_locations, key_velocities
 from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
-from ..core.timing import constant_speed_times
+from ..core.timing import TIMINGS, constant_speed_times
 from . import fcurves
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
@@ -181,6 +181,10 @@ def bake(obj, request, progress=None):
         raise ValueError(f"unknown method {request.method!r}")
     if request.subframes < 1:
         raise ValueError(f"subframes must be at least 1, got {request.subframes}")
+    if request.timing not in TIMINGS:
+        raise ValueError(f"unknown timing {request.timing!r}: use one of {', '.join(TIMINGS)}")
+    if request.location_interpolation not in LOCATION_INTERPOLATIONS:
+        raise ValueError(f"unknown location interpolation {request.location_interpolation!r}")
     frames, locs, quats, notes = key_poses(obj)
     if len(frames) == 0:
         raise ValueError(f"'{obj.name}' has no key poses: capture them from its animation "
@@ -203,37 +207,31 @@ def bake(obj, request, progress=None):
     curve_t = t
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
         curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out)
-    elif request.timing not in ("KEYED", "CONSTANT_SPEED"):
-        raise ValueError(f"unknown timing {request.timing!r}")
     q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
-    rot_idx = loc_idx = np.arange(n)
-    loc_keys = None
+    loc_keys = p = None
     if request.timing == "KEYED" and len(frames) > 1:
         # On the keys' own timing the location path needs keys at the key poses only:
         # LINEAR keys for straight segments, Bezier keys with handles a third of the way
         # along the spline's velocity for SMOOTH (exactly its cubic), at any frame or subframe.
         loc_keys = key_poses_path(frames, locs, request.location_interpolation)
-        loc_t = loc_v = None
     else:
         p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
-        loc_t, loc_v = t, p
+    rot_idx = loc_idx = np.arange(n)
     if request.tolerance_deg > 0 and n > 2:
         say("choosing sparse keys")
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
         rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        if loc_keys is None:
+        if p is not None:
             loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
-    if loc_keys is None:
-        loc_t, loc_v = t[loc_idx], p[loc_idx]
-    n_loc = len(frames) if loc_keys is not None else len(loc_t)
+    n_loc = len(frames) if loc_keys is not None else len(loc_idx)
     say(f"writing {len(rot_idx)} rotation and {n_loc} location keys")
     _ensure_flight_action(obj)
     fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
     if loc_keys is not None:
         write_key_pose_path(obj, loc_keys)
     else:
-        fcurves.write_channels(obj, "location", loc_t, loc_v)
+        fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
     obj.rotation_mode = "QUATERNION"
 
     if len(rot_idx) == n:
