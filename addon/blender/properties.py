@@ -6,26 +6,26 @@ from .. import core
 from ..core.paths import LOCATION_INTERPOLATIONS
 from ..core.timing import TIMINGS
 
-__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object"]
+__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
 
-_METHOD_ITEMS = (
+METHOD_ITEMS = (
     ("SQUAD", "SQUAD", "Smooth spherical cubic through the key poses: even angular speed, "
      "no jumps at the keys"),
     ("SLERP", "SLERP", "Great-circle arcs at constant speed between key poses; "
      "the speed changes abruptly at each key"),
 )
-_TIMING_ITEMS = (
+TIMING_ITEMS = (
     ("KEYED", "Keyed", "Reach each key pose at its own frame"),
     ("CONSTANT_SPEED", "Constant Speed", "Re-time the whole flight to turn at one steady angular "
      "speed over the same duration (key poses are passed at other frames)"),
 )
-_LOCATION_ITEMS = (
+LOCATION_ITEMS = (
     ("SMOOTH", "Smooth", "C1 spline through the key locations, on the same timing"),
     ("LINEAR", "Linear", "Straight lines between key locations"),
 )
-assert {i[0] for i in _METHOD_ITEMS} == set(core.METHODS), "method menu out of step with core"
-assert {i[0] for i in _TIMING_ITEMS} == set(TIMINGS), "timing menu out of step with core"
-assert {i[0] for i in _LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location menu out of step"
+assert {i[0] for i in METHOD_ITEMS} == set(core.METHODS), "method menu out of step with core"
+assert {i[0] for i in TIMING_ITEMS} == set(TIMINGS), "timing menu out of step with core"
+assert {i[0] for i in LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location menu out of step"
 
 
 class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
@@ -44,9 +44,9 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
         description="When set, Add Key Pose aims the camera at this object with a level horizon")
 
     # Bake settings (the defaults of qflight.bake).
-    method: bpy.props.EnumProperty(name="Method", items=_METHOD_ITEMS, default="SQUAD",
+    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
                                    description="How the orientation is interpolated between key poses")
-    timing: bpy.props.EnumProperty(name="Timing", items=_TIMING_ITEMS, default="KEYED")
+    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
     ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
                                      description="Fraction of the flight spent speeding up (Constant Speed)")
     ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
@@ -60,7 +60,7 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
         description="With Tolerance above 0: largest position error of the sparse location keys")
     subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16,
                                      description="Samples per frame (more than 1 for motion blur)")
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=_LOCATION_ITEMS, default="SMOOTH")
+    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
 
     # What the bake changed, so that Restore can put it back exactly.
     flight_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Flight Action")

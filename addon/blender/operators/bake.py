@@ -4,7 +4,7 @@ import bpy
 
 from .. import flight
 from . import poll_active_object
-from ..properties import _LOCATION_ITEMS, _METHOD_ITEMS, _TIMING_ITEMS
+from ..properties import LOCATION_ITEMS, METHOD_ITEMS, TIMING_ITEMS
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
 
@@ -26,11 +26,11 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_label = "Bake Flight"
     bl_options = {"REGISTER", "UNDO"}
 
-    method: bpy.props.EnumProperty(name="Method", items=_METHOD_ITEMS, default="SQUAD")
-    timing: bpy.props.EnumProperty(name="Timing", items=_TIMING_ITEMS, default="KEYED")
+    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD")
+    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
     tolerance_deg: bpy.props.FloatProperty(name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3)
     subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16)
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=_LOCATION_ITEMS, default="SMOOTH")
+    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
     ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5)
     ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5)
     location_tolerance: bpy.props.FloatProperty(name="Location Tolerance", default=0.001, min=0.0,
