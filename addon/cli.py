@@ -124,9 +124,7 @@ def cmd_bake(args):
 def cmd_compare(args):
     obj = _flight_object(args)
     _op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
-    import json
-    for m in json.loads(obj.qflight.comparison)["twins"].values():
-        print(m["verdict"])
+    _print_verdicts(obj)
     if args.metrics:
         _op("export_metrics", obj, filepath=os.path.abspath(args.metrics))
     _save(args.save)
@@ -176,26 +174,34 @@ def cmd_render(args):
     print(req.output)
 
 
-def cmd_report(args):
+def _print_verdicts(obj):
+    import json
+    for m in json.loads(obj.qflight.comparison)["twins"].values():
+        print(m["verdict"])
+
+
+def write_report(obj, folder, clip_path=None):
+    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there."""
     import json
 
-    from addon.blender import report
-    from addon.render.report_html import write_report
-    _open(args)
-    obj = _object(args)
+    from addon.render.report_html import write_report as write_html
     if not obj.qflight.comparison:
         raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
-    folder = os.path.abspath(args.output)
+    if clip_path and not os.path.isfile(clip_path):
+        raise CliError(f"no such clip: {clip_path}")
+    folder = os.path.abspath(folder)
     base = os.path.join(folder, "metrics.json")
     _op("export_metrics", obj, filepath=base)
-    doc = json.load(open(base))
+    with open(base) as f:
+        doc = json.load(f)
     plots = [os.path.join(folder, f"metrics_{n}.png") for n in ("speed", "trace")]
     poses = [(p.frame, tuple(p.location), tuple(p.rotation)) for p in sorted(obj.qflight.keys, key=lambda p: p.frame)]
-    if args.clip and not os.path.isfile(args.clip):
-        raise CliError(f"no such clip: {args.clip}")
-    path = write_report(folder, doc, args.clip, plots, poses, f"Quaternion Flight: {bpy.context.scene.name}")
-    del report
-    print(path)
+    return write_html(folder, doc, clip_path, plots, poses, f"Quaternion Flight: {bpy.context.scene.name}")
+
+
+def cmd_report(args):
+    _open(args)
+    print(write_report(_object(args), args.output, args.clip))
 
 
 def cmd_demo(args):
@@ -206,20 +212,11 @@ def cmd_demo(args):
     scene.name = args.sample
     say(f"built sample {args.sample}")
     _op("compare", cam)
-    import json
-    for m in json.loads(cam.qflight.comparison)["twins"].values():
-        print(m["verdict"])
+    _print_verdicts(cam)
     clip_path = os.path.join(out, "comparison.mp4")
     w, h = args.panel_size
     _op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h, fps=24)
-    ns = argparse.Namespace(blend=None, object=cam.name, output=os.path.join(out, "report"), clip=clip_path)
-    report_path = None
-    import io
-    import contextlib
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        cmd_report(ns)
-    report_path = buf.getvalue().strip().splitlines()[-1]
+    report_path = write_report(cam, os.path.join(out, "report"), clip_path)
     _save(os.path.join(out, f"{args.sample}.blend"))
     print(f"\nclip:   {clip_path}\nreport: {report_path}")
 

@@ -25,6 +25,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import addon  # noqa: E402
 from addon import core  # noqa: E402
+from addon.core.paths import key_velocities  # noqa: E402
 from addon.blender import fcurves  # noqa: E402
 
 FRAMES, POSES, REPEATS = 10_000, 50, 5
@@ -72,7 +73,6 @@ def main():
         kl = np.array([tuple(p.location) for p in s.keys])
         t = np.arange(kf[0], kf[-1] + 1)
         q = np.ascontiguousarray(core.sample(kq, kf, t, "SQUAD"))
-        p = core.paths.interpolate_locations(kl, kf, t, "SMOOTH")
 
         bare_obj = bpy.data.objects.new("Bare", None)
         bpy.context.scene.collection.objects.link(bare_obj)
@@ -84,7 +84,7 @@ def main():
             if old is not None:
                 bpy.data.actions.remove(old)
 
-        vel = core.paths.key_velocities(kl, kf)
+        vel = key_velocities(kl, kf)
 
         def bare(mode):
             """The same keys as the bake writes, written bare: rotation every sample,

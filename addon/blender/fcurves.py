@@ -8,7 +8,7 @@ writes and removes F-curves; the rest of the add-on calls it.
 import bpy
 import numpy as np
 
-__all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "evaluate_channel",
+__all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "rotation_path", "evaluate_channel",
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
            "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves", "write_bezier_channels"]
@@ -19,9 +19,14 @@ _SLOTTED = hasattr(bpy.types, "ActionSlot")
 _INTERP = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items
 
 
+def rotation_path(mode):
+    """``(data_path, length)`` of the rotation channel that rotation ``mode`` uses."""
+    return _ROT_PATH.get(mode, ("rotation_euler", 3))
+
+
 def rotation_channel(obj):
     """``(data_path, length)`` of the rotation channel ``obj.rotation_mode`` uses."""
-    return _ROT_PATH.get(obj.rotation_mode, ("rotation_euler", 3))
+    return rotation_path(obj.rotation_mode)
 
 
 def _channelbag(action, slot_ident, ensure=False):
@@ -286,7 +291,7 @@ def keyed_rotations(obj, curves=None, mode=None):
     """
     mode = mode or obj.rotation_mode
     pool = object_fcurves(obj) if curves is None else curves
-    path, length = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    path, length = rotation_path(mode)
     frames = sorted({kp.co[0] for fc in pool if fc.data_path == path for kp in fc.keyframe_points})
     if not frames:
         return np.zeros(0), np.zeros((0, 4))

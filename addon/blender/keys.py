@@ -1,15 +1,11 @@
 """Key poses: captured from an object's animation, or added from a transform or view."""
 
-import bpy
 import numpy as np
 
 from .. import core
 from . import fcurves
 
 __all__ = ["capture", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local"]
-
-_ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
-
 
 def _source(obj):
     """The user's own animation: the remembered original while a bake is assigned."""
@@ -27,7 +23,7 @@ def capture(obj):
     keys or a keyed rotation is no rotation; the key poses are then left unchanged.
     """
     curves, mode = _source(obj)
-    path, length = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    path, length = fcurves.rotation_path(mode)
     frames = sorted({kp.co[0] for fc in curves if fc.data_path in (path, "location")
                      for kp in fc.keyframe_points})
     if not frames:
@@ -47,7 +43,7 @@ def capture(obj):
 def current_pose(obj):
     """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform."""
     mode = obj.rotation_mode
-    path, _ = _ROT_PATH.get(mode, ("rotation_euler", 3))
+    path, _ = fcurves.rotation_path(mode)
     values = np.array([tuple(getattr(obj, path))], dtype=np.float64)
     q = fcurves.rotations_to_quaternions(path, mode, values, np.zeros(1))[0]
     return np.array(obj.location, dtype=np.float64), q

@@ -1,7 +1,6 @@
 """Bad input: a clear report, and nothing changed."""
 
 import bpy
-import numpy as np
 import pytest
 
 from addon import core
