@@ -13,11 +13,12 @@ from .slerp import slerp
 from .squad import squad
 from .sampling import METHODS, sample
 from .grid import sample_grid
+from .derivatives import derivative, angular_velocity
 
 __all__ = [
     "multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power",
     "rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle",
     "angle_between", "make_continuous", "look_at",
     "ORDERS", "from_euler", "to_euler",
-    "slerp", "squad", "METHODS", "sample", "sample_grid",
+    "slerp", "squad", "METHODS", "sample", "sample_grid", "derivative", "angular_velocity",
 ]

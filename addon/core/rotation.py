@@ -52,16 +52,21 @@ def to_matrix(q):
 
 
 def from_matrix(m):
-    """Unit quaternion (``w ≥ 0``) of a rotation matrix, accurate for every trace.
+    """Unit quaternion (``w ≥ 0``) of the rotation in a matrix with positive determinant.
 
-    Shepperd's method: of the four candidates ``4w², 4x², 4y², 4z²`` read from the
-    diagonal, the largest is used as the pivot, so no division by a small number
-    occurs near 180° turns. Input that is not exactly orthonormal is projected
-    implicitly (the result is normalized).
+    As Blender's ``Matrix.to_quaternion``: the columns are normalized first (so a
+    scaled, column-scaled or sheared ``matrix_world.to_3x3()`` gives its rotation),
+    then the pivot is chosen as Blender chooses it (Mike Day's method: by the signs
+    of the diagonal, so no division by a small number occurs near 180° turns). On a
+    sheared matrix the normalized columns are not orthogonal and the pivot decides
+    which rotation is read; following Blender's choice keeps the two in agreement.
 
     Parameters
     ----------
     m : array_like, shape (..., 3, 3)
+        Columns are the images of the x, y, z axes; the determinant must be
+        positive. A reflection (negative determinant) or a singular matrix raises
+        ``ValueError``.
 
     Returns
     -------
@@ -72,26 +77,38 @@ def from_matrix(m):
         raise ValueError(f"m must have shape (..., 3, 3), got shape {m.shape}")
     if not np.isfinite(m).all():
         raise ValueError("m is not finite")
+    cols = np.linalg.norm(m, axis=-2, keepdims=True)                  # (..., 1, 3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel_det = np.linalg.det(m) / np.prod(cols[..., 0, :], axis=-1)  # 1 for a rotation
+    bad = ~(rel_det > 1e-12)
+    if bad.any():
+        i = int(np.argmax(np.ravel(bad)))
+        idx = np.unravel_index(i, bad.shape)
+        where = f"m[{', '.join(map(str, idx))}]" if bad.ndim else "m"
+        det = float(np.ravel(np.linalg.det(m))[i])
+        what = "a reflection" if det < 0 else "singular"
+        raise ValueError(f"{where} has determinant {det:g} ({what}): from_matrix accepts matrices "
+                         "with positive determinant (a rotation, possibly scaled or sheared)")
+    m = m / cols
     m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
-    cands = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22,
-                      1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=-1)
-    pivot = np.argmax(cands, axis=-1)
-    s = np.sqrt(np.maximum(np.take_along_axis(cands, pivot[..., None], -1)[..., 0], 1e-300))
+    # Day's pivot choice, as Blender's mat3_normalized_to_quat_fast.
+    pivot = np.where(m22 < 0, np.where(m00 > m11, 1, 2), np.where(m00 < -m11, 3, 0))
+    trace = np.choose(pivot, [1 + m00 + m11 + m22, 1 + m00 - m11 - m22,
+                              1 - m00 + m11 - m22, 1 - m00 - m11 + m22])
+    s = 2.0 * np.sqrt(np.maximum(trace, 1e-300))
     a = m[..., 2, 1] - m[..., 1, 2]
     b = m[..., 0, 2] - m[..., 2, 0]
     c = m[..., 1, 0] - m[..., 0, 1]
     d = m[..., 0, 1] + m[..., 1, 0]
     e = m[..., 0, 2] + m[..., 2, 0]
     f = m[..., 1, 2] + m[..., 2, 1]
-    rows = [np.stack([s * s, a, b, c], -1),      # pivot w
-            np.stack([a, s * s, d, e], -1),      # pivot x
-            np.stack([b, d, s * s, f], -1),      # pivot y
-            np.stack([c, e, f, s * s], -1)]      # pivot z
-    q = np.choose(pivot[..., None], rows) / (2.0 * s[..., None])
-    n = np.linalg.norm(q, axis=-1)
-    if (n == 0).any():
-        raise ValueError("m is not a rotation matrix (it maps to a zero quaternion)")
-    q = q / n[..., None]
+    quarter = 0.25 * s * s
+    rows = [np.stack([quarter, a, b, c], -1),      # pivot w
+            np.stack([a, quarter, d, e], -1),      # pivot x
+            np.stack([b, d, quarter, f], -1),      # pivot y
+            np.stack([c, e, f, quarter], -1)]      # pivot z
+    q = np.choose(pivot[..., None], rows) / s[..., None]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., :1] < 0, -q, q)
 
 

@@ -39,7 +39,7 @@ def prepare_keys(keys, key_times, method="SLERP"):
     return q, as_key_times(key_times, len(q))
 
 
-def sample(keys, key_times, times, method="SQUAD"):
+def sample(keys, key_times, times, method="SQUAD", clamp=False):
     """Orientation of a keyed flight at ``times``.
 
     Rules, checked before anything is computed (each violation raises ``ValueError``
@@ -62,6 +62,9 @@ def sample(keys, key_times, times, method="SQUAD"):
     method : {'SLERP', 'SQUAD'}
         ``'SLERP'``: great-circle segments at constant angular speed (C0 at keys).
         ``'SQUAD'``: C1 spherical cubic (see :mod:`addon.core.squad`).
+    clamp : bool, default False
+        SQUAD only: limit the tangents at keys so the curve never turns back or
+        overshoots a key (see :mod:`addon.core.squad`); False is Shoemake's SQUAD.
 
     Returns
     -------
@@ -88,7 +91,7 @@ def sample(keys, key_times, times, method="SQUAD"):
         run_slerp(out, t, seg, kt[:-1], 0.5 * theta / h, q0T, pT)
     else:
         from .squad import squad_controls
-        a, b = squad_controls(q, kt)
+        a, b = squad_controls(q, kt, clamp)
         ap, theta2 = great_circle(a, b)
         run_squad(out, t, seg, kt[:-1], 1.0 / h, 0.5 * theta, q0T, pT,
                   0.5 * theta2, np.ascontiguousarray(a.T), np.ascontiguousarray(ap.T))

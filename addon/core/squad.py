@@ -25,10 +25,13 @@ only rescale the log terms by ratios of intervals (numpy-quaternion's ``squad``)
 are not C1 in time, and at a knot where a 1-frame interval with a large turn meets
 a 19-frame one they even reverse direction (moble/quaternionic issue 41).
 
-A chord tangent alone still overshoots when neighbouring intervals differ tenfold:
-the fast turn of the short interval is carried into the long one, which then has to
-turn back (a loop). Two limits, in the manner of Fritsch–Carlson's monotone cubic,
-prevent that:
+Shoemake's SQUAD, unlimited, is the default: on evenly spaced keys the result is
+classic SQUAD whatever the chords. It can overshoot: where neighbouring chords
+differ much in length or direction (a fast 1-frame turn next to a slow 19-frame
+one, a pan that reverses), the tangent carries the motion past the key and the
+curve turns back (a loop). ``clamp=True`` ("Clamp Overshoot" in the bake settings,
+as Blender's Auto Clamped handles against Auto) limits the tangent at interior
+keys, in the manner of Fritsch–Carlson's monotone cubic:
 
 1. no backward start: if ``ω_i`` has a negative component along a neighbouring
    chord ``L_j``, that component is removed (if the other chord then gets a negative
@@ -38,8 +41,8 @@ prevent that:
    at most twice the chord (``m0² + m1² ≤ 9``).
 
 Neither limit acts on evenly spaced keys whose consecutive chords differ by less
-than a factor 3 in length and by less than 90° in direction, so there the result is
-Shoemake's SQUAD.
+than a factor 3 in length and by less than 90° in direction, so there the clamped
+curve is Shoemake's SQUAD too; it stays C1 in time either way.
 """
 
 import numpy as np
@@ -58,13 +61,14 @@ def _log_vec(r):
     return v * scale[..., None]
 
 
-def knot_velocities(keys, key_times):
-    """Angular velocity ``ω`` at every key, limited as in the module docstring.
+def knot_velocities(keys, key_times, clamp=False):
+    """Angular velocity ``ω`` at every key (``clamp``: limited as in the module docstring).
 
     Parameters
     ----------
     keys : ndarray, shape (K, 4), unit and sign-continuous, K ≥ 2
     key_times : ndarray, shape (K,), strictly increasing
+    clamp : bool, apply the two overshoot limits
 
     Returns
     -------
@@ -79,6 +83,9 @@ def knot_velocities(keys, key_times):
     if len(keys) > 2:
         Lp, Ln, hp, hn = L[:-1], L[1:], h[:-1, None], h[1:, None]
         w = (Lp + Ln) / (hp + hn)
+        if not clamp:
+            omega[1:-1] = w
+            return L, omega
         lp = np.linalg.norm(Lp, axis=-1, keepdims=True)
         ln = np.linalg.norm(Ln, axis=-1, keepdims=True)
         ep = np.where(lp > 0, Lp / np.where(lp > 0, lp, 1.0), 0.0)
@@ -97,10 +104,10 @@ def knot_velocities(keys, key_times):
     return L, omega
 
 
-def squad_controls(keys, key_times):
+def squad_controls(keys, key_times, clamp=False):
     """Outgoing controls ``a_i`` (K−1, 4) and incoming controls ``b_{i+1}`` (K−1, 4)."""
     h = np.diff(key_times)[:, None]
-    L, omega = knot_velocities(keys, key_times)
+    L, omega = knot_velocities(keys, key_times, clamp)
     pure = np.zeros((len(L), 4))
     pure[:, 1:] = (omega[:-1] * h - L) / 2
     a = multiply(keys[:-1], exp(pure))
@@ -109,10 +116,10 @@ def squad_controls(keys, key_times):
     return a, b
 
 
-def squad(keys, key_times, times):
+def squad(keys, key_times, times, clamp=False):
     """SQUAD through ``keys`` at ``key_times``, evaluated at ``times``.
 
-    Equivalent to ``sample(keys, key_times, times, 'SQUAD')``; see :func:`sample` for
+    Equivalent to ``sample(keys, key_times, times, 'SQUAD', clamp=clamp)``; see :func:`sample` for
     the validation rules and the module docstring for the tangent formula.
 
     Parameters
@@ -120,10 +127,12 @@ def squad(keys, key_times, times):
     keys : array_like, shape (K, 4)
     key_times : array_like, shape (K,), strictly increasing, in frames
     times : array_like, shape (n,) or any shape
+    clamp : bool, default False
+        Shoemake's SQUAD (False) or the overshoot limits of the module docstring.
 
     Returns
     -------
     ndarray, shape times.shape + (4,), unit, sign-continuous
     """
     from .sampling import sample
-    return sample(keys, key_times, times, "SQUAD")
+    return sample(keys, key_times, times, "SQUAD", clamp=clamp)

@@ -18,7 +18,7 @@ def body_velocity(qa, qb, dt):
     return 2.0 * log_vec(core.multiply(core.conjugate(qa), qb)) / dt
 
 
-def knot_jumps(keys, key_times, method, eps=1e-4):
+def knot_jumps(keys, key_times, method, eps=1e-4, clamp=False):
     """|ω_right − ω_left| at every interior key, and the speeds there.
 
     One-sided second-order differences of v(s) = 2 log(q(t_k)⁻¹ q(t_k + s)):
@@ -28,7 +28,7 @@ def knot_jumps(keys, key_times, method, eps=1e-4):
     e = eps * np.diff(kt).min()
     jumps, speeds = [], []
     for tk in kt[1:-1]:
-        q = core.sample(keys, kt, tk + e * np.array([-2, -1, 0, 1, 2]), method)
+        q = core.sample(keys, kt, tk + e * np.array([-2, -1, 0, 1, 2]), method, clamp)
         v = 2.0 * log_vec(core.multiply(core.conjugate(q[2]), q))
         wl = (4 * v[1] - v[0]) / (-2 * e)
         wr = (4 * v[3] - v[4]) / (2 * e)

@@ -105,3 +105,34 @@ def test_make_continuous_flips_only_signs(rng):
     assert np.all(np.einsum("...i,...i->...", c[:, 1:], c[:, :-1]) >= 0)
     assert np.all(same_rotation(c, q, 0))
     assert np.array_equal(c[:, 0], q[:, 0])
+
+
+@given(quats(), st.floats(1e-3, 1e3), st.tuples(*[st.floats(0.05, 20)] * 3))
+def test_from_matrix_reads_the_rotation_of_scaled_matrices(q, s, cols):
+    # matrix_world.to_3x3() of a scaled object: R·diag(sx, sy, sz), uniformly or per column.
+    r = core.to_matrix(q)
+    for m in (s * r, r * np.array(cols)):
+        assert same_rotation(core.from_matrix(m), core.normalize(q), 1e-9)
+
+
+def test_from_matrix_with_shear_uses_the_normalized_columns(rng):
+    # Independent oracle: the normalized columns of a sheared matrix, read with the w-pivot
+    # formula where Blender's pivot rule picks it (n22 ≥ 0, n00 ≥ −n11; the mathutils
+    # test covers the other pivots).
+    for q in random_unit(rng, 50):
+        q = np.where(q[:1] < 0, -q, q)
+        m = core.to_matrix(q) @ np.array([[1, 0.2, -0.1], [0, 1, 0.15], [0, 0, 1]]) * 3.0
+        n = m / np.linalg.norm(m, axis=0)
+        if n[2, 2] < 0 or n[0, 0] < -n[1, 1]:
+            continue
+        w = 0.5 * np.sqrt(1 + np.trace(n))
+        ref = np.array([w, (n[2, 1] - n[1, 2]) / (4 * w), (n[0, 2] - n[2, 0]) / (4 * w), (n[1, 0] - n[0, 1]) / (4 * w)])
+        assert same_rotation(core.from_matrix(m), ref / np.linalg.norm(ref), 1e-12)
+
+
+@pytest.mark.parametrize("m", [np.diag([1.0, 1.0, -1.0]), -np.eye(3) * 2, np.diag([1.0, 0.0, 1.0])])
+def test_from_matrix_refuses_reflections_and_singular_matrices(m):
+    with pytest.raises(ValueError, match="determinant .* positive determinant"):
+        core.from_matrix(m)
+    with pytest.raises(ValueError, match=r"m\[1\] has determinant"):
+        core.from_matrix(np.stack([np.eye(3), m]))

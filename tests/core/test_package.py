@@ -7,7 +7,8 @@ from conftest import random_unit
 
 EXPORTED = ["multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power",
             "rotate", "to_matrix", "from_matrix", "from_axis_angle", "to_axis_angle", "from_euler",
-            "to_euler", "angle_between", "make_continuous", "slerp", "squad", "sample"]
+            "to_euler", "angle_between", "make_continuous", "slerp", "squad", "sample",
+            "derivative", "angular_velocity"]
 
 
 def test_core_exports_the_documented_names():
