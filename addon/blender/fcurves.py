@@ -11,7 +11,8 @@ import numpy as np
 __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "rotation_path", "evaluate_channel",
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
-           "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves", "write_bezier_channels"]
+           "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves", "write_bezier_channels",
+           "write_bezier_keys"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
@@ -196,6 +197,40 @@ def write_bezier_channels(obj, data_path, frames, values, velocities, group="Obj
         kp.foreach_set("handle_left", hl)
         kp.foreach_set("handle_right", hr)
         kp.foreach_set("interpolation", bezier)
+        fc.update()
+
+
+_HANDLE_TYPES = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items
+
+
+def write_bezier_keys(obj, data_path, keys, aligned, group="Object Transforms"):
+    """Replace the keys of ``obj.<data_path>[i]`` with the Bezier keys ``keys``, in bulk.
+
+    ``keys`` has ``x`` (n,), ``y`` (n, channels) and handles ``lx``, ``ly``, ``rx``,
+    ``ry`` (as :class:`addon.core.hermite.BezierKeys`); ``aligned`` (n,) bool gives
+    ALIGNED handles (the curve is C1 there) or FREE ones (its slope jumps there).
+    Handle types are set before the handles, then ``fc.update()`` (Blender realigns
+    ALIGNED pairs, which are collinear already, and leaves FREE ones as they are).
+    """
+    n = len(keys.x)
+    types = np.where(np.asarray(aligned, dtype=bool), _HANDLE_TYPES["ALIGNED"].value,
+                     _HANDLE_TYPES["FREE"].value).astype(np.int32)
+    bezier = np.full(n, _INTERP["BEZIER"].value, dtype=np.int32)
+    co, hl, hr = (np.empty(2 * n, dtype=np.float32) for _ in range(3))
+    co[0::2], hl[0::2], hr[0::2] = keys.x, keys.lx, keys.rx
+    for i in range(keys.y.shape[1]):
+        fc = _ensure_fcurve(obj, data_path, i, group)
+        if len(fc.keyframe_points) != n:
+            fc.keyframe_points.clear()
+            fc.keyframe_points.add(n)
+        co[1::2], hl[1::2], hr[1::2] = keys.y[:, i], keys.ly[:, i], keys.ry[:, i]
+        kp = fc.keyframe_points
+        kp.foreach_set("co", co)
+        kp.foreach_set("interpolation", bezier)
+        kp.foreach_set("handle_left_type", types)
+        kp.foreach_set("handle_right_type", types)
+        kp.foreach_set("handle_left", hl)
+        kp.foreach_set("handle_right", hr)
         fc.update()
 
 

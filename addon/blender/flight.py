@@ -14,9 +14,10 @@ import numpy as np
 
 from .. import core
 from ..core.paths import LOCATION_INTERPOLATIONS, interpolate_locations, key_velocities
-from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
+from ..core.sparse import location_span_errors, reduce_keys
 from ..core.timing import TIMINGS, constant_speed_times
 from . import fcurves
+from .bake_rotation import bake_rotation
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
            "rotation_constraints", "bake", "restore", "key_poses_path", "write_key_pose_path"]
@@ -35,8 +36,8 @@ class BakeRequest:
 
     def __init__(self, method="SQUAD", timing="KEYED", tolerance_deg=0.0, subframes=1,
                  location_interpolation="SMOOTH", ease_in=0.0, ease_out=0.0,
-                 location_tolerance=0.001):
-        self.method, self.timing = method, timing
+                 location_tolerance=0.001, clamp=False):
+        self.method, self.timing, self.clamp = method, timing, bool(clamp)
         self.tolerance_deg, self.location_tolerance = float(tolerance_deg), float(location_tolerance)
         self.subframes = int(subframes)
         self.location_interpolation = location_interpolation
@@ -46,7 +47,8 @@ class BakeRequest:
     def from_settings(cls, s, **overrides):
         kw = dict(method=s.method, timing=s.timing, tolerance_deg=s.tolerance_deg,
                   subframes=s.subframes, location_interpolation=s.location_interpolation,
-                  ease_in=s.ease_in, ease_out=s.ease_out, location_tolerance=s.location_tolerance)
+                  ease_in=s.ease_in, ease_out=s.ease_out, location_tolerance=s.location_tolerance,
+                  clamp=s.clamp)
         kw.update(overrides)
         return cls(**kw)
 
@@ -131,17 +133,6 @@ def write_key_pose_path(obj, path):
         fcurves.write_channels(obj, "location", frames, locs)
 
 
-def _max_angle_deg(held, exact):
-    """Largest rotation angle between held (not normalized, as Blender normalizes) and exact."""
-    d = np.abs(np.einsum("ij,ij->i", held, exact)) / np.linalg.norm(held, axis=1)
-    return float(np.degrees(2.0 * np.arccos(np.minimum(d.min(), 1.0))))
-
-
-def _sample_times(first, last, subframes):
-    n = int(round((last - first) * subframes)) + 1
-    return first + np.arange(n) / subframes
-
-
 def _ensure_flight_action(obj):
     """Assign the object's flight action (created from its current action if needed)."""
     s = obj.qflight
@@ -203,11 +194,12 @@ def bake(obj, request, progress=None):
         result.warnings.append("constraints override the baked rotation: " + ", ".join(constrained))
 
     say(f"sampling {n} times with {request.method}")
-    t = _sample_times(frames[0], frames[-1], request.subframes)
+    t = core.sample_grid(frames, request.subframes)
+    n = len(t)
     curve_t = t
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out)
-    q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
+        curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out,
+                                       request.clamp)
     loc_keys = p = None
     if request.timing == "KEYED" and len(frames) > 1:
         # On the keys' own timing the location path needs keys at the key poses only:
@@ -216,32 +208,21 @@ def bake(obj, request, progress=None):
         loc_keys = key_poses_path(frames, locs, request.location_interpolation)
     else:
         p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
-    rot_idx = loc_idx = np.arange(n)
-    if request.tolerance_deg > 0 and n > 2:
-        say("choosing sparse keys")
+    loc_idx = np.arange(n)
+    if request.tolerance_deg > 0 and n > 2 and p is not None:
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
-        rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        if p is not None:
-            loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
+        loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
     n_loc = len(frames) if loc_keys is not None else len(loc_idx)
-    say(f"writing {len(rot_idx)} rotation and {n_loc} location keys")
+    say("choosing and writing the rotation keys")
     _ensure_flight_action(obj)
-    fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
+    plan, result.max_error_deg = bake_rotation(obj, quats, frames, t, request)
     if loc_keys is not None:
         write_key_pose_path(obj, loc_keys)
     else:
         fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
     obj.rotation_mode = "QUATERNION"
-
-    if len(rot_idx) == n:
-        # Every sample is a key and a curve evaluated at a key returns it: what Blender
-        # holds is the float32 value written, so the error is that rounding.
-        held = q.astype(np.float32).astype(np.float64)
-    else:
-        say("measuring the written curves")
-        held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
-    result.max_error_deg = _max_angle_deg(held, q)
+    rot_idx = plan.keys.x
     result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), n_loc
     result.seconds = time.perf_counter() - t_start
     return result

@@ -46,6 +46,10 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     # Bake settings (the defaults of qflight.bake).
     method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
                                    description="How the orientation is interpolated between key poses")
+    clamp: bpy.props.BoolProperty(
+        name="Clamp Overshoot", default=False,
+        description="SQUAD: limit the turn at each key pose so the camera never swings past a pose "
+                    "and back (as Auto Clamped handles against Auto); off is Shoemake's SQUAD")
     timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
     ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
                                      description="Fraction of the flight spent speeding up (Constant Speed)")

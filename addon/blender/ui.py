@@ -45,6 +45,8 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
 
         col = layout.column()
         col.prop(s, "method")
+        if s.method == "SQUAD":
+            col.prop(s, "clamp")
         col.prop(s, "timing")
         if s.timing == "CONSTANT_SPEED":
             sub = col.row(align=True)

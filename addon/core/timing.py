@@ -6,7 +6,7 @@ from ._checks import as_times
 from .sampling import prepare_keys, sample
 from .rotation import angle_between
 
-__all__ = ["TIMINGS", "ease_profile", "constant_speed_times"]
+__all__ = ["TIMINGS", "ease_profile", "ease_speed", "constant_speed_times", "constant_speed_velocity"]
 
 TIMINGS = ("KEYED", "CONSTANT_SPEED")
 
@@ -43,7 +43,57 @@ def ease_profile(tau, ease_in=0.0, ease_out=0.0):
     return s
 
 
-def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0):
+def ease_speed(tau, ease_in=0.0, ease_out=0.0):
+    """``ds/dτ`` of :func:`ease_profile`: the speed profile, its area 1 over ``[0, 1]``."""
+    ease_profile(np.zeros(1), ease_in, ease_out)                # validates the fractions
+    a, b = float(ease_in), float(ease_out)
+    tau = np.clip(as_times(tau, "tau"), 0.0, 1.0)
+    v = 1.0 / (1.0 - 0.5 * a - 0.5 * b)
+    out = np.full(tau.shape, v)
+    if a > 0:
+        out = np.where(tau < a, v * tau / a, out)
+    if b > 0:
+        out = np.where(tau > 1.0 - b, v * (1.0 - tau) / b, out)
+    return out
+
+
+def _arc_table(q, kt, method, clamp):
+    """Dense curve times and the angle turned up to each (the curve's arc length)."""
+    m = int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (kt[-1] - kt[0]))))
+    grid = np.linspace(kt[0], kt[-1], m)
+    dense = sample(q, kt, grid, method, clamp)
+    return grid, np.concatenate([[0.0], np.cumsum(angle_between(dense[:-1], dense[1:]))])
+
+
+def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0,
+                            clamp=False):
+    """Curve times (as :func:`constant_speed_times`) and ``dq/dt`` of the re-timed curve.
+
+    The re-timed curve turns at ``ease_speed · total / (t1 − t0)`` radians a frame
+    along the direction of the curve's own analytic ``dq/dτ``, so ``|dq/dt|`` is half
+    of that (unit quaternions turn at half the rotation angle).
+
+    Returns
+    -------
+    curve_times : ndarray, shape (n,)
+    dq_dt : ndarray, shape (n, 4), per output frame
+    """
+    from .derivatives import derivative
+
+    q, kt = prepare_keys(keys, key_times, method)
+    frames = as_times(frames, "frames")
+    curve_t = constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp)
+    if len(kt) < 2:
+        return curve_t, np.zeros(frames.shape + (4,))
+    _, arc = _arc_table(q, kt, method, clamp)
+    tau = np.clip((frames - kt[0]) / (kt[-1] - kt[0]), 0.0, 1.0)
+    rate = 0.5 * ease_speed(tau, ease_in, ease_out) * arc[-1] / (kt[-1] - kt[0])
+    d = derivative(q, kt, curve_t, method, clamp)
+    dn = np.linalg.norm(d, axis=-1, keepdims=True)
+    return curve_t, np.where(dn > 0, d / np.where(dn > 0, dn, 1.0), 0.0) * rate[..., None]
+
+
+def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False):
     """Curve times at which to sample so the flight turns at constant angular speed.
 
     The curve through the keys (``method``) is measured densely; the angle turned
@@ -57,6 +107,7 @@ def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, e
     keys, key_times : as for :func:`addon.core.sample`
     frames : array_like, shape (n,), output frames
     method : str
+    clamp : bool, SQUAD's overshoot limits (see :func:`addon.core.sample`)
 
     Returns
     -------
@@ -68,10 +119,7 @@ def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, e
     t0, t1 = kt[0], kt[-1]
     if len(kt) < 2:
         return np.full(frames.shape, t0)
-    m = int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (t1 - t0))))
-    grid = np.linspace(t0, t1, m)
-    dense = sample(q, kt, grid, method)
-    arc = np.concatenate([[0.0], np.cumsum(angle_between(dense[:-1], dense[1:]))])
+    grid, arc = _arc_table(q, kt, method, clamp)
     total = arc[-1]
     tau = np.clip((frames - t0) / (t1 - t0), 0.0, 1.0)
     progress = ease_profile(tau, ease_in, ease_out)

@@ -44,7 +44,7 @@ def test_every_frame_matches_the_core(cam, method):
     assert np.all(np.einsum("ij,ij->i", held[1:], held[:-1]) > 0)                          # sign-continuous
     for fc in fcs.values():
         assert len(fc.keyframe_points) == 97
-        assert {kp.interpolation for kp in fc.keyframe_points} == {"LINEAR"}
+        assert {kp.interpolation for kp in fc.keyframe_points} == {"BEZIER"}
     assert cam.rotation_mode == "QUATERNION"
 
 
@@ -66,14 +66,14 @@ def test_sparse_bake_error_measured_on_blenders_curves(registered, tol, capsys):
     fcurves.key_property(cam, "rotation_quaternion", frames, quats)
     run("capture_keys", cam)
     assert run("bake", cam, tolerance_deg=tol, subframes=2) == {"FINISHED"}
-    t = np.arange(1, 150.01, 0.5)
+    t = np.arange(1, 150.01, 0.125)
     exact = core.sample(quats, frames, t, "SQUAD")
     fcs = baked_curves(cam)
     held = np.array([[fcs[i].evaluate(f) for i in range(4)] for f in t])
     err = np.degrees(core.angle_between(held, exact)).max()
     keys = len(fcs[0].keyframe_points)
     with capsys.disabled():
-        print(f"\n  sparse bake at {tol}°: {keys} keys for {len(t)} samples (150 frames), "
+        print(f"\n  sparse bake at {tol}°: {keys} keys for 150 frames, "
               f"Blender-evaluated max error {err:.5f}°")
     assert err <= tol
     assert keys < 150 / 3                                     # far fewer keys than frames
@@ -83,7 +83,7 @@ def test_sparse_bake_error_measured_on_blenders_curves(registered, tol, capsys):
 
 def test_sparse_bake_on_a_fast_flight_still_holds_the_tolerance(cam):
     run("bake", cam, tolerance_deg=0.01, subframes=2)
-    t = np.arange(1, 97.01, 0.5)
+    t = np.arange(1, 97.01, 0.125)
     fcs = baked_curves(cam)
     held = np.array([[fcs[i].evaluate(f) for i in range(4)] for f in t])
     exact = core.sample(gimbal_dive().quaternions, gimbal_dive().frames, t, "SQUAD")

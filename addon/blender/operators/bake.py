@@ -9,7 +9,7 @@ from ..properties import LOCATION_ITEMS, METHOD_ITEMS, TIMING_ITEMS
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
 
 _SETTINGS = ("method", "timing", "tolerance_deg", "subframes", "location_interpolation",
-             "ease_in", "ease_out", "location_tolerance")
+             "ease_in", "ease_out", "location_tolerance", "clamp")
 
 
 def _active_editable(op, context):
@@ -27,6 +27,8 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD")
+    clamp: bpy.props.BoolProperty(name="Clamp Overshoot", default=False,
+                                  description="SQUAD: never swing past a key pose and back")
     timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
     tolerance_deg: bpy.props.FloatProperty(name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3)
     subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16)

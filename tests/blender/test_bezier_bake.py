@@ -1,0 +1,179 @@
+"""Bezier rotation bake: exact between frames, sparse within tolerance, measured on what Blender plays.
+
+Oracles: the core's curve evaluated independently of the bake (``core.sample`` on the
+check grid), Blender's own ``fcurve.evaluate`` and the depsgraph's ``matrix_world``
+at 8 subframes per frame.
+"""
+
+import bpy
+import numpy as np
+import pytest
+
+from addon import core
+from addon.blender import fcurves
+from addon.core.timing import constant_speed_times
+from flight_scene import evaluated_rotations, keyed_camera, run
+
+PER_FRAME = 8
+
+
+@pytest.fixture
+def cam(registered):
+    cam = keyed_camera()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    return cam
+
+
+def poses(obj):
+    """The captured key poses as the bake reads them (float32)."""
+    k = obj.qflight.keys
+    frames = np.array([p.frame for p in k])
+    order = np.argsort(frames)
+    return frames[order], np.array([tuple(p.rotation) for p in k])[order]
+
+
+def curves(obj):
+    return {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
+
+
+def held(obj, t):
+    fcs = curves(obj)
+    return np.array([list(map(fcs[i].evaluate, t.tolist())) for i in range(4)]).T
+
+
+def errors_deg(obj, method="SQUAD", clamp=False, times=None):
+    """Largest angle from the exact curve at 8 per frame: F-curves, depsgraph, and the grid."""
+    frames, quats = poses(obj)
+    t = core.sample_grid(frames, PER_FRAME) if times is None else times
+    exact = core.sample(quats, frames, t, method, clamp)
+    f_err = np.degrees(core.angle_between(held(obj, t), exact)).max()
+    d_err = np.degrees(core.angle_between(evaluated_rotations(obj, t), exact)).max()
+    return f_err, d_err
+
+
+def slopes_at_keys(fc, e=0.02):
+    """One-sided slopes of the evaluated curve at each inner key (second-order differences)."""
+    out = []
+    for kp in list(fc.keyframe_points)[1:-1]:
+        x, f = kp.co[0], fc.evaluate
+        out.append(((3 * f(x) - 4 * f(x - e) + f(x - 2 * e)) / (2 * e),
+                    (-3 * f(x) + 4 * f(x + e) - f(x + 2 * e)) / (2 * e)))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("method", list(core.METHODS))
+def test_dense_bake_is_exact_between_frames(cam, method):
+    assert run("bake", cam, method=method) == {"FINISHED"}
+    f_err, d_err = errors_deg(cam, method)
+    assert f_err < 0.01 and d_err < 0.01
+    frames, _ = poses(cam)
+    for fc in curves(cam).values():
+        kp = fc.keyframe_points
+        assert len(kp) == 97 and {k.interpolation for k in kp} == {"BEZIER"}
+        free = {k.co[0] for k in kp if k.handle_left_type == "FREE"}
+        aligned = {k.co[0] for k in kp if k.handle_left_type == "ALIGNED"}
+        assert {k.handle_right_type for k in kp if k.co[0] in free} <= {"FREE"}
+        # FREE exactly where the velocity jumps (SLERP at its inner key poses), else ALIGNED
+        assert free == (set(frames[1:-1]) if method == "SLERP" else set())
+        assert len(free) + len(aligned) == 97
+    # the reported figure is the one measured between frames, not the float32 rounding at them
+    assert cam.qflight.last_error_deg == pytest.approx(f_err, rel=0.05, abs=2e-6)
+
+
+def test_dense_linear_keys_would_miss_between_frames(cam):
+    # Sanity of the measure: the same keys as LINEAR (what the bake wrote before) are off
+    # by more than the 0.01° target between frames on this fast flight.
+    run("bake", cam)
+    fcs = curves(cam)
+    for fc in fcs.values():
+        for kp in fc.keyframe_points:
+            kp.interpolation = "LINEAR"
+        fc.update()
+    assert errors_deg(cam)[0] > 0.02
+
+
+@pytest.mark.parametrize("tol", [0.01, 0.05])
+def test_sparse_bake_within_tolerance_at_every_subframe(cam, tol):
+    assert run("bake", cam, tolerance_deg=tol) == {"FINISHED"}
+    f_err, d_err = errors_deg(cam)
+    assert f_err <= tol and d_err <= tol + 1e-5
+    assert cam.qflight.last_error_deg == pytest.approx(f_err, abs=1e-5)     # measured, same grid
+    frames, quats = poses(cam)
+    fc0 = curves(cam)[0]
+    key_frames = np.array([kp.co[0] for kp in fc0.keyframe_points])
+    assert np.isin(frames, key_frames).all()                               # the poses are keys
+    at_poses = held(cam, frames)
+    assert np.degrees(core.angle_between(at_poses, quats)).max() < 1e-4
+    assert len(key_frames) < 97 / 5
+    for fc in curves(cam).values():                                         # keys shared by all channels
+        assert [kp.co[0] for kp in fc.keyframe_points] == key_frames.tolist()
+        assert {kp.handle_left_type for kp in fc.keyframe_points} == {"ALIGNED"}
+        s = slopes_at_keys(fc)
+        assert np.abs(s[:, 0] - s[:, 1]).max() < 2e-4                      # C1 at every key
+
+
+def test_sparse_slerp_keeps_its_corners_free(cam):
+    run("bake", cam, method="SLERP", tolerance_deg=0.05)
+    f_err, d_err = errors_deg(cam, "SLERP")
+    assert f_err <= 0.05 and d_err <= 0.05 + 1e-5
+    frames, _ = poses(cam)
+    for fc in curves(cam).values():
+        types = {kp.co[0]: kp.handle_left_type for kp in fc.keyframe_points}
+        assert all(types[f] == "FREE" for f in frames[1:-1])
+        jumps = np.abs(np.diff(slopes_at_keys(fc), axis=1)).max()
+        assert jumps > 1e-3                                                # the corners are kept
+
+
+def test_a_key_inserted_by_hand_keeps_the_curve_smooth(cam):
+    run("bake", cam, tolerance_deg=0.05)
+    before = errors_deg(cam)[0]
+    fcs = curves(cam)
+    frames = [kp.co[0] for kp in fcs[0].keyframe_points]
+    between = next(f + 3.0 for f, g in zip(frames, frames[1:]) if g - f > 6)
+    bpy.context.scene.frame_set(int(between))
+    cam.keyframe_insert("rotation_quaternion", frame=between)               # as an animator does
+    assert len(fcs[0].keyframe_points) == len(frames) + 1
+    for fc in fcs.values():
+        s = slopes_at_keys(fc)
+        assert np.abs(s[:, 0] - s[:, 1]).max() < 2e-4
+    assert errors_deg(cam)[0] <= max(before, 0.05) + 1e-4
+
+
+def test_clamp_overshoot_follows_the_clamped_curve(registered):
+    # Pan right 60° then back 50°: Shoemake's SQUAD swings past the turning pose.
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = "QUATERNION"
+    frames = np.array([1.0, 11.0, 21.0])
+    quats = core.from_axis_angle([0, 0, 1], np.radians([0, 60, 10]))
+    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    run("capture_keys", cam)
+    for clamp in (False, True):
+        assert run("bake", cam, clamp=clamp, tolerance_deg=0.01) == {"FINISHED"}
+        f_err, d_err = errors_deg(cam, clamp=clamp)
+        assert f_err <= 0.01 and d_err <= 0.01 + 1e-5
+        t = core.sample_grid(frames, PER_FRAME)
+        swing = np.degrees(core.angle_between(quats[0], evaluated_rotations(cam, t))).max()
+        assert (swing <= 60 + 0.01) if clamp else (swing > 60.03)
+
+
+def test_constant_speed_dense_bake_is_exact_between_frames(cam):
+    run("bake", cam, timing="CONSTANT_SPEED", ease_in=0.2, ease_out=0.2)
+    frames, quats = poses(cam)
+    t = core.sample_grid(frames, PER_FRAME)
+    exact = core.sample(quats, frames, constant_speed_times(quats, frames, t, "SQUAD", 0.2, 0.2))
+    assert np.degrees(core.angle_between(held(cam, t), exact)).max() < 0.01
+
+
+def test_fractional_key_frames_and_subframes(registered):
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = "QUATERNION"
+    frames = np.array([1.0, 7.5, 20.25, 31.0])
+    quats = core.from_euler(np.radians([(80, 0, 0), (70, 20, 40), (60, 0, 110), (75, -10, 150)]), "XYZ")
+    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    run("capture_keys", cam)
+    run("bake", cam, subframes=2)
+    key_frames = [kp.co[0] for kp in curves(cam)[0].keyframe_points]
+    assert set(frames) <= set(key_frames)
+    assert max(errors_deg(cam)) < 0.01
