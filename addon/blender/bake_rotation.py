@@ -17,15 +17,22 @@ import numpy as np
 
 from .. import core
 from ..core.bezier_fit import ExactCurve, fit_keys
+from ..core.derivatives import sample_with_derivative
 from ..core.hermite import bezier_keys
 from ..core.timing import constant_speed_times, constant_speed_velocity
 from . import fcurves
 
-__all__ = ["CHECK_PER_FRAME", "RotationKeys", "exact_curve", "plan_keys", "write_keys",
+__all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "exact_curve", "plan_keys", "write_keys",
            "measure_error_deg", "bake_rotation"]
 
-# Check times per frame at which a bake is held to its tolerance and measured.
+# Check times per frame at which a bake is held to its tolerance and measured (a power
+# of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
 CHECK_PER_FRAME = 8
+
+
+def check_per_frame(subframes):
+    """Check times per frame for a bake at ``subframes`` samples a frame: a power of two, ≥ 8."""
+    return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
 # Margin kept below the tolerance by the fit (float32 rounding and Blender's own solve).
 _MARGIN = 0.98
 _PATH = "rotation_quaternion"
@@ -47,12 +54,14 @@ def _exact(quats, frames, times, request):
         curve_t, d = constant_speed_velocity(quats, frames, times, method, request.ease_in,
                                              request.ease_out, clamp)
         return core.sample(quats, frames, curve_t, method, clamp), d, d, np.zeros(len(times), bool)
-    q = core.sample(quats, frames, times, method, clamp)
-    right = core.derivative(quats, frames, times, method, clamp, side="right")
-    left = core.derivative(quats, frames, times, method, clamp, side="left")
+    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right")
     corners = np.zeros(len(times), bool)
+    left = right
     if method == "SLERP" and len(frames) > 2:
+        # SQUAD is C1; SLERP's velocity jumps at its inner key poses, and only there.
         corners = np.isin(times, frames[1:-1])
+        left = right.copy()
+        left[corners] = core.derivative(quats, frames, times[corners], method, side="left")
     return q, left, right, corners
 
 
@@ -66,7 +75,7 @@ def _exact_values(quats, frames, times, request):
 def exact_curve(quats, frames, t, request):
     """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`."""
     q, left, right, corners = _exact(quats, frames, t, request)
-    tc = np.union1d(core.sample_grid(frames, CHECK_PER_FRAME), t)
+    tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
     qc = _exact_values(quats, frames, tc, request)
     curve = ExactCurve(t, q, left, right, tc, qc)
     curve.corners = corners
@@ -93,14 +102,25 @@ def write_keys(obj, plan):
     fcurves.write_bezier_keys(obj, _PATH, plan.keys, plan.aligned)
 
 
-def measure_error_deg(obj, tc, qc):
+def measure_error_deg(obj, tc, qc, per_frame=CHECK_PER_FRAME):
     """Largest angle (degrees) between what ``obj``'s written rotation F-curves give at
-    ``tc`` (Blender's ``fcurve.evaluate``, normalized as Blender does) and ``qc``."""
-    curves = {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == _PATH}
+    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``.
+
+    Times on the ``1/per_frame`` lattice are evaluated in bulk by Blender
+    (:func:`fcurves.sample_curves`, the same numbers as ``fcurve.evaluate``), the
+    others (key times between steps) one by one with ``fcurve.evaluate``.
+    """
+    found = {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == _PATH}
+    curves = [found[i] for i in range(4)]
+    k = tc * per_frame
+    on = k == np.round(k)
     held = np.empty((len(tc), 4))
-    frames = tc.tolist()
-    for i in range(4):
-        held[:, i] = list(map(curves[i].evaluate, frames))
+    if on.any():
+        steps, values = fcurves.sample_curves(curves, per_frame, tc[on][0], tc[on][-1])
+        held[on] = values[(np.round(k[on]) - np.round(steps[0] * per_frame)).astype(int)]
+    off = tc[~on].tolist()
+    for i, fc in enumerate(curves):
+        held[~on, i] = list(map(fc.evaluate, off))
     return float(np.degrees(core.angle_between(held, qc).max()))
 
 
@@ -108,4 +128,4 @@ def bake_rotation(obj, quats, frames, t, request):
     """Plan, write and measure the rotation keys. Returns ``(plan, max_error_deg)``."""
     plan = plan_keys(quats, frames, t, request)
     write_keys(obj, plan)
-    return plan, measure_error_deg(obj, plan.tc, plan.qc)
+    return plan, measure_error_deg(obj, plan.tc, plan.qc, check_per_frame(request.subframes))

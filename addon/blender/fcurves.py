@@ -12,7 +12,7 @@ __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "rotation_pat
            "evaluate_curves", "key_property", "keyed_rotations", "assign_action",
            "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
            "rotations_to_quaternions", "read_keys", "ensure_action", "copy_curves", "write_bezier_channels",
-           "write_bezier_keys"]
+           "write_bezier_keys", "sample_curves"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 ROTATION_PATHS = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle")
@@ -232,6 +232,61 @@ def write_bezier_keys(obj, data_path, keys, aligned, group="Object Transforms"):
         kp.foreach_set("handle_left", hl)
         kp.foreach_set("handle_right", hr)
         fc.update()
+
+
+def _scratch_collection(action):
+    """An F-curve collection of ``action`` owned by no object (a slot of its own on 4.4+)."""
+    if not _SLOTTED:
+        return action.fcurves
+    slot = action.slots.new(id_type="OBJECT", name="Sampling")
+    strip = action.layers.new("Sampling").strips.new(type="KEYFRAME")
+    return strip.channelbag(slot, ensure=True).fcurves
+
+
+def sample_curves(curves, per_frame, start, end):
+    """Blender's own evaluation of ``curves`` at every ``1/per_frame`` frame in [start, end].
+
+    ``fcurve.evaluate`` costs about 0.4 µs a call and has no bulk form, but
+    ``convert_to_samples`` evaluates a curve at whole frames in C. So each curve's keys
+    and handles, read back as stored, are copied into a scratch action with their
+    frames multiplied by ``per_frame`` (a power of two: exact in float32), sampled at
+    whole frames there, and the scratch action is removed. Handle types are FREE in
+    the copy, so nothing is recalculated: the copy has the very control points.
+
+    Returns
+    -------
+    times : ndarray, shape (m,), the steps ``k / per_frame`` in [start, end]
+    values : ndarray, shape (m, len(curves))
+    """
+    if per_frame < 1 or per_frame & (per_frame - 1):
+        raise ValueError(f"per_frame must be a power of two, got {per_frame}")
+    lo, hi = int(np.ceil(start * per_frame)), int(np.floor(end * per_frame))
+    m = hi - lo + 1
+    out = np.empty((m, len(curves)))
+    action = bpy.data.actions.new("qflight sampling")
+    try:
+        scratch = _scratch_collection(action)
+        pts = np.empty(2 * m, dtype=np.float32)
+        for c, src in enumerate(curves):
+            n = len(src.keyframe_points)
+            dst = scratch.new("qflight_sampling", index=c)
+            dst.keyframe_points.add(n)
+            for name, width, dtype in _KEY_FIELDS:
+                buf = np.empty(width * n, dtype=dtype)
+                src.keyframe_points.foreach_get(name, buf)
+                if width == 2:
+                    buf[0::2] *= per_frame
+                elif name.endswith("_type"):
+                    buf[:] = _HANDLE_TYPES["FREE"].value
+                dst.keyframe_points.foreach_set(name, buf)
+            dst.extrapolation = src.extrapolation
+            dst.update()
+            dst.convert_to_samples(lo, hi + 1)          # the end is exclusive
+            dst.sampled_points.foreach_get("co", pts)
+            out[:, c] = pts[1::2]
+    finally:
+        bpy.data.actions.remove(action)
+    return np.arange(lo, hi + 1) / per_frame, out
 
 
 def read_keys(obj, data_path, length):

@@ -34,7 +34,7 @@ from ._checks import as_times
 from .algebra import hamilton
 from .sampling import prepare_keys
 
-__all__ = ["derivative", "angular_velocity", "SIDES"]
+__all__ = ["derivative", "sample_with_derivative", "angular_velocity", "SIDES"]
 
 SIDES = ("right", "left")
 _SERIES_BELOW = 1e-3
@@ -95,7 +95,42 @@ def _squad_du(q, kt, t, seg, clamp):
     f2, g2 = _ratio(k, theta, sin_t)
     df1 = -dk * g1 - _F(1.0 - k, theta, sin_t) * dc
     df2 = dk * g2 - _F(k, theta, sin_t) * dc
-    return (df1[:, None] * A + f1[:, None] * dA + df2[:, None] * B + f2[:, None] * dB)
+    q_t = f1[:, None] * A + f2[:, None] * B
+    return q_t, (df1[:, None] * A + f1[:, None] * dA + df2[:, None] * B + f2[:, None] * dB)
+
+
+def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):
+    """The curve and its time derivative at ``times`` in one pass: ``(q, dq/dt)``.
+
+    ``q`` equals :func:`addon.core.sample`'s to rounding (the same tracks, summed as
+    ``f₁ A + f₂ B``); see :func:`derivative` for the arguments.
+
+    Returns
+    -------
+    q : ndarray, shape times.shape + (4,)
+    dq_dt : ndarray, shape times.shape + (4,), per frame
+    """
+    if side not in SIDES:
+        raise ValueError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
+    q, kt = prepare_keys(keys, key_times, method)
+    t_in = as_times(times)
+    shape = t_in.shape
+    t = t_in.ravel()
+    if len(q) == 1 or len(t) == 0:
+        return (np.broadcast_to(q[0], (len(t), 4)).reshape(shape + (4,)).copy(),
+                np.zeros(shape + (4,)))
+    seg, outside = _segments(kt, t, side)
+    h = np.diff(kt)
+    tc = np.clip(t, kt[0], kt[-1])
+    if method == "SLERP":
+        p, theta = great_circle(q[:-1], q[1:])
+        u = (tc - kt[seg]) / h[seg]
+        val, du = _track(q[:-1][seg], p[seg], theta[seg], u)
+    else:
+        val, du = _squad_du(q, kt, tc, seg, clamp)
+    out = du / h[seg][:, None]
+    out[outside] = 0.0
+    return val.reshape(shape + (4,)), out.reshape(shape + (4,))
 
 
 def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):
@@ -114,26 +149,7 @@ def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"
     ndarray, shape times.shape + (4,)
         Tangent to the unit sphere at ``sample(...)``'s point (``q · dq/dt = 0``).
     """
-    if side not in SIDES:
-        raise ValueError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
-    q, kt = prepare_keys(keys, key_times, method)
-    t_in = as_times(times)
-    shape = t_in.shape
-    t = t_in.ravel()
-    out = np.zeros((len(t), 4))
-    if len(q) == 1 or len(t) == 0:
-        return out.reshape(shape + (4,))
-    seg, outside = _segments(kt, t, side)
-    h = np.diff(kt)
-    if method == "SLERP":
-        p, theta = great_circle(q[:-1], q[1:])
-        u = (t - kt[seg]) / h[seg]
-        _, du = _track(q[:-1][seg], p[seg], theta[seg], u)
-    else:
-        du = _squad_du(q, kt, t, seg, clamp)
-    out = du / h[seg][:, None]
-    out[outside] = 0.0
-    return out.reshape(shape + (4,))
+    return sample_with_derivative(keys, key_times, times, method, clamp, side)[1]
 
 
 def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="right", body=False):

@@ -177,3 +177,18 @@ def test_fractional_key_frames_and_subframes(registered):
     key_frames = [kp.co[0] for kp in curves(cam)[0].keyframe_points]
     assert set(frames) <= set(key_frames)
     assert max(errors_deg(cam)) < 0.01
+
+
+@pytest.mark.parametrize("tol", [0.0, 0.05])
+def test_bulk_sampling_is_blenders_own_evaluation(cam, tol):
+    # The measurement reads Blender's evaluation in bulk: the very numbers fcurve.evaluate gives.
+    run("bake", cam, tolerance_deg=tol)
+    fcs = [curves(cam)[i] for i in range(4)]
+    actions = len(bpy.data.actions)
+    t, values = fcurves.sample_curves(fcs, 8, 1.0, 97.0)
+    assert len(t) == 96 * 8 + 1 and t[0] == 1.0 and t[-1] == 97.0
+    direct = np.array([list(map(fc.evaluate, t.tolist())) for fc in fcs]).T
+    assert np.array_equal(values, direct)
+    assert len(bpy.data.actions) == actions                       # the scratch action is gone
+    with pytest.raises(ValueError, match="power of two"):
+        fcurves.sample_curves(fcs, 6, 1.0, 97.0)
