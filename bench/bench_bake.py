@@ -5,13 +5,17 @@ Run with ``make bench-bake`` (the bpy 5.0.1 venv), or any bpy Python:
 every frame; medians of 5 repeats, all in this one process:
 
 - bare bulk write: ``keyframe_points.add`` + ``foreach_set`` (+ ``update``) of the same
-  keys the bake writes (rotation at every frame on 4 channels; location at the 50 key
-  poses on 3, Bezier for SMOOTH), precomputed, into a fresh action: the floor for any bake;
-- ``qflight.bake`` (EXEC_DEFAULT, tolerance 0), for both location modes: sampling, the
-  location path, the flight action, the bulk write and the error of what Blender holds;
+  keys the bake writes (Bezier rotation keys with handles at every frame on 4 channels;
+  location at the 50 key poses on 3, Bezier for SMOOTH), precomputed, into a fresh
+  action: the floor for any bake;
+- the rotation keying alone (the curve and its derivative, the handles, the write);
+- the measurement alone: Blender's own evaluation of the written rotation curves at
+  8 check times a frame (80,000 times, 4 channels) against the exact curve;
+- ``qflight.bake`` (EXEC_DEFAULT, tolerance 0), for both location modes: all of it;
 - ``nla.bake`` (Bake Action) over the same frames and channels, of the user's own
   Euler animation: what Blender offers instead;
-- the sparse bake at 0.01°: keys written, Blender-evaluated error and time.
+- the sparse selection of key frames over the 10,000 frames (``fit_keys``) at 0.01° and
+  0.05°, and the whole sparse bake: keys written, Blender-evaluated error and time.
 """
 
 import os
@@ -26,7 +30,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import addon  # noqa: E402
 from addon import core  # noqa: E402
 from addon.core.paths import key_velocities  # noqa: E402
+from addon.core.bezier_fit import fit_keys  # noqa: E402
 from addon.blender import fcurves  # noqa: E402
+from addon.blender import bake_rotation as br  # noqa: E402
+from addon.blender.flight import BakeRequest  # noqa: E402
 
 FRAMES, POSES, REPEATS = 10_000, 50, 5
 
@@ -71,8 +78,9 @@ def main():
         kf = np.array([p.frame for p in s.keys])
         kq = np.array([tuple(p.rotation) for p in s.keys])
         kl = np.array([tuple(p.location) for p in s.keys])
-        t = np.arange(kf[0], kf[-1] + 1)
-        q = np.ascontiguousarray(core.sample(kq, kf, t, "SQUAD"))
+        t = core.sample_grid(kf, 1)
+        dense = BakeRequest(method="SQUAD")
+        plan = br.plan_keys(kq, kf, t, dense)
 
         bare_obj = bpy.data.objects.new("Bare", None)
         bpy.context.scene.collection.objects.link(bare_obj)
@@ -89,12 +97,25 @@ def main():
         def bare(mode):
             """The same keys as the bake writes, written bare: rotation every sample,
             location at the key poses (Bezier handles for SMOOTH, LINEAR otherwise)."""
-            fcurves.write_channels(bare_obj, "rotation_quaternion", t, q)
+            fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned)
             if mode == "SMOOTH":
                 fcurves.write_bezier_channels(bare_obj, "location", kf, kl, vel)
             else:
                 fcurves.write_channels(bare_obj, "location", kf, kl)
         t_bare = {m: median(lambda m=m: bare(m), setup=fresh_action) for m in ("SMOOTH", "LINEAR")}
+        t_bare_rot = median(lambda: fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys,
+                                                              plan.aligned), setup=fresh_action)
+        t_keying = median(lambda: br.write_keys(bare_obj, br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
+        tc, qc = br.check_values(kq, kf, t, dense)
+        br.write_keys(bare_obj, plan)
+        t_measure = median(lambda: br.measure_error_deg(bare_obj, tc, qc))
+        t_measure_check = median(lambda: br.check_values(kq, kf, t, dense))
+        fits = {}
+        for tol in (0.01, 0.05):
+            curve = br.exact_curve(kq, kf, t, BakeRequest(tolerance_deg=tol))
+            keyed = np.searchsorted(t, kf)
+            fits[tol] = (median(lambda: fit_keys(curve, tol, keyed), repeats=3),
+                         len(fit_keys(curve, tol, keyed)[0]))
         t_bake = {m: median(lambda m=m: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
                                             location_interpolation=m)) for m in ("SMOOTH", "LINEAR")}
         keys = s.last_keys
@@ -135,10 +156,18 @@ def main():
         t_sparse = median(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.01), repeats=3)
         print(f"\nBlender {bpy.app.version_string}: {FRAMES:,}-frame flight, {POSES} key poses, SQUAD, every frame")
         print(f"  ({keys} rotation keys on 4 channels; location exact with {len(kf)} keys on 3 channels)")
+        print(f"  rotation: bare bulk write of the Bezier keys {t_bare_rot * 1e3:6.1f} ms, keying (curve, derivative, "
+              f"handles, write) {t_keying * 1e3:6.1f} ms = {t_keying / t_bare_rot:4.2f}x (target <= 1.5x)")
+        print(f"  measuring Blender's evaluation at {len(tc):,} check times x 4 channels {t_measure * 1e3:6.1f} ms "
+              f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms)")
+        for tol, (secs, nk) in fits.items():
+            print(f"  sparse selection of the 10,000 frames at {tol} deg: {secs * 1e3:6.1f} ms, {nk} keys "
+                  f"(target < 150 ms)")
         for m in ("SMOOTH", "LINEAR"):
             print(f"  location {m}: bare bulk write of the same keys {t_bare[m] * 1e3:6.1f} ms, qflight.bake "
                   f"{t_bake[m] * 1e3:6.1f} ms = {t_bake[m] / t_bare[m]:4.2f}x (target <= 1.5x); "
-                  f"nla.bake {t_nla / t_bake[m]:5.1f}x slower (target >= 30x)")
+                  f"nla.bake {t_nla / t_bake[m]:5.1f}x slower (target >= 30x); nla.bake / keying alone "
+                  f"{t_nla / t_keying:5.1f}x")
         print(f"  nla.bake (Bake Action), location+rotation {t_nla * 1e3:.1f} ms; "
               f"its default channels {t_nla_default * 1e3:.1f} ms")
         print(f"  sparse bake at 0.01 deg       {t_sparse * 1e3:8.1f} ms  {s.last_keys} rotation keys, "

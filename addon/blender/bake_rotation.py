@@ -22,8 +22,8 @@ from ..core.hermite import bezier_keys
 from ..core.timing import constant_speed_times, constant_speed_velocity
 from . import fcurves
 
-__all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "exact_curve", "plan_keys", "write_keys",
-           "measure_error_deg", "bake_rotation"]
+__all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
+           "plan_keys", "write_keys", "measure_error_deg", "bake_rotation"]
 
 # Check times per frame at which a bake is held to its tolerance and measured (a power
 # of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
@@ -72,29 +72,42 @@ def _exact_values(quats, frames, times, request):
     return core.sample(quats, frames, times, request.method, request.clamp)
 
 
+def check_values(quats, frames, t, request):
+    """The check grid (:func:`check_per_frame` a frame, the samples ``t`` and the key times)
+    and the exact curve there: ``(tc (m,), qc (m, 4))``."""
+    tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
+    return tc, _exact_values(quats, frames, tc, request)
+
+
 def exact_curve(quats, frames, t, request):
     """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`."""
     q, left, right, corners = _exact(quats, frames, t, request)
-    tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
-    qc = _exact_values(quats, frames, tc, request)
-    curve = ExactCurve(t, q, left, right, tc, qc)
+    curve = ExactCurve(t, q, left, right, *check_values(quats, frames, t, request))
     curve.corners = corners
     return curve
 
 
 def plan_keys(quats, frames, t, request):
-    """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`."""
+    """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
+
+    A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
+    :func:`bake_rotation` measures it.
+    """
     t0 = time.perf_counter()
-    curve = exact_curve(quats, frames, t, request)
     n = len(t)
     if request.tolerance_deg > 0 and n > 2:
+        curve = exact_curve(quats, frames, t, request)
+        q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
+                                           curve.tc, curve.qc)
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
         tol = _MARGIN * request.tolerance_deg - 1e-5
         keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
     else:
-        keep, lam_l, lam_r = np.arange(n), 1.0, 1.0
-    keys = bezier_keys(t[keep], curve.q[keep], curve.left[keep], curve.right[keep], lam_l, lam_r)
-    return RotationKeys(keys, ~curve.corners[keep], curve.tc, curve.qc, time.perf_counter() - t0)
+        q, left, right, corners = _exact(quats, frames, t, request)
+        tc = qc = None
+        keep, lam_l, lam_r = slice(None), 1.0, 1.0
+    keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
+    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0)
 
 
 def write_keys(obj, plan):
@@ -128,4 +141,6 @@ def bake_rotation(obj, quats, frames, t, request):
     """Plan, write and measure the rotation keys. Returns ``(plan, max_error_deg)``."""
     plan = plan_keys(quats, frames, t, request)
     write_keys(obj, plan)
+    if plan.tc is None:
+        plan.tc, plan.qc = check_values(quats, frames, t, request)
     return plan, measure_error_deg(obj, plan.tc, plan.qc, check_per_frame(request.subframes))

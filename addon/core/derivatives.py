@@ -18,7 +18,8 @@ SQUAD, ``q = f₁ A + f₂ B`` with the key track ``A(u)``, the control track ``
 
 ``F`` tends to ``k(1 − k²)/3`` as ``θ → 0`` (where ``A`` meets ``B``, as at the end
 keys, whose controls are the keys); below ``θ = 10⁻³`` its series
-``k(1 − k²)/3 + θ² k(1 − k²)(4 − k²)/30`` is used, exact to about 1e-13.
+``k(1 − k²)/3 + θ² k(1 − k²)(4 − k²)/30`` is used (and ``sin kθ / sin θ``,
+``θ cos kθ / sin θ`` by theirs), exact to about 1e-13.
 
 At a key time the curve has two one-sided derivatives (they differ for SLERP):
 ``side='right'`` gives the one of the segment starting there (as ``sample`` assigns
@@ -49,54 +50,60 @@ def _segments(kt, t, side):
     return seg, outside
 
 
-def _track(base, perp, theta, u):
-    """Point and u-derivative of the tracks ``cos(uθ) base + sin(uθ) perp`` (n, 4)."""
-    phi = (u * theta)[:, None]
+def _track(base, perp, theta, seg, u):
+    """Point and u-derivative of the tracks ``cos(uθ) base + sin(uθ) perp``, component-major.
+
+    ``base``, ``perp`` (4, S) per segment, ``theta`` (S,); ``seg``, ``u`` (n,). Returns two (4, n).
+    """
+    th = theta[seg]
+    phi = u * th
     c, s = np.cos(phi), np.sin(phi)
-    return c * base + s * perp, theta[:, None] * (c * perp - s * base)
+    b, p = np.take(base, seg, axis=1), np.take(perp, seg, axis=1)
+    return c * b + s * p, th * (c * p - s * b)
 
 
-def _F(k, theta, sin_t):
-    """(k cos kθ sin θ − sin kθ cos θ) / sin³θ, with its series for small θ."""
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+
+
+def _outer_weights(x, theta, sin_t, cos_t):
+    """For the outer SLERP weight at fraction ``x``: ``sin(xθ)/sin θ``, ``θ cos(xθ)/sin θ`` and
+    ``F(x, θ) = (x cos xθ sin θ − sin xθ cos θ)/sin³θ`` (its series below θ = 1e-3)."""
+    cx, sx = np.cos(x * theta), np.sin(x * theta)
     small = theta < _SERIES_BELOW
     st = np.where(small, 1.0, sin_t)
-    direct = (k * np.cos(k * theta) * sin_t - np.sin(k * theta) * np.cos(theta)) / st ** 3
-    k2 = k * k
-    series = k * (1 - k2) / 3.0 + theta ** 2 * k * (1 - k2) * (4 - k2) / 30.0
-    return np.where(small, series, direct)
-
-
-def _ratio(x, theta, sin_t):
-    """sin(xθ)/sin θ and θ cos(xθ)/sin θ, finite at θ = 0 (where they are x and 1)."""
-    tiny = sin_t < 1e-300
-    st = np.where(tiny, 1.0, sin_t)
-    r = np.where(tiny, x, np.sin(x * theta) / st)
-    d = np.where(tiny, 1.0, theta * np.cos(x * theta) / st)
-    return r, d
+    ratio, slope = sx / st, theta * cx / st
+    F = (x * cx * sin_t - sx * cos_t) / st ** 3
+    if small.any():                       # A meets B: near the end keys
+        xs, ts = x[small], theta[small] ** 2
+        x2 = xs * xs
+        ratio[small] = xs * (1.0 + (1.0 - x2) * ts / 6.0)
+        slope[small] = 1.0 + (1.0 - 3.0 * x2) * ts / 6.0
+        F[small] = xs * (1 - x2) / 3.0 + ts * xs * (1 - x2) * (4 - x2) / 30.0
+    return ratio, slope, F
 
 
 def _squad_du(q, kt, t, seg, clamp):
+    """SQUAD and its u-derivative at ``t`` (segments ``seg``), component-major (4, n)."""
     from .squad import squad_controls
 
     a, b = squad_controls(q, kt, clamp)
     p1, th1 = great_circle(q[:-1], q[1:])
     p2, th2 = great_circle(a, b)
     u = (t - kt[seg]) / np.diff(kt)[seg]
-    A, dA = _track(q[:-1][seg], p1[seg], th1[seg], u)
-    B, dB = _track(a[seg], p2[seg], th2[seg], u)
-    c = np.einsum("ij,ij->i", A, B)
-    d = B - c[:, None] * A
-    s = np.sqrt(np.einsum("ij,ij->i", d, d))
+    A, dA = _track(q[:-1].T, p1.T, th1, seg, u)
+    B, dB = _track(a.T, p2.T, th2, seg, u)
+    c = _dot(A, B)
+    d = B - c * A
+    s = np.sqrt(_dot(d, d))
     theta = np.arctan2(s, c)
-    sin_t = np.sin(theta)
-    dc = np.einsum("ij,ij->i", dA, B) + np.einsum("ij,ij->i", A, dB)
+    dc = _dot(dA, B) + _dot(A, dB)
     k, dk = 2.0 * u * (1.0 - u), 2.0 - 4.0 * u
-    f1, g1 = _ratio(1.0 - k, theta, sin_t)
-    f2, g2 = _ratio(k, theta, sin_t)
-    df1 = -dk * g1 - _F(1.0 - k, theta, sin_t) * dc
-    df2 = dk * g2 - _F(k, theta, sin_t) * dc
-    q_t = f1[:, None] * A + f2[:, None] * B
-    return q_t, (df1[:, None] * A + f1[:, None] * dA + df2[:, None] * B + f2[:, None] * dB)
+    f1, g1, F1 = _outer_weights(1.0 - k, theta, s, c)
+    f2, g2, F2 = _outer_weights(k, theta, s, c)
+    df1 = -dk * g1 - F1 * dc
+    df2 = dk * g2 - F2 * dc
+    return f1 * A + f2 * B, df1 * A + f1 * dA + df2 * B + f2 * dB
 
 
 def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):
@@ -125,12 +132,12 @@ def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, 
     if method == "SLERP":
         p, theta = great_circle(q[:-1], q[1:])
         u = (tc - kt[seg]) / h[seg]
-        val, du = _track(q[:-1][seg], p[seg], theta[seg], u)
+        val, du = _track(np.ascontiguousarray(q[:-1].T), np.ascontiguousarray(p.T), theta, seg, u)
     else:
         val, du = _squad_du(q, kt, tc, seg, clamp)
-    out = du / h[seg][:, None]
-    out[outside] = 0.0
-    return val.reshape(shape + (4,)), out.reshape(shape + (4,))
+    du /= h[seg]
+    du[:, outside] = 0.0
+    return val.T.reshape(shape + (4,)), du.T.reshape(shape + (4,))
 
 
 def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):

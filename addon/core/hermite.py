@@ -89,8 +89,11 @@ def segment_values(px, py, t):
     x0, x1, x2, x3 = px
     tc = np.clip(t, x0, x3)
     s = np.clip((tc - x0) / (x3 - x0), 0.0, 1.0)
-    for _ in range(4):                      # Newton, from the linear guess (exact for λ = 1)
+    eps = 1e-12 * max(1.0, float(np.max(np.abs(x3))))
+    for _ in range(8):                      # Newton, from the linear guess (exact for λ = 1)
         f = _bezier(x0, x1, x2, x3, s) - tc
+        if np.max(np.abs(f)) <= eps:
+            break
         d = _bezier_ds(x0, x1, x2, x3, s)
         s = np.clip(s - f / np.where(d > 0, d, 1.0), 0.0, 1.0)
     return _bezier(*py, s[..., None])

@@ -7,7 +7,7 @@ from hypothesis import given, strategies as st
 from scipy.spatial.transform import Rotation, RotationSpline
 
 from addon import core
-from addon.core.derivatives import derivative, angular_velocity
+from addon.core.derivatives import derivative, angular_velocity, sample_with_derivative
 from conftest import random_unit
 from flight_helpers import body_velocity
 
@@ -100,3 +100,15 @@ def test_holds_outside_and_shapes(rng):
     assert np.all(derivative(keys[:1], [3.0], [1.0, 3.0, 5.0]) == 0)
     with pytest.raises(ValueError, match="side"):
         derivative(keys, kt, [1.0], side="middle")
+
+
+def test_values_of_the_one_pass_equal_sample_near_the_end_keys(rng):
+    # sample_with_derivative gives the curve too; near the end keys the outer SLERP's
+    # weights come from their series, which must be as exact as sample's formula.
+    keys = random_unit(rng, 5)
+    kt = np.array([0.0, 10.0, 20.0, 30.0, 40.0])
+    t = np.concatenate([np.geomspace(1e-9, 1.0, 60), 40 - np.geomspace(1e-9, 1.0, 60), np.linspace(0, 40, 81)])
+    for method in core.METHODS:
+        q, dq = sample_with_derivative(keys, kt, t, method)
+        assert np.abs(q - core.sample(keys, kt, t, method)).max() < 1e-14
+        assert np.allclose(dq, derivative(keys, kt, t, method), rtol=0, atol=0)
