@@ -49,6 +49,20 @@ def median(fn, repeats=REPEATS, setup=None):
     return statistics.median(times)
 
 
+def paired(fa, fb, repeats=9, setup=None):
+    """Medians of ``fa`` and ``fb`` timed alternately, and the median of their ratios
+    ``fb / fa`` (robust when other work shares the machine)."""
+    ta, tb = [], []
+    for _ in range(repeats):
+        for fn, out in ((fa, ta), (fb, tb)):
+            if setup:
+                setup()
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return statistics.median(ta), statistics.median(tb), statistics.median(np.array(tb) / np.array(ta))
+
+
 def scene():
     bpy.ops.wm.read_homefile(use_empty=True)
     rng = np.random.default_rng(3)
@@ -103,9 +117,9 @@ def main():
             else:
                 fcurves.write_channels(bare_obj, "location", kf, kl)
         t_bare = {m: median(lambda m=m: bare(m), setup=fresh_action) for m in ("SMOOTH", "LINEAR")}
-        t_bare_rot = median(lambda: fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys,
-                                                              plan.aligned), setup=fresh_action)
-        t_keying = median(lambda: br.write_keys(bare_obj, br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
+        t_bare_rot, t_keying, r_keying = paired(
+            lambda: fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned),
+            lambda: br.write_keys(bare_obj, br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
         tc, qc = br.check_values(kq, kf, t, dense)
         br.write_keys(bare_obj, plan)
         t_measure = median(lambda: br.measure_error_deg(bare_obj, tc, qc))
@@ -157,7 +171,7 @@ def main():
         print(f"\nBlender {bpy.app.version_string}: {FRAMES:,}-frame flight, {POSES} key poses, SQUAD, every frame")
         print(f"  ({keys} rotation keys on 4 channels; location exact with {len(kf)} keys on 3 channels)")
         print(f"  rotation: bare bulk write of the Bezier keys {t_bare_rot * 1e3:6.1f} ms, keying (curve, derivative, "
-              f"handles, write) {t_keying * 1e3:6.1f} ms = {t_keying / t_bare_rot:4.2f}x (target <= 1.5x)")
+              f"handles, write) {t_keying * 1e3:6.1f} ms: {r_keying:4.2f}x (median of paired ratios; target <= 1.5x)")
         print(f"  measuring Blender's evaluation at {len(tc):,} check times x 4 channels {t_measure * 1e3:6.1f} ms "
               f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms)")
         for tol, (secs, nk) in fits.items():
