@@ -19,7 +19,7 @@ from .. import core
 from ..core.bezier_fit import ExactCurve, fit_keys
 from ..core.derivatives import sample_with_derivative
 from ..core.hermite import bezier_keys
-from ..core.timing import constant_speed_times, constant_speed_velocity
+from ..core.timing import constant_speed_times, constant_speed_velocity, passing_times
 from . import fcurves
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
@@ -36,6 +36,9 @@ def check_per_frame(subframes):
 # Margin kept below the tolerance by the fit (float32 rounding and Blender's own solve).
 _MARGIN = 0.98
 _PATH = "rotation_quaternion"
+# Samples closer than this to a key pose or corner give way to it: Blender merges keys
+# less than 0.01 frames apart (BEZT_BINARYSEARCH_THRESH, in fcurve.update()).
+_SAME_FRAME = 0.02
 
 
 class RotationKeys:
@@ -47,15 +50,44 @@ class RotationKeys:
         self.count = len(keys.x)
 
 
+def _separate(t, anchors):
+    """``t`` without the samples closer than :data:`_SAME_FRAME` to one of ``anchors`` (which
+    are added): ``fcurve.update`` merges keys less than 0.01 frames apart."""
+    if len(anchors) == 0:
+        return t
+    i = np.clip(np.searchsorted(anchors, t), 1, len(anchors)) - 1
+    gap = np.minimum(np.abs(t - anchors[i]), np.abs(t - anchors[np.minimum(i + 1, len(anchors) - 1)]))
+    return np.union1d(t[(gap >= _SAME_FRAME) | np.isin(t, anchors)], anchors)
+
+
+def _key_times(quats, frames, t, request):
+    """The rotation key candidates: the samples, kept apart from the key poses (Keyed) or,
+    for SLERP re-timed to constant speed, with the frames where the flight passes its
+    inner key poses (its corners) added, to be keys with FREE handles."""
+    if request.timing != "CONSTANT_SPEED":
+        return _separate(t, frames)
+    if request.method != "SLERP" or len(frames) < 3:
+        return t
+    corners = passing_times(quats, frames, "SLERP", request.ease_in, request.ease_out, request.clamp)[1:-1]
+    return _separate(t, corners)
+
+
 def _exact(quats, frames, times, request):
     """Exact values, left and right slopes (per frame) at ``times``, and the corners mask."""
     method, clamp = request.method, request.clamp
-    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        curve_t, d = constant_speed_velocity(quats, frames, times, method, request.ease_in,
-                                             request.ease_out, clamp)
-        return core.sample(quats, frames, curve_t, method, clamp), d, d, np.zeros(len(times), bool)
-    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right")
     corners = np.zeros(len(times), bool)
+    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
+        args = (quats, frames, times, method, request.ease_in, request.ease_out, clamp)
+        curve_t, right = constant_speed_velocity(*args)
+        left = right
+        if method == "SLERP" and len(frames) > 2:
+            passing = passing_times(quats, frames, method, request.ease_in, request.ease_out, clamp)
+            corners = np.isin(times, passing[1:-1])
+            curve_t[corners] = frames[1:-1][np.searchsorted(passing[1:-1], times[corners])]
+            _, right = constant_speed_velocity(*args, side="right", curve_times=curve_t)
+            _, left = constant_speed_velocity(*args, side="left", curve_times=curve_t)
+        return core.sample(quats, frames, curve_t, method, clamp), left, right, corners
+    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right")
     left = right
     if method == "SLERP" and len(frames) > 2:
         # SQUAD is C1; SLERP's velocity jumps at its inner key poses, and only there.
@@ -94,12 +126,13 @@ def plan_keys(quats, frames, t, request):
     :func:`bake_rotation` measures it.
     """
     t0 = time.perf_counter()
+    t = _key_times(quats, frames, t, request)
     n = len(t)
     if request.tolerance_deg > 0 and n > 2:
         curve = exact_curve(quats, frames, t, request)
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
-        keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
+        keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
         tol = _MARGIN * request.tolerance_deg - 1e-5
         keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
     else:

@@ -6,7 +6,8 @@ from ._checks import as_times
 from .sampling import prepare_keys, sample
 from .rotation import angle_between
 
-__all__ = ["TIMINGS", "ease_profile", "ease_speed", "constant_speed_times", "constant_speed_velocity"]
+__all__ = ["TIMINGS", "ease_profile", "ease_speed", "constant_speed_times", "constant_speed_velocity",
+           "passing_times"]
 
 TIMINGS = ("KEYED", "CONSTANT_SPEED")
 
@@ -60,18 +61,22 @@ def ease_speed(tau, ease_in=0.0, ease_out=0.0):
 def _arc_table(q, kt, method, clamp):
     """Dense curve times and the angle turned up to each (the curve's arc length)."""
     m = int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (kt[-1] - kt[0]))))
-    grid = np.linspace(kt[0], kt[-1], m)
+    # The key times are nodes too, so that no chord cuts a corner (SLERP's, at its keys).
+    grid = np.union1d(np.linspace(kt[0], kt[-1], m), kt)
     dense = sample(q, kt, grid, method, clamp)
     return grid, np.concatenate([[0.0], np.cumsum(angle_between(dense[:-1], dense[1:]))])
 
 
 def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0,
-                            clamp=False):
+                            clamp=False, side="right", curve_times=None):
     """Curve times (as :func:`constant_speed_times`) and ``dq/dt`` of the re-timed curve.
 
     The re-timed curve turns at ``ease_speed · total / (t1 − t0)`` radians a frame
     along the direction of the curve's own analytic ``dq/dτ``, so ``|dq/dt|`` is half
     of that (unit quaternions turn at half the rotation angle).
+
+    ``side`` picks the one-sided direction where the curve has a corner (SLERP at its
+    keys); ``curve_times`` may give the curve times already computed for ``frames``.
 
     Returns
     -------
@@ -82,15 +87,36 @@ def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0
 
     q, kt = prepare_keys(keys, key_times, method)
     frames = as_times(frames, "frames")
-    curve_t = constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp)
+    curve_t = (constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp)
+               if curve_times is None else np.asarray(curve_times, dtype=np.float64))
     if len(kt) < 2:
         return curve_t, np.zeros(frames.shape + (4,))
     _, arc = _arc_table(q, kt, method, clamp)
     tau = np.clip((frames - kt[0]) / (kt[-1] - kt[0]), 0.0, 1.0)
     rate = 0.5 * ease_speed(tau, ease_in, ease_out) * arc[-1] / (kt[-1] - kt[0])
-    d = derivative(q, kt, curve_t, method, clamp)
+    d = derivative(q, kt, curve_t, method, clamp, side)
     dn = np.linalg.norm(d, axis=-1, keepdims=True)
     return curve_t, np.where(dn > 0, d / np.where(dn > 0, dn, 1.0), 0.0) * rate[..., None]
+
+
+def passing_times(keys, key_times, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False):
+    """Output frames at which the re-timed flight passes its key poses, shape (K,).
+
+    The inverse of :func:`constant_speed_times` at the key times, by interpolation on
+    a dense grid of output frames (the mapping is increasing).
+    """
+    q, kt = prepare_keys(keys, key_times, method)
+    if len(kt) < 2:
+        return kt.copy()
+    grid = np.linspace(kt[0], kt[-1], int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (kt[-1] - kt[0])))))
+    curve = constant_speed_times(q, kt, grid, method, ease_in, ease_out, clamp)
+    out = np.interp(kt, curve, grid)
+    step = grid[1] - grid[0]
+    for i in range(1, len(kt) - 1):              # again on a fine grid around each estimate
+        fine = np.linspace(out[i] - 2 * step, out[i] + 2 * step, 1025)
+        out[i] = np.interp(kt[i], constant_speed_times(q, kt, fine, method, ease_in, ease_out, clamp), fine)
+    out[0], out[-1] = kt[0], kt[-1]
+    return out
 
 
 def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False):

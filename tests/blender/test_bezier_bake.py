@@ -157,26 +157,36 @@ def test_clamp_overshoot_follows_the_clamped_curve(registered):
         assert (swing <= 60 + 0.01) if clamp else (swing > 60.03)
 
 
-def test_constant_speed_dense_bake_is_exact_between_frames(cam):
-    run("bake", cam, timing="CONSTANT_SPEED", ease_in=0.2, ease_out=0.2)
+@pytest.mark.parametrize("method", list(core.METHODS))
+def test_constant_speed_dense_bake_is_exact_between_frames(cam, method):
+    run("bake", cam, method=method, timing="CONSTANT_SPEED", ease_in=0.2, ease_out=0.2)
     frames, quats = poses(cam)
     t = core.sample_grid(frames, PER_FRAME)
-    exact = core.sample(quats, frames, constant_speed_times(quats, frames, t, "SQUAD", 0.2, 0.2))
+    exact = core.sample(quats, frames, constant_speed_times(quats, frames, t, method, 0.2, 0.2), method)
     assert np.degrees(core.angle_between(held(cam, t), exact)).max() < 0.01
+    free = [kp.co[0] for kp in curves(cam)[0].keyframe_points if kp.handle_left_type == "FREE"]
+    # SLERP's corners, passed at other frames than the poses' own, are keys with free handles
+    assert len(free) == (len(frames) - 2 if method == "SLERP" else 0)
+    assert all(f != int(f) for f in free)
 
 
 def test_fractional_key_frames_and_subframes(registered):
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     bpy.context.scene.collection.objects.link(cam)
     cam.rotation_mode = "QUATERNION"
-    frames = np.array([1.0, 7.5, 20.25, 31.0])
-    quats = core.from_euler(np.radians([(80, 0, 0), (70, 20, 40), (60, 0, 110), (75, -10, 150)]), "XYZ")
+    # 12.004 lies 0.004 frames from a sample: Blender would merge two keys that close
+    frames = np.array([1.0, 7.5, 12.004, 20.25, 31.0])
+    quats = core.from_euler(np.radians([(80, 0, 0), (70, 20, 40), (72, 10, 70), (60, 0, 110), (75, -10, 150)]),
+                            "XYZ")
     fcurves.key_property(cam, "rotation_quaternion", frames, quats)
     run("capture_keys", cam)
-    run("bake", cam, subframes=2)
-    key_frames = [kp.co[0] for kp in curves(cam)[0].keyframe_points]
-    assert set(frames) <= set(key_frames)
-    assert max(errors_deg(cam)) < 0.01
+    for tol in (0.0, 0.01):
+        run("bake", cam, subframes=2, tolerance_deg=tol)
+        key_frames = np.array([kp.co[0] for kp in curves(cam)[0].keyframe_points])
+        assert np.isin(frames.astype(np.float32), key_frames).all()
+        assert np.diff(key_frames).min() > 0.01
+        assert max(errors_deg(cam)) < 0.01 if tol == 0 else max(errors_deg(cam)) <= 0.01 + 1e-5
+        assert cam.qflight.last_keys == len(key_frames)
 
 
 @pytest.mark.parametrize("tol", [0.0, 0.05])
