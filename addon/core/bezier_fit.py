@@ -11,9 +11,10 @@ of the pair alone. The choice runs in two passes:
    span (each probe checks every check time inside it, so a kept span always fits,
    whether or not fitting is monotone in the span);
 2. merging with fitted handle lengths: for each chosen key that is not a must-keep
-   pose, the span over it is tried with handle lengths ``(λᴿ_a, λᴸ_b)`` fitted by a
-   least-squares then minimax search on a grid around 1 (they keep the slopes, so
-   the curve stays C1), and the key is dropped where that span fits.
+   pose, the span over it is tried with the handle lengths ``(λᴿ_a, λᴸ_b)`` that give
+   the smallest largest error on a grid around 1 (ranked at every fourth check time,
+   the best three checked at all; lengths keep the slopes, so the curve stays C1),
+   and the key is dropped where that span fits.
 
 Key values are the exact curve's (float32), so every kept key is on the curve and
 the user's key poses, always kept, are reached exactly.
