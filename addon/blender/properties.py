@@ -6,7 +6,8 @@ from .. import core
 from ..core.paths import LOCATION_INTERPOLATIONS
 from ..core.timing import TIMINGS
 
-__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
+__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "BAKE_SETTINGS", "bake_setting",
+           "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
 
 METHOD_ITEMS = (
     ("SQUAD", "SQUAD", "Smooth spherical cubic through the key poses: even angular speed, "
@@ -28,53 +29,98 @@ assert {i[0] for i in TIMING_ITEMS} == set(TIMINGS), "timing menu out of step wi
 assert {i[0] for i in LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location menu out of step"
 
 
+# The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
+BAKE_SETTINGS = {
+    "method": (bpy.props.EnumProperty, dict(
+        name="Method", items=METHOD_ITEMS, default="SQUAD",
+        description="How the orientation is interpolated between key poses")),
+    "timing": (bpy.props.EnumProperty, dict(
+        name="Timing", items=TIMING_ITEMS, default="KEYED", description="When the flight passes each key pose")),
+    "ease_in": (bpy.props.FloatProperty, dict(
+        name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
+        description="Fraction of the flight spent speeding up (Constant Speed)")),
+    "ease_out": (bpy.props.FloatProperty, dict(
+        name="Ease Out", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
+        description="Fraction of the flight spent slowing down (Constant Speed)")),
+    "tolerance_deg": (bpy.props.FloatProperty, dict(
+        name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3,
+        description="In degrees. 0 keys every sample; above 0, write the fewest keys that keep "
+                    "Blender's own evaluation within this angle of the exact curve")),
+    "location_tolerance": (bpy.props.FloatProperty, dict(
+        name="Location Tolerance", default=0.001, min=0.0, precision=4, subtype="DISTANCE",
+        description="With Tolerance above 0: largest position error of the sparse location keys")),
+    "subframes": (bpy.props.IntProperty, dict(
+        name="Subframes", default=1, min=1, max=16,
+        description="Samples per frame (more than 1 for motion blur)")),
+    "location_interpolation": (bpy.props.EnumProperty, dict(
+        name="Location", items=LOCATION_ITEMS, default="SMOOTH",
+        description="How the location moves between key poses")),
+}
+
+
+def bake_setting(name):
+    """A new property definition of bake setting ``name`` (for a class annotation)."""
+    kind, kw = BAKE_SETTINGS[name]
+    return kind(**kw)
+
+
 class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
-    frame: bpy.props.FloatProperty(name="Frame", description="Frame at which the pose is reached")
-    location: bpy.props.FloatVectorProperty(name="Location", size=3, subtype="TRANSLATION")
+    """One key pose: the frame, location and orientation the flight passes through"""
+
+    frame: bpy.props.FloatProperty(name="Frame", description="Frame at which the pose is reached "
+                                   "(fractional frames allowed)")
+    location: bpy.props.FloatVectorProperty(name="Location", size=3, subtype="TRANSLATION",
+                                            description="World location of the pose")
     rotation: bpy.props.FloatVectorProperty(name="Rotation", size=4, subtype="QUATERNION",
-                                            default=(1.0, 0.0, 0.0, 0.0))
+                                            default=(1.0, 0.0, 0.0, 0.0),
+                                            description="World orientation of the pose (quaternion W, X, Y, Z)")
 
 
 class QFLIGHT_PG_object(bpy.types.PropertyGroup):
+    """Quaternion Flight settings, key poses and results of one object"""
+
     # Key poses: the sparse, editable source of the flight.
-    keys: bpy.props.CollectionProperty(type=QFLIGHT_PG_key_pose)
-    active_key: bpy.props.IntProperty(name="Active Key Pose", default=0, min=0)
+    keys: bpy.props.CollectionProperty(type=QFLIGHT_PG_key_pose, name="Key Poses",
+                                       description="The poses the flight passes through, one per key frame")
+    active_key: bpy.props.IntProperty(name="Active Key Pose", default=0, min=0,
+                                      description="Index of the key pose selected in the list")
     aim_target: bpy.props.PointerProperty(
         name="Aim At", type=bpy.types.Object,
         description="When set, Add Key Pose aims the camera at this object with a level horizon")
 
-    # Bake settings (the defaults of qflight.bake).
-    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
-                                   description="How the orientation is interpolated between key poses")
-    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
-    ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
-                                     description="Fraction of the flight spent speeding up (Constant Speed)")
-    ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
-                                      description="Fraction of the flight spent slowing down (Constant Speed)")
-    tolerance_deg: bpy.props.FloatProperty(
-        name="Tolerance", default=0.0, min=0.0, max=10.0, precision=3,
-        description="0 keys every sample; above 0, write the fewest keys that keep Blender's own "
-                    "evaluation within this many degrees of the exact curve")
-    location_tolerance: bpy.props.FloatProperty(
-        name="Location Tolerance", default=0.001, min=0.0, precision=4, subtype="DISTANCE",
-        description="With Tolerance above 0: largest position error of the sparse location keys")
-    subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16,
-                                     description="Samples per frame (more than 1 for motion blur)")
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
+    # Bake settings (the defaults of qflight.bake, defined once in BAKE_SETTINGS).
+    method: bake_setting("method")
+    timing: bake_setting("timing")
+    ease_in: bake_setting("ease_in")
+    ease_out: bake_setting("ease_out")
+    tolerance_deg: bake_setting("tolerance_deg")
+    location_tolerance: bake_setting("location_tolerance")
+    subframes: bake_setting("subframes")
+    location_interpolation: bake_setting("location_interpolation")
 
     # What the bake changed, so that Restore can put it back exactly.
-    flight_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Flight Action")
-    original_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Original Action")
-    original_slot: bpy.props.StringProperty(name="Original Slot")
-    original_rotation_mode: bpy.props.StringProperty(name="Original Rotation Mode")
-    original_fake_user: bpy.props.BoolProperty(name="Original Fake User")
-    is_baked: bpy.props.BoolProperty(name="Baked", default=False)
+    flight_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Flight Action",
+                                             description="The action the last bake wrote")
+    original_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Original Action",
+                                               description="The action the bake replaced (Restore puts it back)")
+    original_slot: bpy.props.StringProperty(name="Original Slot",
+                                            description="The action slot the bake replaced (Blender 4.4 and later)")
+    original_rotation_mode: bpy.props.StringProperty(name="Original Rotation Mode",
+                                                     description="The rotation mode before the bake")
+    original_fake_user: bpy.props.BoolProperty(name="Original Fake User",
+                                               description="Whether the replaced action had a fake user")
+    is_baked: bpy.props.BoolProperty(name="Baked", default=False,
+                                     description="The flight is baked and Restore can put the original back")
 
     # Results shown in the panel.
-    last_keys: bpy.props.IntProperty(name="Keys Written")
-    last_samples: bpy.props.IntProperty(name="Samples")
-    last_error_deg: bpy.props.FloatProperty(name="Max Error", precision=5)
-    last_time_ms: bpy.props.FloatProperty(name="Time", precision=1)
-    last_report: bpy.props.StringProperty(name="Last Measurement", default="")
+    last_keys: bpy.props.IntProperty(name="Keys Written", description="Rotation keys per channel of the last bake")
+    last_samples: bpy.props.IntProperty(name="Samples", description="Samples the last bake evaluated")
+    last_error_deg: bpy.props.FloatProperty(name="Max Error (°)", precision=5,
+                                            description="Largest angle between the last bake as Blender "
+                                                        "evaluates it and the exact curve")
+    last_time_ms: bpy.props.FloatProperty(name="Time (ms)", precision=1,
+                                          description="How long the last bake took, in milliseconds")
+    last_report: bpy.props.StringProperty(name="Last Measurement", default="",
+                                          description="Figures of the last Measure")
     comparison: bpy.props.StringProperty(name="Comparison", default="",
                                          description="JSON record of the last Compare (metrics per twin)")

@@ -10,6 +10,7 @@ from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGH
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
 from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from . import ui_state
 from .ui import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
 __all__ = ["classes", "register", "unregister"]
@@ -47,3 +48,4 @@ def unregister():
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
     del bpy.types.Object.qflight
     _unregister_classes()
+    ui_state.clear()

@@ -1,22 +1,157 @@
-"""The Flight tab in the 3D viewport's sidebar."""
+"""The Flight tab in the 3D viewport's sidebar.
 
-import json
+Drawing reads simple properties and :mod:`.ui_state`'s caches only: no JSON is
+parsed and no F-curve is read on a redraw.
+"""
 
 import bpy
 
-from .gimbal import near_gimbal_lock
+from . import ui_state
 
-__all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight"]
+__all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight", "draw_flight"]
 
 
 class QFLIGHT_UL_key_poses(bpy.types.UIList):
+    """The key poses of the active object: frame and location"""
+
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         row = layout.row(align=True)
         row.prop(item, "frame", text="", emboss=False)
         row.label(text="({:.2f}, {:.2f}, {:.2f})".format(*item.location))
 
 
+def _refusal(layout, obj):
+    """The line shown instead of the Flight UI for an object it cannot fly, else None."""
+    if obj.library is not None:
+        lib = obj.library.filepath or obj.library.name
+        layout.label(text=f"'{obj.name}' is linked from {bpy.path.basename(lib)}", icon="LIBRARY_DATA_DIRECT")
+        layout.label(text="Make it local or add a library override to fly it")
+        return True
+    if obj.type == "ARMATURE":
+        layout.label(text="Armature bones are not supported", icon="ERROR")
+        layout.label(text="Quaternion Flight flies a whole object: select the camera")
+        return True
+    source = obj.get("qflight_twin_of")
+    if source:
+        layout.label(text=f"A comparison twin of '{source}'", icon="INFO")
+        layout.label(text=f"Select '{source}' to edit its flight")
+        return True
+    return False
+
+
+def _draw_keys(layout, obj):
+    s = obj.qflight
+    layout.label(text=f"Key Poses ({len(s.keys)})")
+    row = layout.row()
+    row.template_list("QFLIGHT_UL_key_poses", "", s, "keys", s, "active_key", rows=4)
+    col = row.column(align=True)
+    col.operator("qflight.add_key", icon="ADD", text="")
+    sub = col.column(align=True)
+    sub.enabled = len(s.keys) > 0
+    sub.operator("qflight.remove_key", icon="REMOVE", text="")
+    sub.separator()
+    sub.operator("qflight.jump_to_key", icon="TIME", text="")
+    if not s.keys:
+        box = layout.box()
+        box.label(text="No key poses yet", icon="INFO")
+        box.label(text="Key the rotation and Capture, or Add Key Pose per frame")
+    row = layout.row(align=True)
+    row.operator("qflight.capture_keys", icon="IMPORT")
+    row.operator("qflight.add_key", text="From View", icon="VIEW_CAMERA").source = "VIEW"
+    layout.prop(s, "aim_target")
+
+
+def _draw_bake(layout, obj):
+    s = obj.qflight
+    col = layout.column()
+    col.prop(s, "method")
+    col.prop(s, "timing")
+    if s.timing == "CONSTANT_SPEED":
+        sub = col.row(align=True)
+        sub.prop(s, "ease_in")
+        sub.prop(s, "ease_out")
+    col.prop(s, "location_interpolation")
+    col.prop(s, "subframes")
+    col.prop(s, "tolerance_deg")
+    if s.tolerance_deg > 0:
+        col.prop(s, "location_tolerance")
+    row = layout.row(align=True)
+    row.scale_y = 1.3
+    bake = row.row(align=True)
+    bake.enabled = len(s.keys) > 0                 # the box above says why not
+    bake.operator("qflight.bake", icon="RENDER_ANIMATION")
+    restore = row.row(align=True)
+    restore.enabled = s.is_baked
+    restore.operator("qflight.restore_keys", icon="LOOP_BACK")
+    if s.is_baked:
+        box = layout.box()
+        box.label(text=f"Baked: {s.last_keys} keys for {s.last_samples} samples", icon="KEYFRAME")
+        box.label(text=f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms")
+    layout.operator("qflight.measure", icon="DRIVER_ROTATIONAL_DIFFERENCE")
+    if s.last_report:
+        box = layout.box()
+        for line in s.last_report.split(", "):
+            box.label(text=line)
+
+
+def _draw_comparison(layout, obj):
+    layout.separator()
+    warning = ui_state.gimbal_warning(obj)
+    if warning:
+        box = layout.box()
+        box.alert = True
+        box.label(text=warning, icon="ERROR")
+        box.label(text="Compare shows what it does to the camera")
+    view = ui_state.comparison_view(obj)
+    row = layout.row(align=True)
+    row.operator("qflight.compare", icon="MOD_INSTANCE")
+    export = row.row(align=True)
+    export.enabled = view is not None
+    export.operator("qflight.export_metrics", icon="EXPORT", text="Export")
+    render = layout.row()
+    render.enabled = view is not None
+    render.operator("qflight.render_comparison", icon="RENDER_ANIMATION")
+    if view is None:
+        layout.label(text="Compare to see Blender's interpolation beside SLERP and SQUAD")
+        return
+    if view.problem:
+        box = layout.box()
+        box.alert = True
+        box.label(text=view.problem, icon="ERROR")
+        return
+    grid = layout.grid_flow(row_major=True, columns=4, even_columns=True, align=True)
+    for cell in view.HEAD:
+        grid.label(text=cell)
+    for row_cells in view.rows:
+        for cell in row_cells:
+            grid.label(text=cell)
+    box = layout.box()
+    for line in view.verdicts:
+        box.label(text=line)
+    for line in view.warnings:
+        box.label(text=line, icon="ERROR")
+
+
+def draw_flight(layout, context):
+    """Draw the Flight tab for ``context.active_object`` into ``layout``."""
+    obj = context.active_object
+    if obj is None:
+        layout.label(text="Select the camera (or object) to fly", icon="INFO")
+        return
+    if _refusal(layout, obj):
+        return
+    if obj.type != "CAMERA":
+        kind = obj.type.lower().replace("_", " ")
+        article = "an" if kind[0] in "aeiou" else "a"
+        layout.label(text=f"'{obj.name}' is {article} {kind}, not a camera", icon="INFO")
+        layout.label(text="Its rotation bakes and compares as a camera's would")
+    _draw_keys(layout, obj)
+    _draw_bake(layout, obj)
+    _draw_comparison(layout, obj)
+
+
 class QFLIGHT_PT_flight(bpy.types.Panel):
+    """Key poses, SLERP/SQUAD bake and the comparison with Blender's own interpolation"""
     bl_label = "Quaternion Flight"
     bl_idname = "QFLIGHT_PT_flight"
     bl_space_type = "VIEW_3D"
@@ -24,75 +159,4 @@ class QFLIGHT_PT_flight(bpy.types.Panel):
     bl_category = "Flight"
 
     def draw(self, context):
-        layout = self.layout
-        obj = context.active_object
-        if obj is None:
-            layout.label(text="Select the camera (or object) to fly", icon="INFO")
-            return
-        s = obj.qflight
-        layout.label(text="Key Poses")
-        row = layout.row()
-        row.template_list("QFLIGHT_UL_key_poses", "", s, "keys", s, "active_key", rows=4)
-        col = row.column(align=True)
-        col.operator("qflight.add_key", icon="ADD", text="")
-        col.operator("qflight.remove_key", icon="REMOVE", text="")
-        col.separator()
-        col.operator("qflight.jump_to_key", icon="TIME", text="")
-        row = layout.row(align=True)
-        row.operator("qflight.capture_keys", icon="IMPORT")
-        row.operator("qflight.add_key", text="From View", icon="VIEW_CAMERA").source = "VIEW"
-        layout.prop(s, "aim_target")
-
-        col = layout.column()
-        col.prop(s, "method")
-        col.prop(s, "timing")
-        if s.timing == "CONSTANT_SPEED":
-            sub = col.row(align=True)
-            sub.prop(s, "ease_in")
-            sub.prop(s, "ease_out")
-        col.prop(s, "location_interpolation")
-        col.prop(s, "subframes")
-        col.prop(s, "tolerance_deg")
-        if s.tolerance_deg > 0:
-            col.prop(s, "location_tolerance")
-        row = layout.row(align=True)
-        row.scale_y = 1.3
-        row.operator("qflight.bake", icon="RENDER_ANIMATION")
-        row.operator("qflight.restore_keys", icon="LOOP_BACK")
-        if s.is_baked:
-            box = layout.box()
-            box.label(text=f"{s.last_keys} keys for {s.last_samples} samples", icon="KEYFRAME")
-            box.label(text=f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms")
-        layout.operator("qflight.measure", icon="DRIVER_ROTATIONAL_DIFFERENCE")
-        if s.last_report:
-            box = layout.box()
-            for line in s.last_report.split(", "):
-                box.label(text=line)
-        self.draw_comparison(layout, obj)
-
-    @staticmethod
-    def draw_comparison(layout, obj):
-        layout.separator()
-        warning = near_gimbal_lock(obj)
-        if warning:
-            box = layout.box()
-            box.label(text=warning, icon="ERROR")
-            box.label(text="Compare shows what it does to the camera")
-        row = layout.row(align=True)
-        row.operator("qflight.compare", icon="MOD_INSTANCE")
-        row.operator("qflight.export_metrics", icon="EXPORT", text="Export")
-        layout.operator("qflight.render_comparison", icon="RENDER_ANIMATION")
-        if not obj.qflight.comparison:
-            return
-        doc = json.loads(obj.qflight.comparison)
-        grid = layout.grid_flow(row_major=True, columns=4, even_columns=True, align=True)
-        for head in ("Twin", "Peak °/fr", "Key jump", "Gimbal fr"):
-            grid.label(text=head)
-        for kind, m in doc["twins"].items():
-            grid.label(text=kind if kind in ("SLERP", "SQUAD") else kind.title())
-            grid.label(text=f"{m['peak_speed_deg_per_frame']:.2f}")
-            grid.label(text=f"{m['max_key_velocity_jump_deg_per_frame']:.2f}")
-            grid.label(text=str(m["gimbal_frame_count"]) if kind == "EULER" else "–")
-        box = layout.box()
-        for m in doc["twins"].values():
-            box.label(text=m["verdict"])
+        draw_flight(self.layout, context)

@@ -4,12 +4,11 @@ import bpy
 
 from .. import flight
 from . import poll_active_object
-from ..properties import LOCATION_ITEMS, METHOD_ITEMS, TIMING_ITEMS
+from ..properties import BAKE_SETTINGS, bake_setting
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
 
-_SETTINGS = ("method", "timing", "tolerance_deg", "subframes", "location_interpolation",
-             "ease_in", "ease_out", "location_tolerance")
+_SETTINGS = tuple(BAKE_SETTINGS)
 
 
 def _active_editable(op, context):
@@ -26,15 +25,14 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_label = "Bake Flight"
     bl_options = {"REGISTER", "UNDO"}
 
-    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD")
-    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
-    tolerance_deg: bpy.props.FloatProperty(name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3)
-    subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16)
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
-    ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5)
-    ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5)
-    location_tolerance: bpy.props.FloatProperty(name="Location Tolerance", default=0.001, min=0.0,
-                                                precision=4, subtype="DISTANCE")
+    method: bake_setting("method")
+    timing: bake_setting("timing")
+    tolerance_deg: bake_setting("tolerance_deg")
+    subframes: bake_setting("subframes")
+    location_interpolation: bake_setting("location_interpolation")
+    ease_in: bake_setting("ease_in")
+    ease_out: bake_setting("ease_out")
+    location_tolerance: bake_setting("location_tolerance")
 
     poll = classmethod(poll_active_object)
 

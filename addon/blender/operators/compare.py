@@ -29,9 +29,13 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     bl_label = "Compare"
     bl_options = {"REGISTER", "UNDO"}
 
-    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ")
-    subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16)
-    margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0)
+    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ",
+                                        description="Rotation order of the Euler twin (default: the object's own)")
+    subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16,
+                                     description="How finely the twins are measured between frames")
+    margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0,
+                                        description="In degrees: a frame counts as near gimbal lock when the "
+                                                    "Euler middle angle is within this of ±90°")
     euler_filter: bpy.props.BoolProperty(
         name="Euler Filter", default=False,
         description="Run Blender's Discontinuity (Euler) Filter on the Euler twin, as an animator might")
@@ -68,7 +72,8 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator):
     bl_label = "Export Metrics"
     bl_options = {"REGISTER"}
 
-    filepath: bpy.props.StringProperty(name="File Path", subtype="FILE_PATH", default="//flight_metrics.json")
+    filepath: bpy.props.StringProperty(name="File Path", subtype="FILE_PATH", default="//flight_metrics.json",
+                                       description="The JSON to write; the CSV and plots go beside it")
     plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
     filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"})
 

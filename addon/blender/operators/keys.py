@@ -46,7 +46,7 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     source: bpy.props.EnumProperty(
-        name="From", default="OBJECT",
+        name="From", default="OBJECT", description="Where the pose is read from",
         items=(("OBJECT", "Object", "The object's current location and rotation"),
                ("VIEW", "3D View", "Where the 3D view's eye is and where it looks: fly there, then add")))
     aim: bpy.props.BoolProperty(
@@ -108,7 +108,7 @@ class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
     bl_label = "Jump to Key Pose"
     bl_options = {"REGISTER"}
 
-    index: bpy.props.IntProperty(name="Index", default=-1)
+    index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to go to (-1: the active one)")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):

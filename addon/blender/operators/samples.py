@@ -14,7 +14,7 @@ class QFLIGHT_OT_add_sample(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     sample: bpy.props.EnumProperty(
-        name="Sample", items=[(k, k.replace("_", " ").title(), fn().description) for k, fn in FLIGHTS.items()])
+        name="Sample", description="Which sample flight to build", items=[(k, k.replace("_", " ").title(), fn().description) for k, fn in FLIGHTS.items()])
 
     def execute(self, context):
         from ...samples.scenes import build_sample
@@ -28,6 +28,7 @@ class QFLIGHT_OT_add_sample(bpy.types.Operator):
 
 
 class QFLIGHT_MT_add_sample(bpy.types.Menu):
+    """Build one of Quaternion Flight's sample scenes"""
     bl_idname = "QFLIGHT_MT_add_sample"
     bl_label = "Quaternion Flight Sample"
 
