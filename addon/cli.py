@@ -144,6 +144,8 @@ def cmd_render(args):
     req = clip.ClipRequest(args.output, first, last, args.engine, w, h, args.fps,
                            f"{bpy.context.scene.name}: {obj.name}", keep_panels=True)
     labels = clip_labels(obj)
+    if args.job:
+        _check_job_path(args)
     if args.panel or args.compose or args.prepare:
         try:
             req.validate(twins)
@@ -158,6 +160,8 @@ def cmd_render(args):
             elif args.prepare:
                 clip.prepare_panels(bpy.context.scene, twins, req)
                 _save(args.prepare)
+                if args.job:
+                    _write_job(args)
                 say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
             else:
                 say("composing")
@@ -172,6 +176,27 @@ def cmd_render(args):
         keep["panels"] = {p.strip().upper() for p in args.panels.split(",")}
     _op("render_comparison", obj, **keep)
     print(req.output)
+
+
+def _check_job_path(args):
+    """``--job`` needs ``--prepare`` and a file name in an existing folder (checked before any work)."""
+    if not args.prepare:
+        raise CliError("--job needs --prepare FILE.blend: the job renders that prepared file")
+    path = os.path.abspath(args.job)
+    if os.path.isdir(path):
+        raise CliError(f"--job {args.job}: that is a folder; give a file name such as job.yaml")
+    folder = os.path.dirname(path)
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise CliError(f"--job {args.job}: the folder {folder} does not exist or is not writable")
+
+
+def _write_job(args):
+    """Write the farm job filled in for the file just prepared (addon/farm/comparison_job.yaml)."""
+    from addon.blender.farm import prepared_job_values
+    from addon.farm.job import write_job
+    values, panels = prepared_job_values(os.path.abspath(args.output))
+    values["PreparedBlend"] = os.path.abspath(args.prepare)
+    say(f"wrote the farm job {write_job(args.job, values, panels)}: openjd run it, or submit it to a farm")
 
 
 def _print_verdicts(obj):
@@ -255,6 +280,8 @@ def parser():
     r.add_argument("--panel", help="render only this panel's frames (euler, quaternion, slerp, squad)")
     r.add_argument("--compose", action="store_true", help="only compose already rendered panels")
     r.add_argument("--prepare", metavar="FILE", help="save FILE with one scene per panel, for a farm")
+    r.add_argument("--job", metavar="FILE", help="with --prepare: also write FILE, an Open Job Description "
+                   "job (YAML) that renders the prepared file's clip on a farm")
     r.add_argument("--keep-panels", action="store_true", help="keep the panel images of a one-shot render")
     r.add_argument("--panels", help="2 to 4 of euler,quaternion,slerp,squad (default: all)")
     r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel")

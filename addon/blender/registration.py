@@ -4,6 +4,7 @@ import bpy
 
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
 from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
+from .operators.farm import QFLIGHT_OT_compose_prepared
 from .operators.render import QFLIGHT_OT_render_comparison
 from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, menu_func
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
@@ -29,6 +30,7 @@ classes = (
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
     QFLIGHT_OT_render_comparison,
+    QFLIGHT_OT_compose_prepared,
     QFLIGHT_OT_add_sample,
     QFLIGHT_MT_add_sample,
     QFLIGHT_UL_key_poses,

@@ -41,6 +41,7 @@ def test_zip_validates_and_holds_only_the_extension(built_zip):
     names = zipfile.ZipFile(built_zip).namelist()
     assert "blender_manifest.toml" in names and "__init__.py" in names and "LICENSE" in names
     assert "addon/core/sampling.py" in names
+    assert "addon/farm/comparison_job.yaml" in names        # the farm job ships with the extension
     assert not [n for n in names if n.startswith(("tests/", "bench/", "tools/", ".")) or n.endswith(".pyc")]
 
 

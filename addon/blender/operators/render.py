@@ -50,14 +50,19 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     bl_label = "Render Comparison Clip"
     bl_options = {"REGISTER"}
 
-    filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4")
-    engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH")
-    panel_width: bpy.props.IntProperty(name="Panel Width", default=480, min=16, max=4096, step=2)
-    panel_height: bpy.props.IntProperty(name="Panel Height", default=270, min=16, max=4096, step=2)
-    fps: bpy.props.IntProperty(name="FPS", default=24, min=1, max=240)
+    filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4",
+                                       description="The MP4 to write")
+    engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH",
+                                   description="Render engine of the panels")
+    panel_width: bpy.props.IntProperty(name="Panel Width", default=480, min=16, max=4096, step=2,
+                                       description="Width of one panel in pixels (even)")
+    panel_height: bpy.props.IntProperty(name="Panel Height", default=270, min=16, max=4096, step=2,
+                                        description="Height of one panel in pixels (even)")
+    fps: bpy.props.IntProperty(name="FPS", default=24, min=1, max=240, description="Frame rate of the clip")
     frame_start: bpy.props.IntProperty(name="Start", default=0, description="0: the first key pose")
     frame_end: bpy.props.IntProperty(name="End", default=0, description="0: the last key pose")
-    keep_panels: bpy.props.BoolProperty(name="Keep Panel Images", default=False)
+    keep_panels: bpy.props.BoolProperty(name="Keep Panel Images", default=False,
+                                        description="Keep each panel's PNG sequence in <output>_panels")
     panels: bpy.props.EnumProperty(
         name="Panels", options={"ENUM_FLAG"}, default={"EULER", "QUATERNION", "SLERP", "SQUAD"},
         items=[(k, v, f"Show the {v} twin") for k, v in compare.TWINS.items()],

@@ -1,0 +1,142 @@
+"""The farm job: the shipped Open Job Description template, its filled-in copies, and a
+local ``openjd run`` of it whose clip equals the one-shot render's."""
+
+import os
+import shutil
+import stat
+import subprocess
+import sys
+
+import bpy
+import numpy as np
+import pytest
+import yaml                       # comes with openjd-cli (requirements/blender.txt)
+
+from addon.farm import job
+from addon.samples.scenes import build_sample
+from clip_frames import clip_frame
+from conftest import ROOT
+from flight_scene import run
+
+OPENJD = shutil.which("openjd", path=os.path.dirname(sys.executable)) or shutil.which("openjd")
+PW, PH, FRAMES = 64, 36, (34, 36)
+
+
+def openjd(*args):
+    assert OPENJD, "openjd-cli is not installed: pip install -r requirements/blender.txt"
+    return subprocess.run([OPENJD, *args], capture_output=True, text=True, timeout=900)
+
+
+def blender_command(tmp_path):
+    """An executable a job can name as its Blender: this Blender with Quaternion Flight enabled."""
+    path = tmp_path / "blender"
+    if bpy.app.binary_path:
+        enable = f"import sys; sys.path.insert(0, {ROOT!r}); import addon; addon.register()"
+        body = f'exec "{bpy.app.binary_path}" --factory-startup --python-expr "{enable}" "$@"\n'
+    else:
+        body = f'exec "{sys.executable}" "{os.path.join(ROOT, "tools", "bpy_blender.py")}" "$@"\n'
+    path.write_text("#!/bin/sh\n" + body)
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return str(path)
+
+
+def cli(*args, tmp):
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp / "cli_user"))
+    if bpy.app.binary_path:
+        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
+               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
+    else:
+        cmd = [sys.executable, "-m", "addon.cli", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=600)
+
+
+def test_the_shipped_template_passes_openjd_check():
+    out = openjd("check", job.TEMPLATE)
+    assert out.returncode == 0 and "passes validation" in out.stdout, out.stdout + out.stderr
+    doc = yaml.safe_load(job.template_text())
+    params = {p["name"]: p for p in doc["parameterDefinitions"]}
+    assert set(params) == {"PreparedBlend", "Output", "FrameStart", "FrameEnd", "ChunkSize", "BlenderCommand"}
+    assert params["BlenderCommand"]["default"] == "blender"
+    assert all(p.get("description") for p in params.values())
+    render, compose = doc["steps"]
+    assert compose["dependencies"] == [{"dependsOn": render["name"]}]
+    # the render step is plain Blender: nothing of Quaternion Flight is called there
+    assert "qflight." not in str(render["script"]) and "addon" not in str(render["script"])
+
+
+def test_filled_copy_keeps_the_template_and_refuses_bad_values(tmp_path):
+    values = {"PreparedBlend": "/farm/shot 1/prepared.blend", "Output": "/farm/shot 1/clip.mp4",
+              "FrameStart": -3, "FrameEnd": 40, "ChunkSize": 7}
+    path = job.write_job(str(tmp_path / "job.yaml"), values, ["Euler", "Squad"])
+    doc = yaml.safe_load(open(path).read())
+    defaults = {p["name"]: p["default"] for p in doc["parameterDefinitions"]}
+    for name in ("PreparedBlend", "Output"):                  # relative to the job file, as openjd wants
+        assert not os.path.isabs(defaults[name])
+        defaults[name] = os.path.normpath(os.path.join(tmp_path, defaults[name]))
+    assert defaults == dict(values, BlenderCommand="blender")
+    panel = doc["steps"][0]["parameterSpace"]["taskParameterDefinitions"][0]
+    assert panel["range"] == ["Euler", "Squad"]
+    assert openjd("check", path).returncode == 0
+    assert os.listdir(tmp_path) == ["job.yaml"]                      # no temporary left behind
+    before = open(path).read()
+    for bad, panels, needle in (({"FrameStart": 5, "FrameEnd": 4}, None, "frame range 5-4 is empty"),
+                                ({"ChunkSize": 0}, None, "ChunkSize must be at least 1, got 0"),
+                                ({"Frames": 3}, None, "unknown job parameter 'Frames'"),
+                                ({"FrameEnd": "40"}, None, "FrameEnd must be a whole number"),
+                                ({}, ["Euler", "Bogus"], "panels must be distinct names")):
+        with pytest.raises(ValueError, match=needle):
+            job.write_job(path, bad, panels)
+    assert open(path).read() == before and os.listdir(tmp_path) == ["job.yaml"]
+    (tmp_path / "folder.yaml").mkdir()
+    with pytest.raises(ValueError, match="is a folder"):
+        job.write_job(str(tmp_path / "folder.yaml"), values)
+    assert os.listdir(tmp_path / "folder.yaml") == []
+
+
+def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
+    scene, cam = build_sample("gimbal_dive", bpy.context.scene)
+    assert run("compare", cam) == {"FINISHED"}
+    compared = str(tmp_path / "compared.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=compared, copy=True)
+    one = str(tmp_path / "one.mp4")
+    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH,
+               frame_start=FRAMES[0], frame_end=FRAMES[1], fps=24) == {"FINISHED"}
+
+    shots = tmp_path / "shots"
+    shots.mkdir()
+    clip_path, prepared, job_path = str(shots / "clip.mp4"), str(tmp_path / "prepared.blend"), str(tmp_path / "job.yaml")
+    # --job without --prepare, or onto a folder: one line, non-zero, nothing written
+    common = ["--blend", compared, "--output", clip_path]
+    for extra, needle in ((["--job", job_path], "--job needs --prepare"),
+                          (["--prepare", prepared, "--job", str(shots)], "that is a folder")):
+        out = cli("render", *common, *extra, tmp=tmp_path)
+        assert out.returncode != 0 and needle in out.stderr, out.stderr
+        assert out.stderr.strip().count("\n") == 0 or "Traceback" not in out.stderr
+    assert os.listdir(shots) == [] and not os.path.exists(prepared) and not os.path.exists(job_path)
+    out = cli("render", "--blend", compared, "--frames", f"{FRAMES[0]}-{FRAMES[1]}", "--panel-size", f"{PW}x{PH}",
+              "--output", clip_path, "--prepare", prepared, "--job", job_path, tmp=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert os.path.isfile(prepared) and not os.path.exists(clip_path)
+    assert openjd("check", job_path).returncode == 0
+    doc = yaml.safe_load(open(job_path).read())
+    defaults = {p["name"]: p["default"] for p in doc["parameterDefinitions"]}
+    assert os.path.join(tmp_path, defaults["PreparedBlend"]) == prepared
+    assert os.path.join(tmp_path, defaults["Output"]) == clip_path
+    assert (defaults["FrameStart"], defaults["FrameEnd"]) == FRAMES
+
+    res = openjd("run", job_path, "--step", "Compose", "--run-dependencies",
+                 "-p", f"BlenderCommand={blender_command(tmp_path)}", "-p", "ChunkSize=2")
+    assert res.returncode == 0, res.stdout[:1500] + "\n...\n" + res.stdout[-1500:]
+    # every panel in chunks of 2 (34-35, 36): eight render tasks, then the compose task
+    panels = shots / "clip_panels"
+    assert sorted(os.listdir(panels)) == ["euler", "quaternion", "slerp", "squad"]
+    for kind in os.listdir(panels):
+        assert sorted(os.listdir(panels / kind)) == [f"f_{f:04d}.png" for f in range(FRAMES[0], FRAMES[1] + 1)]
+    starts = [res.stdout.count(f"ChunkStart(INT) = {f}") for f in range(FRAMES[0], FRAMES[1] + 1)]
+    assert starts == [4, 0, 4] and res.stdout.count("Running step 'Compose'") == 1
+    mc = bpy.data.movieclips.load(clip_path)
+    assert mc.frame_duration == FRAMES[1] - FRAMES[0] + 1
+    ref = bpy.data.movieclips.load(one)
+    assert tuple(mc.size) == tuple(ref.size) and mc.fps == ref.fps
+    for f in range(1, FRAMES[1] - FRAMES[0] + 2):
+        assert np.abs(clip_frame(one, f) - clip_frame(clip_path, f)).max() < 2 / 255
