@@ -124,7 +124,11 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
     assert os.path.join(tmp_path, defaults["Output"]) == clip_path
     assert (defaults["FrameStart"], defaults["FrameEnd"]) == FRAMES
 
-    res = openjd("run", job_path, "--step", "Compose", "--run-dependencies",
+    # the farm puts the clip elsewhere than the file was prepared for: the panels follow it
+    farm_out = tmp_path / "farm out"
+    farm_out.mkdir()
+    clip_path, shots = str(farm_out / "clip.mp4"), farm_out
+    res = openjd("run", job_path, "--step", "Compose", "--run-dependencies", "-p", f"Output={clip_path}",
                  "-p", f"BlenderCommand={blender_command(tmp_path)}", "-p", "ChunkSize=2")
     assert res.returncode == 0, res.stdout[:1500] + "\n...\n" + res.stdout[-1500:]
     # every panel in chunks of 2 (34-35, 36): eight render tasks, then the compose task
@@ -134,9 +138,53 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
         assert sorted(os.listdir(panels / kind)) == [f"f_{f:04d}.png" for f in range(FRAMES[0], FRAMES[1] + 1)]
     starts = [res.stdout.count(f"ChunkStart(INT) = {f}") for f in range(FRAMES[0], FRAMES[1] + 1)]
     assert starts == [4, 0, 4] and res.stdout.count("Running step 'Compose'") == 1
+    prepared_panels = tmp_path / "shots" / "clip_panels"             # made by --prepare, left empty
+    assert all(os.listdir(prepared_panels / d) == [] for d in os.listdir(prepared_panels))
     mc = bpy.data.movieclips.load(clip_path)
     assert mc.frame_duration == FRAMES[1] - FRAMES[0] + 1
     ref = bpy.data.movieclips.load(one)
     assert tuple(mc.size) == tuple(ref.size) and mc.fps == ref.fps
     for f in range(1, FRAMES[1] - FRAMES[0] + 2):
         assert np.abs(clip_frame(one, f) - clip_frame(clip_path, f)).max() < 2 / 255
+
+
+def template_args(step):
+    doc = yaml.safe_load(job.template_text())
+    return next(s for s in doc["steps"] if s["name"] == step)["script"]["actions"]["onRun"]["args"]
+
+
+def test_steps_on_a_file_that_is_not_prepared_fail_with_one_line(tmp_path):
+    plain = str(tmp_path / "plain.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=plain, copy=True)
+    launcher = blender_command(tmp_path)
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp_path / "worker_user"))
+    for step, values, needle in (
+            ("RenderPanels", {"Param.PreparedBlend": plain, "Task.Param.Panel": "Euler", "Param.Output": "x.mp4",
+                              "Task.Param.ChunkStart": "1", "Param.ChunkSize": "2", "Param.FrameEnd": "3"},
+             "no panel scene 'Scene': is this a file prepared by render --prepare?"),
+            ("Compose", {"Param.PreparedBlend": plain, "Param.Output": str(tmp_path / "x.mp4"),
+                         "Param.FrameStart": "1", "Param.FrameEnd": "3"},
+             "this file has no panel scenes")):
+        args = []
+        for a in template_args(step):
+            for key, value in values.items():
+                a = a.replace("{{" + key + "}}", value)
+            args.append(a)
+        out = subprocess.run([launcher, *args], capture_output=True, text=True, env=env, timeout=300, cwd=tmp_path)
+        assert out.returncode == 1, out.stderr
+        assert needle in out.stderr and "Traceback" not in out.stderr, out.stderr
+    assert sorted(os.listdir(tmp_path)) == ["blender", "plain.blend"]           # nothing written
+
+
+def test_compose_prepared_refuses_missing_frames_and_writes_nothing(registered, tmp_path):
+    from addon.blender import compare
+    from addon.render import clip
+    scene, cam = build_sample("gimbal_dive", bpy.context.scene)
+    with pytest.raises(RuntimeError, match="this file has no panel scenes"):
+        bpy.ops.qflight.compose_prepared(filepath=str(tmp_path / "c.mp4"))
+    assert run("compare", cam) == {"FINISHED"}
+    req = clip.ClipRequest(str(tmp_path / "c.mp4"), *FRAMES, panel_width=PW, panel_height=PH)
+    clip.prepare_panels(scene, compare.twins_of(cam.name), req)
+    with pytest.raises(RuntimeError, match=r"panel euler lacks frames 34…36 \(3 of 3\): render them first"):
+        bpy.ops.qflight.compose_prepared(filepath=str(tmp_path / "c.mp4"))
+    assert not os.path.exists(tmp_path / "c.mp4")
