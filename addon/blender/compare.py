@@ -10,13 +10,13 @@ import numpy as np
 
 from .. import core
 from ..core.metrics import flight_metrics
-from . import fcurves, flight
+from . import fcurves, flight, stack
 from .native import euler_keys
+from .twins import COLLECTION, comparison_notes, copy_object, remove_comparison, render_only, set_delta, twins_in
 
 __all__ = ["COLLECTION", "TWINS", "CompareRequest", "build_twins", "twins_of", "evaluate_twin",
-           "measure_twins", "remove_comparison"]
+           "measure_twins", "remove_comparison", "render_only", "comparison_notes", "twins_in"]
 
-COLLECTION = "Flight Comparison"
 # kind -> label; the order is the order of panels and rows everywhere.
 TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD": "SQUAD"}
 
@@ -43,23 +43,9 @@ def twins_of(source_name):
     return {k: found[k] for k in TWINS if k in found}
 
 
-def remove_comparison():
-    """Remove the comparison collection, its twins and their actions."""
-    coll = bpy.data.collections.get(COLLECTION)
-    if coll is None:
-        return
-    for o in list(coll.objects):
-        actions = {o.animation_data.action} if o.animation_data and o.animation_data.action else set()
-        actions.add(o.qflight.flight_action)
-        bpy.data.objects.remove(o)
-        for a in actions:
-            if a is not None and a.users == 0:
-                bpy.data.actions.remove(a)
-    bpy.data.collections.remove(coll)
-
-
 def _user_rotation_curves(obj, mode_wanted):
-    """The user's own rotation curves when they are keyed in rotation ``mode_wanted``, else None."""
+    """True when the user's own rotation curves, in rotation ``mode_wanted``, are the whole
+    rotation (no rotation driver, no NLA rotation beneath): a twin then keeps them."""
     s = obj.qflight
     if s.is_baked:
         curves, mode = fcurves.action_fcurves(s.original_action, s.original_slot or None), s.original_rotation_mode
@@ -67,7 +53,8 @@ def _user_rotation_curves(obj, mode_wanted):
         curves, mode = fcurves.object_fcurves(obj), obj.rotation_mode
     path = "rotation_quaternion" if mode_wanted == "QUATERNION" else "rotation_euler"
     own = [fc for fc in curves if fc.data_path == path]
-    return own if mode == mode_wanted and own else None
+    others = [c for c in stack.drivers(obj) + list(stack.nla_channels(obj)) if c[0] in stack.ROTATION_PATHS]
+    return mode == mode_wanted and bool(own) and not others
 
 
 def euler_filter(obj):
@@ -105,44 +92,42 @@ def euler_filter(obj):
 
 
 def _new_twin(obj, kind, coll):
-    twin = bpy.data.objects.new(f"{obj.name} {TWINS[kind]}", obj.data)
-    coll.objects.link(twin)
-    twin["qflight_twin_of"] = obj.name
-    twin["qflight_twin"] = kind
-    twin.parent = obj.parent
-    twin.matrix_parent_inverse = obj.matrix_parent_inverse.copy()
-    twin.scale = obj.scale
-    for pose in obj.qflight.keys:
-        p = twin.qflight.keys.add()
-        p.frame, p.location, p.rotation = pose.frame, pose.location, pose.rotation
-    return twin
+    """A true copy of ``obj`` in the comparison collection (see :mod:`.twins`)."""
+    return copy_object(obj, kind, TWINS[kind], coll)
 
 
 def build_twins(obj, request):
-    """(Re)build the comparison collection for ``obj``. Returns dict kind -> twin.
+    """(Re)build the comparison twins of ``obj``. Returns dict kind -> twin.
 
-    Raises ``ValueError`` before changing anything when ``obj`` has no key poses or
-    cannot be read.
+    Every twin is a copy of the user's object (parent, constraints, deltas, static
+    channels, NLA, drivers not on rotation) that differs only in how the rotation is
+    interpolated between the key poses; at every key time each twin's world transform
+    is the user's object's. Raises ``ValueError`` before changing anything when
+    ``obj`` has fewer than two key poses or cannot be edited.
     """
-    problem = flight.editable_problem(obj)
+    problem = stack.editable_problem(obj)
     if problem:
         raise ValueError(problem)
     frames, locs, quats, _ = flight.key_poses(obj)
     if len(frames) < 2:
         raise ValueError(f"'{obj.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
                          "Compare needs two or more (capture or add them first)")
-    # The user's own curves where they are in the twin's mode: then the twin is exactly
-    # the user's animation (hemisphere flips and hand-edited handles included).
-    user_euler = _user_rotation_curves(obj, request.euler_order)
-    user_quat = _user_rotation_curves(obj, "QUATERNION")
-    remove_comparison()
-    coll = bpy.data.collections.new(COLLECTION)
-    bpy.context.scene.collection.children.link(coll)
+    # The user's own curves where they are in the twin's mode and are the whole rotation:
+    # then the twin is exactly the user's animation (hemisphere flips, hand-edited handles).
+    keep_euler = _user_rotation_curves(obj, request.euler_order)
+    keep_quat = _user_rotation_curves(obj, "QUATERNION")
+    plan = stack.plan_bake(obj, locs)
+    remove_comparison(obj.name)
+    coll = bpy.data.collections.get(COLLECTION)
+    if coll is None:
+        coll = bpy.data.collections.new(COLLECTION)
+        bpy.context.scene.collection.children.link(coll)
     # Bake at the measuring resolution, so that the baked twins are measured on their
-    # exact curve, not on the kinks between per-frame linear keys. The location path is
-    # written once, the same way, for every twin.
+    # exact curve, not on the kinks between per-frame linear keys. The location path
+    # (when the bake writes one) is written once, the same way, for every twin.
     sub = request.subframes
-    path = flight.key_poses_path(frames, locs, request.location_interpolation)
+    path = flight.key_poses_path(frames, locs - np.array(obj.delta_location), request.location_interpolation)
+    rotations = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))   # without the delta
     twins = {}
     for kind in TWINS:
         twin = _new_twin(obj, kind, coll)
@@ -151,21 +136,19 @@ def build_twins(obj, request):
                                                  subframes=sub))
         else:
             fcurves.ensure_action(twin, f"{twin.name} Action")
-            if kind == "EULER":
-                twin.rotation_mode = request.euler_order
-                if user_euler is not None:
-                    fcurves.copy_curves(user_euler, twin, "rotation_euler")
+            mode = request.euler_order if kind == "EULER" else "QUATERNION"
+            if not (keep_euler if kind == "EULER" else keep_quat):
+                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS)
+                stack.set_rotation_mode(twin, mode)
+                set_delta(twin, plan.delta, mode)
+                if kind == "EULER":
+                    fcurves.key_property(twin, "rotation_euler", frames, euler_keys(rotations, mode))
                 else:
-                    fcurves.key_property(twin, "rotation_euler", frames, euler_keys(quats, request.euler_order))
-                if request.euler_filter:
-                    euler_filter(twin)
-            else:
-                twin.rotation_mode = "QUATERNION"
-                if user_quat is not None:
-                    fcurves.copy_curves(user_quat, twin, "rotation_quaternion")
-                else:
-                    fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
-            flight.write_key_pose_path(twin, path)
+                    fcurves.key_property(twin, "rotation_quaternion", frames, rotations)
+            if kind == "EULER" and request.euler_filter:
+                euler_filter(twin)
+            if plan.write_location:
+                flight.write_key_pose_path(twin, path)
         twins[kind] = twin
     return twins
 

@@ -16,7 +16,9 @@ from .. import core
 from ..core.paths import LOCATION_INTERPOLATIONS, interpolate_locations, key_velocities
 from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
 from ..core.timing import TIMINGS, constant_speed_times
-from . import fcurves
+from . import fcurves, stack, twins
+from .keys import turn_warnings
+from .stack import editable_problem, rotation_constraints
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
            "rotation_constraints", "bake", "restore", "key_poses_path", "write_key_pose_path"]
@@ -24,12 +26,6 @@ __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_
 # Above this many samples a bake is refused (a million frames would need ~0.6 GB of
 # keyframes and many seconds); the limit is the reason given to the user.
 MAX_SAMPLES = 1_000_000
-# Constraints that decide or change the rotation after the F-curves.
-_ROTATION_CONSTRAINTS = {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_ROTATION",
-                         "COPY_TRANSFORMS", "CHILD_OF", "LIMIT_ROTATION", "TRANSFORM",
-                         "FOLLOW_PATH", "ACTION", "PIVOT", "ARMATURE", "TRANSFORM_CACHE"}
-
-
 class BakeRequest:
     """What to bake; defaults as ``Object.qflight``'s."""
 
@@ -61,31 +57,12 @@ class BakeResult:
         self.warnings = []
 
 
-def editable_problem(obj):
-    """Why ``obj`` cannot be baked (a sentence), or None."""
-    if obj.library is not None or obj.override_library is not None:
-        kind = "linked from a library" if obj.library else "a library override"
-        return f"'{obj.name}' is {kind} and cannot be edited: make it local first"
-    ad = obj.animation_data
-    if ad is not None:
-        if ad.use_tweak_mode:
-            return f"'{obj.name}' is in NLA tweak mode: leave tweak mode first"
-        if ad.action is not None and ad.action.library is not None:
-            return f"the action '{ad.action.name}' of '{obj.name}' is linked from a library: make it local first"
-    return None
-
-
-def rotation_constraints(obj):
-    """Names of enabled constraints that will override or change the baked rotation."""
-    return [c.name for c in obj.constraints if c.type in _ROTATION_CONSTRAINTS and not c.mute
-            and c.influence > 0]
-
-
 def key_poses(obj):
     """Key poses of ``obj`` sorted by frame, with poses on one frame merged.
 
     Returns ``(frames (K,), locations (K, 3), quats (K, 4), notes)``; the later pose
-    in the list wins on a shared frame, and ``notes`` says which frames were merged.
+    in the list wins on a shared frame, and ``notes`` says which frames were merged and
+    between which poses the source animation turned more than 180°.
     Raises ``ValueError`` naming the pose for a NaN or zero rotation.
     """
     poses = obj.qflight.keys
@@ -96,6 +73,8 @@ def key_poses(obj):
     poses.foreach_get("frame", frames)
     poses.foreach_get("location", locs)
     poses.foreach_get("rotation", quats)
+    turns = np.empty(k, np.float32)
+    poses.foreach_get("turn_deg", turns)
     frames, locs, quats = frames.astype(float), locs.reshape(k, 3).astype(float), quats.reshape(k, 4).astype(float)
     nan = ~(np.isfinite(quats).all(axis=1) & np.isfinite(locs).all(axis=1) & np.isfinite(frames))
     if nan.any():
@@ -106,13 +85,14 @@ def key_poses(obj):
         i = int(np.argmax(zero))
         raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a zero rotation quaternion")
     order = np.argsort(frames, kind="stable")
-    frames, locs, quats = frames[order], locs[order], quats[order]
+    frames, locs, quats, turns = frames[order], locs[order], quats[order], turns[order]
     last_of_frame = np.append(frames[1:] != frames[:-1], True)
     notes = []
     merged = np.unique(frames[~last_of_frame])
     if len(merged):
         notes.append("merged key poses sharing frame " + ", ".join(f"{f:g}" for f in merged)
                      + " (the later one in the list is used)")
+    notes += turn_warnings(frames[last_of_frame], turns[last_of_frame].astype(float))
     return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
 
 
@@ -137,15 +117,13 @@ def _max_angle_deg(held, exact):
     return float(np.degrees(2.0 * np.arccos(np.minimum(d.min(), 1.0))))
 
 
-def _sample_times(first, last, subframes):
-    n = int(round((last - first) * subframes)) + 1
-    return first + np.arange(n) / subframes
-
-
-def _ensure_flight_action(obj):
-    """Assign the object's flight action (created from its current action if needed)."""
+def _ensure_flight_action(obj, delta):
+    """Assign the object's flight action (created from its current action if needed) in
+    quaternion mode, with the delta rotation carried over as the quaternion ``delta``."""
     s = obj.qflight
     if not s.is_baked:
+        s.original_delta_quaternion = tuple(obj.delta_rotation_quaternion)
+        s.original_rotation_quaternion = tuple(obj.rotation_quaternion)
         ad = obj.animation_data
         original = ad.action if ad else None
         s.original_action = original
@@ -164,6 +142,8 @@ def _ensure_flight_action(obj):
     # rotation_quaternion and location curves are rewritten in place; the user's other
     # rotation channels would only confuse whoever opens the flight action.
     fcurves.remove_fcurves(obj, ("rotation_euler", "rotation_axis_angle"))
+    obj.delta_rotation_quaternion = tuple(delta)
+    stack.set_rotation_mode(obj, "QUATERNION")
 
 
 def bake(obj, request, progress=None):
@@ -198,18 +178,26 @@ def bake(obj, request, progress=None):
                          f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
-    constrained = rotation_constraints(obj)
-    if constrained:
-        result.warnings.append("constraints override the baked rotation: " + ", ".join(constrained))
+    plan = stack.plan_bake(obj, locs)
+    if plan.refusal:
+        raise ValueError(plan.refusal)
+    result.warnings += plan.warnings
+    # Key poses are local transforms, deltas included: the channels get them without the
+    # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
+    quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
+    locs = locs - np.array(obj.delta_location)
 
+    t = core.sample_grid(frames, request.subframes)      # every key time is a sample
+    n = len(t)
     say(f"sampling {n} times with {request.method}")
-    t = _sample_times(frames[0], frames[-1], request.subframes)
     curve_t = t
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
         curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out)
     q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
     loc_keys = p = None
-    if request.timing == "KEYED" and len(frames) > 1:
+    if not plan.write_location:
+        pass                                 # location is the user's stack's, left alone
+    elif request.timing == "KEYED" and len(frames) > 1:
         # On the keys' own timing the location path needs keys at the key poses only:
         # LINEAR keys for straight segments, Bezier keys with handles a third of the way
         # along the spline's velocity for SMOOTH (exactly its cubic), at any frame or subframe.
@@ -224,15 +212,14 @@ def bake(obj, request, progress=None):
         if p is not None:
             loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
-    n_loc = len(frames) if loc_keys is not None else len(loc_idx)
+    n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
     say(f"writing {len(rot_idx)} rotation and {n_loc} location keys")
-    _ensure_flight_action(obj)
+    _ensure_flight_action(obj, plan.delta)
     fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
     if loc_keys is not None:
         write_key_pose_path(obj, loc_keys)
-    else:
+    elif p is not None:
         fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
-    obj.rotation_mode = "QUATERNION"
 
     if len(rot_idx) == n:
         # Every sample is a key and a curve evaluated at a key returns it: what Blender
@@ -248,7 +235,8 @@ def bake(obj, request, progress=None):
 
 
 def restore(obj):
-    """Put back the animation, rotation mode and fake-user state the first bake replaced."""
+    """Put back the animation, rotation mode, static rotation values, quaternion delta and
+    fake-user state the first bake replaced; the object's comparison twins are removed."""
     s = obj.qflight
     if not s.is_baked:
         raise ValueError(f"'{obj.name}' has no bake to restore")
@@ -261,9 +249,12 @@ def restore(obj):
         obj.animation_data.action = None
     if original is not None:
         original.use_fake_user = s.original_fake_user
-    obj.rotation_mode = s.original_rotation_mode or obj.rotation_mode
+    stack.set_rotation_mode(obj, s.original_rotation_mode or obj.rotation_mode)
+    obj.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+    obj.rotation_quaternion = tuple(s.original_rotation_quaternion)
     s.is_baked = False
     s.flight_action = None
     s.original_action = None
     if flight is not None and flight.users == 0:
         bpy.data.actions.remove(flight)
+    twins.remove_comparison(obj.name)

@@ -3,9 +3,9 @@
 import numpy as np
 
 from .. import core
-from . import fcurves
+from . import fcurves, stack
 
-__all__ = ["capture", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local"]
+__all__ = ["capture", "turn_warnings", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local"]
 
 def _source(obj):
     """The user's own animation: the remembered original while a bake is assigned."""
@@ -16,37 +16,78 @@ def _source(obj):
     return fcurves.object_fcurves(obj), obj.rotation_mode
 
 
-def capture(obj):
+# Longest span (frames) over which capture follows the animation frame by frame to
+# find turns of more than 180° between key poses.
+_SWEEP_SPAN = 20_000
+
+
+def _matrix_poses(m):
+    """Locations (n, 3) and unit quaternions (n, 4) of local matrices (n, 4, 4), scale dropped."""
+    rot = m[:, :3, :3] / np.linalg.norm(m[:, :3, :3], axis=1)[:, None, :]
+    return m[:, :3, 3].copy(), core.from_matrix(rot)
+
+
+def turn_warnings(frames, turns):
+    """One warning per key segment whose source animation turns more than 180°."""
+    out = []
+    for i in np.flatnonzero(np.asarray(turns) > 180.0):
+        if i == 0:
+            continue
+        out.append(f"the animation turns {turns[i]:.0f}° between frames {frames[i - 1]:g} and {frames[i]:g}: "
+                   "a key pose keeps only the short way (under 180°); add a key pose in between "
+                   "to keep the long turn")
+    return out
+
+
+def capture(obj, warnings=None):
     """Replace ``obj.qflight.keys`` by one pose per frame that holds a rotation or location key.
 
-    Returns the number of poses. Raises ``ValueError`` when the object has no such
-    keys or a keyed rotation is no rotation; the key poses are then left unchanged.
+    Each pose is what Blender evaluates for the object's local transform at the key's
+    exact time (fractional frames included): active action, NLA beneath, drivers,
+    deltas and static channels, in any rotation mode; a baked object is read as its
+    user's original animation. Turns of more than 180° between two key poses are
+    appended to ``warnings`` (a list) when given.
+
+    Returns the number of poses. Raises ``ValueError`` when the object cannot be
+    edited, has no such keys, or a keyed rotation is no rotation; the key poses are
+    then left unchanged.
     """
+    problem = stack.editable_problem(obj)
+    if problem:
+        raise ValueError(problem)
     curves, mode = _source(obj)
     path, length = fcurves.rotation_path(mode)
-    frames = sorted({kp.co[0] for fc in curves if fc.data_path in (path, "location")
+    frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in (path, "location")
                      for kp in fc.keyframe_points})
     if not frames:
         raise ValueError(f"'{obj.name}' has no rotation or location keys to capture")
     values = fcurves.evaluate_channel(obj, path, length, frames, curves)
-    quats = fcurves.rotations_to_quaternions(path, mode, values, np.array(frames))
-    locs = fcurves.evaluate_channel(obj, "location", 3, frames, curves)
+    fcurves.rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
+    frames = np.array(frames)
+    span = frames[-1] - frames[0]
+    times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
+    with stack.evaluating_original(obj):
+        locs, quats = _matrix_poses(stack.evaluated_basis(obj, times))
+    quats = core.make_continuous(quats)
+    at_keys = np.searchsorted(times, frames)
+    steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
+    sums = np.concatenate([[0.0], np.cumsum(steps)[1:]])
+    turns = np.concatenate([[0.0], np.diff(sums[at_keys])])
     keys = obj.qflight.keys
     keys.clear()
-    for f, loc, q in zip(frames, locs, core.make_continuous(quats)):
+    for f, loc, q, turn in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns):
         pose = keys.add()
-        pose.frame, pose.location, pose.rotation = f, tuple(loc), tuple(q)
+        pose.frame, pose.location, pose.rotation, pose.turn_deg = f, tuple(loc), tuple(q), turn
     obj.qflight.active_key = 0
+    if warnings is not None:
+        warnings += turn_warnings(frames, turns)
     return len(frames)
 
 
 def current_pose(obj):
-    """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform."""
-    mode = obj.rotation_mode
-    path, _ = fcurves.rotation_path(mode)
-    values = np.array([tuple(getattr(obj, path))], dtype=np.float64)
-    q = fcurves.rotations_to_quaternions(path, mode, values, np.zeros(1))[0]
-    return np.array(obj.location, dtype=np.float64), q
+    """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform, deltas included."""
+    locs, quats = _matrix_poses(np.array(obj.matrix_basis, dtype=np.float64)[None])
+    return locs[0], quats[0]
 
 
 def world_to_local(obj, world):
@@ -92,7 +133,13 @@ def aimed_rotation(obj, location, target):
 
 
 def add_pose(obj, frame, location, quat):
-    """Insert a key pose at ``frame`` (replacing one already there). Returns True if replaced."""
+    """Insert a key pose at ``frame`` (replacing one already there). Returns True if replaced.
+
+    Raises ``ValueError`` before writing when ``obj`` cannot be edited (linked data).
+    """
+    problem = stack.editable_problem(obj)
+    if problem:
+        raise ValueError(problem)
     keys = obj.qflight.keys
     q = core.normalize(quat)
     existing = [i for i, p in enumerate(keys) if abs(p.frame - frame) < 1e-6]

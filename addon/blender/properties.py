@@ -33,6 +33,10 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
     location: bpy.props.FloatVectorProperty(name="Location", size=3, subtype="TRANSLATION")
     rotation: bpy.props.FloatVectorProperty(name="Rotation", size=4, subtype="QUATERNION",
                                             default=(1.0, 0.0, 0.0, 0.0))
+    turn_deg: bpy.props.FloatProperty(
+        name="Turn", default=0.0, min=0.0,
+        description="Degrees the source animation turned from the previous key pose to this one "
+                    "(above 180°, a key pose keeps only the short way)")
 
 
 class QFLIGHT_PG_object(bpy.types.PropertyGroup):
@@ -68,6 +72,12 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_slot: bpy.props.StringProperty(name="Original Slot")
     original_rotation_mode: bpy.props.StringProperty(name="Original Rotation Mode")
     original_fake_user: bpy.props.BoolProperty(name="Original Fake User")
+    original_delta_quaternion: bpy.props.FloatVectorProperty(
+        name="Original Delta Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        description="delta_rotation_quaternion before the bake carried the delta rotation over into it")
+    original_rotation_quaternion: bpy.props.FloatVectorProperty(
+        name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        description="rotation_quaternion before the bake")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False)
 
     # Results shown in the panel.

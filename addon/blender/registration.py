@@ -3,7 +3,7 @@
 import bpy
 
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
-from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
+from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics, QFLIGHT_OT_remove_comparison
 from .operators.render import QFLIGHT_OT_render_comparison
 from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, menu_func
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
@@ -27,6 +27,7 @@ classes = (
     QFLIGHT_OT_measure,
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
+    QFLIGHT_OT_remove_comparison,
     QFLIGHT_OT_render_comparison,
     QFLIGHT_OT_add_sample,
     QFLIGHT_MT_add_sample,

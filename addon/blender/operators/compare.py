@@ -8,7 +8,7 @@ from ... import core
 from .. import compare, report
 from . import poll_active_object
 
-__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics"]
+__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics", "QFLIGHT_OT_remove_comparison"]
 
 _ORDER_ITEMS = [(o, o, f"Euler order {o}") for o in core.ORDERS]
 
@@ -57,8 +57,32 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        for note in compare.comparison_notes(obj):
+            self.report({"WARNING"}, note)
         for m in doc["twins"].values():
             self.report({"INFO"}, m["verdict"])
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_remove_comparison(bpy.types.Operator):
+    """Remove the comparison twins (all of them, or the active object's) and the actions made for them"""
+    bl_idname = "qflight.remove_comparison"
+    bl_label = "Remove Comparison"
+    bl_options = {"REGISTER", "UNDO"}
+
+    only_active: bpy.props.BoolProperty(
+        name="Only the Active Object's", default=False,
+        description="Remove only the twins of the active object, not every comparison")
+
+    def execute(self, context):
+        obj = context.active_object
+        if self.only_active and obj is None:
+            self.report({"ERROR"}, "No active object: select the object whose twins to remove")
+            return {"CANCELLED"}
+        name = (obj.get("qflight_twin_of") or obj.name) if self.only_active else None
+        n = len(compare.twins_in(name))
+        compare.remove_comparison(name)
+        self.report({"INFO"}, f"Removed {n} comparison twin{'s' if n != 1 else ''}")
         return {"FINISHED"}
 
 

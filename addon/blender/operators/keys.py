@@ -30,11 +30,14 @@ class QFLIGHT_OT_capture_keys(bpy.types.Operator):
 
     def execute(self, context):
         obj = context.active_object
+        warnings = []
         try:
-            n = keys.capture(obj)
+            n = keys.capture(obj, warnings)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
         self.report({"INFO"}, f"Captured {n} key pose{'s' if n != 1 else ''} from '{obj.name}'")
         return {"FINISHED"}
 
@@ -71,10 +74,10 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
                 if target is None or target == obj:
                     raise ValueError("set an Aim At object (other than this one) in the Flight tab first")
                 quat = keys.aimed_rotation(obj, location, target)
+            replaced = keys.add_pose(obj, frame, location, quat)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        replaced = keys.add_pose(obj, frame, location, quat)
         verb = "Replaced the key pose" if replaced else "Added a key pose"
         self.report({"INFO"}, f"{verb} at frame {frame:g} ({len(obj.qflight.keys)} in all)")
         return {"FINISHED"}
