@@ -1,0 +1,83 @@
+"""Comparison twins never change the user's render or file: hidden, removable, undoable."""
+
+import math
+
+import bpy
+import pytest
+
+from addon.blender import compare
+from flight_scene import run
+from test_fidelity import euler_keyed, refused, state, world
+
+
+def compared(obj):
+    run("capture_keys", obj)
+    assert run("compare", obj) == {"FINISHED"}
+    return compare.twins_of(obj.name)
+
+
+def test_only_the_rendered_twin_renders(registered):
+    obj = euler_keyed(kind="MESH")
+    twins = compared(obj)
+    assert all(t.hide_render for t in twins.values()) and not obj.hide_render
+    with compare.render_only(twins["SQUAD"]):
+        assert [k for k, t in twins.items() if not t.hide_render] == ["SQUAD"]
+    assert all(t.hide_render for t in twins.values())
+
+
+def test_restore_removes_the_twins(registered):
+    obj = euler_keyed()
+    compared(obj)
+    assert run("bake", obj) == {"FINISHED"}
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert compare.twins_of(obj.name) == {}
+    assert bpy.data.collections.get(compare.COLLECTION) is None
+    assert not [a for a in bpy.data.actions if a.get("qflight_twin_action")]
+
+
+def test_remove_comparison_keeps_other_objects_twins_and_is_undoable(registered):
+    a, b = euler_keyed("A"), euler_keyed("B", kind="LIGHT")
+    compared(a)
+    compared(b)
+    bpy.ops.ed.undo_push(message="compared")
+    with bpy.context.temp_override(active_object=a, object=a):
+        assert bpy.ops.qflight.remove_comparison("EXEC_DEFAULT", only_active=True) == {"FINISHED"}
+    assert compare.twins_of("A") == {} and len(compare.twins_of("B")) == 4
+    bpy.ops.ed.undo_push(message="removed")
+    bpy.ops.ed.undo()
+    assert len(compare.twins_of("A")) == 4
+    assert run("remove_comparison", bpy.data.objects["B"]) == {"FINISHED"}
+    assert not compare.twins_in() and "A" in bpy.data.objects and "B" in bpy.data.objects
+
+
+def test_compare_a_baked_object_copies_its_original(registered):
+    # Twins of a baked object are copies of the user's original (Euler delta and mode).
+    obj = euler_keyed(mode="ZYX")
+    obj.delta_rotation_euler = (0.3, -0.2, 0.5)
+    times = [1.0, 12.0, 25.0, 40.0]
+    before = world(obj, times)
+    run("capture_keys", obj)
+    assert run("bake", obj) == {"FINISHED"}
+    run("capture_keys", obj)                     # reads the original, not the bake
+    twins = compared(obj)
+    for kind, twin in twins.items():
+        got = world(twin, times)
+        assert max(math.degrees(x.to_quaternion().rotation_difference(y.to_quaternion()).angle) % 360
+                   for x, y in zip(got, before)) < 0.01, kind
+    assert obj.qflight.is_baked and obj.rotation_mode == "QUATERNION"
+
+
+def test_library_override_is_refused(registered, tmp_path):
+    src = euler_keyed("Lib")
+    path = str(tmp_path / "lib.blend")
+    bpy.data.libraries.write(path, {src, src.animation_data.action})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(path, link=True) as (_, dst):
+        dst.objects = ["Lib"]
+    linked = bpy.data.objects["Lib"]
+    bpy.context.scene.collection.objects.link(linked)
+    override = linked.override_create(remap_local_usages=True)
+    assert override.override_library is not None
+    for op in ("capture_keys", "bake", "compare"):
+        refused(override, op, "'Lib' is a library override and cannot be edited: make it local first")
+    assert len(override.qflight.keys) == 0
