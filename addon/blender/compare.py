@@ -9,12 +9,12 @@ import bpy
 import numpy as np
 
 from .. import core
-from ..core.metrics import flight_metrics
-from . import fcurves, flight
+from ..core.metrics import flight_metrics, key_probe_times
+from . import fcurves, flight, world
 from .native import euler_keys
 
 __all__ = ["COLLECTION", "TWINS", "CompareRequest", "build_twins", "twins_of", "evaluate_twin",
-           "measure_twins", "remove_comparison"]
+           "evaluate_twins", "measure_twins", "remove_comparison"]
 
 COLLECTION = "Flight Comparison"
 # kind -> label; the order is the order of panels and rows everywhere.
@@ -171,30 +171,51 @@ def build_twins(obj, request):
 
 
 def evaluate_twin(twin, times):
-    """What Blender evaluates for a twin's rotation at ``times``.
+    """What the depsgraph evaluates for a twin's rotation at ``times``.
 
-    Returns ``(quats (n, 4), euler (n, 3) or None, raw_norms (n,) or None)``: Euler
-    twins give their channel values, quaternion-mode twins the length of the
-    per-channel interpolated quaternion before Blender normalizes it.
+    Returns ``(quats (n, 4), euler (n, 3) or None, raw_norms (n,) or None)``: the
+    twin's world orientation (after parents and constraints); for an Euler twin its
+    own channel values, for a quaternion-mode twin the length of the per-channel
+    interpolated quaternion before Blender normalizes it.
     """
-    path, length = fcurves.rotation_channel(twin)
-    values = fcurves.evaluate_channel(twin, path, length, times)
-    if path == "rotation_euler":
-        return core.make_continuous(core.from_euler(values, twin.rotation_mode)), values, None
-    norms = np.linalg.norm(values, axis=1)
-    return core.make_continuous(values / norms[:, None]), None, norms
+    return evaluate_twins({"twin": twin}, times)["twin"]
+
+
+def evaluate_twins(twins, times):
+    """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``."""
+    out = {}
+    for kind, (q, channel, path) in zip(twins, world.evaluated_rotations(list(twins.values()), times)):
+        euler = channel if path == "rotation_euler" else None
+        norms = np.linalg.norm(channel, axis=1) if path == "rotation_quaternion" else None
+        out[kind] = (q, euler, norms)
+    return out
 
 
 def measure_twins(twins, key_frames, request):
-    """Metrics of every twin (dict kind -> dict), evaluated at frames and subframes."""
+    """Figures of every twin from what the depsgraph evaluates.
+
+    Sampled on ``core.sample_grid(key_frames, request.subframes)``, plus the one-sided
+    samples around each interior key that the velocity jumps are measured from.
+
+    Returns
+    -------
+    metrics : dict kind -> figures (``core.metrics.flight_metrics``)
+    times : ndarray (n,), the grid
+    evaluated : dict kind -> ``(quats, euler, raw_norms)`` on the grid
+    """
     kf = np.asarray(key_frames, dtype=np.float64)
-    t = kf[0] + np.arange(int(round((kf[-1] - kf[0]) * request.subframes)) + 1) / request.subframes
-    evaluated = {kind: evaluate_twin(tw, t) for kind, tw in twins.items()}
+    t = core.sample_grid(kf, request.subframes)
+    probes = key_probe_times(kf)
+    both = evaluate_twins(twins, np.concatenate([t, probes.ravel()]))
+    n = len(t)
+    evaluated = {k: (q[:n], None if e is None else e[:n], None if r is None else r[:n])
+                 for k, (q, e, r) in both.items()}
     reference = evaluated["SQUAD"][0] if "SQUAD" in evaluated else None
     out = {}
     for kind, (q, euler, norms) in evaluated.items():
         m = flight_metrics(q, t, kf, reference, request.euler_order, request.margin_deg, euler,
-                           norms if kind == "QUATERNION" else None)
+                           norms if kind == "QUATERNION" else None,
+                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
         m["name"] = twins[kind].name
         out[kind] = m
     return out, t, evaluated

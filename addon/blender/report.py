@@ -7,13 +7,13 @@ import os
 import numpy as np
 
 from .. import core
-from ..core.claims import seed_claims
-from ..core.metrics import verdict
+from ..core.claims import gimbal_claim, seed_claims
+from ..core.verdicts import with_verdicts
 from ..render.plots import speed_chart, trace_chart
 from .compare import TWINS
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
+__all__ = ["comparison_document", "remeasured_document", "write_metrics", "CSV_FIELDS"]
 
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
@@ -31,10 +31,20 @@ def comparison_document(source_name, request, key_frames, key_quats, metrics):
         "samples_per_frame": request.subframes,
         "gimbal_margin_deg": request.margin_deg,
         "key_frames": [float(f) for f in key_frames],
-        "twins": {k: dict(metrics[k], verdict=verdict(TWINS[k], metrics[k], euler=(k == "EULER")))
-                  for k in metrics},
+        "twins": with_verdicts(metrics, TWINS),
         "seed_claims": seed_claims(key_quats, metrics),
     }
+
+
+def remeasured_document(doc, metrics):
+    """``doc`` with new ``metrics`` (kind -> figures): the twins' figures, their verdicts
+    and the claims measured on the twins are all replaced, so nothing in it is stale."""
+    out = dict(doc, twins=with_verdicts(metrics, TWINS), seed_claims=dict(doc["seed_claims"]))
+    out["seed_claims"].pop("gimbal_lock", None)
+    g = gimbal_claim(metrics)
+    if g is not None:
+        out["seed_claims"]["gimbal_lock"] = g
+    return out
 
 
 def write_metrics(doc, evaluated, times, base_path, plots=True):

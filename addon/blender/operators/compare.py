@@ -94,11 +94,12 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator):
         request = compare.CompareRequest(stored["euler_order"], obj.qflight.location_interpolation,
                                          stored["samples_per_frame"], stored["gimbal_margin_deg"])
         metrics, times, evaluated = compare.measure_twins(twins, stored["key_frames"], request)
-        stored["twins"] = {k: dict(metrics[k], verdict=stored["twins"][k]["verdict"]) for k in metrics}
+        doc = report.remeasured_document(stored, metrics)
         try:
-            paths = report.write_metrics(stored, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
+            paths = report.write_metrics(doc, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
         except (ValueError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        obj.qflight.comparison = json.dumps(doc)          # the panel shows what the files say
         self.report({"INFO"}, "Wrote " + ", ".join(paths))
         return {"FINISHED"}

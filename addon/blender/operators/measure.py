@@ -1,10 +1,9 @@
 """qflight.measure: angular-speed figures of the keyed rotation, re-interpolated."""
 
 import bpy
-import numpy as np
 
 from ... import core
-from ...core.metrics import speed_figures
+from ...core.metrics import key_probe_times, key_velocity_jumps, speed_figures
 from ..fcurves import keyed_rotations
 from . import poll_active_object
 
@@ -14,6 +13,8 @@ __all__ = ["QFLIGHT_OT_measure", "measure_flight"]
 def measure_flight(obj, method, subframes):
     """Angular-speed figures of ``obj``'s keyed rotation re-interpolated by ``method``.
 
+    Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
+    interior key is the difference of the one-sided velocity limits there.
     Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
     object's animation cannot be measured.
     """
@@ -21,11 +22,18 @@ def measure_flight(obj, method, subframes):
     if len(frames) < 2:
         raise ValueError(f"'{obj.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
                          "key its rotation at two or more frames first")
-    times = np.arange(frames[0], frames[-1] + 0.5 / subframes, 1.0 / subframes)
+    times = core.sample_grid(frames, subframes)
     fig = speed_figures(core.sample(quats, frames, times, method), times)
+    probes = key_probe_times(frames)
+    if len(probes):
+        probe_q = core.sample(quats, frames, probes.ravel(), method).reshape(probes.shape + (4,))
+        jumps = key_velocity_jumps(core.sample(quats, frames, frames[1:-1], method), probe_q)[0]
+        fig["max_key_jump"] = float(jumps.max())
+    else:
+        fig["max_key_jump"] = 0.0
     message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
                f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
-               f"largest velocity jump {fig['max_jump']:.3f}°/frame")
+               f"largest speed jump at a key {fig['max_key_jump']:.3f}°/frame")
     return fig, message
 
 

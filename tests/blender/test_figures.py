@@ -1,0 +1,168 @@
+"""Every figure of a comparison against the test's own measurement of each twin.
+
+The oracle (figures_oracle) samples the depsgraph's world matrices on its own grid
+and measures them with its own numpy; the product's record must say the same, for
+every twin, on the gimbal sample and on a flight built here (parented, uneven and
+fractional key times, negative frames, another Euler order).
+"""
+
+import csv
+import json
+
+import bpy
+import numpy as np
+import pytest
+
+from addon.blender import compare, fcurves
+from addon.core import verdicts
+from addon.samples.scenes import build_sample
+from figures_oracle import angle_deg, depsgraph_samples, figures
+from flight_scene import run
+
+SCALARS = ("peak_speed_deg_per_frame", "mean_speed_deg_per_frame", "rms_acceleration_deg_per_frame2",
+           "travelled_deg", "geodesic_key_to_key_deg", "travel_ratio", "max_deviation_from_squad_deg",
+           "mean_deviation_from_squad_deg", "max_euler_channel_step_deg", "min_quaternion_norm")
+
+
+def gimbal_sample():
+    _, cam = build_sample("gimbal_dive", bpy.context.scene)
+    return cam, "XYZ"
+
+
+def own_flight():
+    """A camera under a turned parent, keyed in Euler ZXY at uneven, fractional and
+    negative frames, with a roll through the ZXY lock (X = 90°)."""
+    rig = bpy.data.objects.new("Rig", None)
+    bpy.context.scene.collection.objects.link(rig)
+    rig.rotation_euler = (0.3, -0.2, 0.8)
+    rig.location = (2, 1, 0)
+    cam = bpy.data.objects.new("Own", bpy.data.cameras.new("Own"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.parent = rig
+    cam.rotation_mode = "ZXY"
+    frames = [-6, 3.5, 11, 30, 37]
+    deg = [(10, 0, 0), (60, 20, 45), (88, -30, 100), (40, 60, 170), (0, 20, 200)]
+    fcurves.key_property(cam, "rotation_euler", frames, np.radians(deg))
+    fcurves.key_property(cam, "location", frames, [(0, 0, 0), (1, 2, 0), (3, 2, 1), (4, 0, 1), (5, -1, 2)])
+    run("capture_keys", cam)
+    return cam, "ZXY"
+
+
+FLIGHTS = {"gimbal_sample": gimbal_sample, "own_flight": own_flight}
+
+
+def compared(make, **kw):
+    cam, order = make()
+    bpy.context.scene.frame_set(5)
+    assert run("compare", cam, euler_order=order, **kw) == {"FINISHED"}
+    assert bpy.context.scene.frame_current == 5                   # the current frame is put back
+    return cam, order, json.loads(cam.qflight.comparison), compare.twins_of(cam.name)
+
+
+@pytest.fixture(params=list(FLIGHTS))
+def comparison(request, registered):
+    cam, order, doc, twins = compared(FLIGHTS[request.param])
+    sub = doc["samples_per_frame"]
+    ref = figures(twins["SQUAD"], doc["key_frames"], sub, order=order)["matrices"]
+    own = {k: figures(tw, doc["key_frames"], sub, ref, order, doc["gimbal_margin_deg"], norms=(k == "QUATERNION"))
+           for k, tw in twins.items()}
+    return request.param, doc, own
+
+
+def test_every_figure_of_every_twin(comparison):
+    flight, doc, own = comparison
+    assert list(doc["twins"]) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]
+    for kind, o in own.items():
+        m = doc["twins"][kind]
+        for key in SCALARS:
+            assert (key in m) == (key in o), (flight, kind, key)
+            if key in o:
+                assert m[key] == pytest.approx(o[key], rel=1e-3, abs=2e-3), (flight, kind, key)
+        # where the peak is: the interval starting there is the fastest (to noise, as SLERP is even)
+        at = int(np.argmin(np.abs(o["times"] - m["peak_speed_frame"])))
+        assert o["times"][at] == pytest.approx(m["peak_speed_frame"], abs=1e-6), (flight, kind)
+        assert o["speeds"][at] == pytest.approx(o["peak_speed_deg_per_frame"], abs=2e-3), (flight, kind)
+        assert m["key_velocity_jump_frames"] == doc["key_frames"][1:-1]
+        assert np.allclose(m["key_velocity_jumps_deg_per_frame"], o["key_velocity_jumps_deg_per_frame"],
+                           rtol=0.01, atol=0.003), (flight, kind)
+        assert m["max_key_velocity_jump_deg_per_frame"] == pytest.approx(
+            max(o["key_velocity_jumps_deg_per_frame"]), rel=0.01, abs=0.003)
+        assert m["gimbal_frames"] == o["gimbal_frames"], (flight, kind)
+        assert m["gimbal_frame_count"] == len(o["gimbal_frames"])
+
+
+def test_the_figures_tell_the_twins_apart(comparison):
+    """What the figures must show, measured by the test alone."""
+    flight, doc, own = comparison
+    jumps = {k: max(o["key_velocity_jumps_deg_per_frame"]) for k, o in own.items()}
+    # Blender's Euler and quaternion Bezier curves are smooth at keys; SLERP kinks.
+    assert jumps["EULER"] <= 0.003 and jumps["QUATERNION"] <= 0.003, jumps
+    if flight == "gimbal_sample":
+        assert 2.0 <= jumps["SLERP"] <= 5.0, jumps
+    assert jumps["SLERP"] > 0.5 and jumps["SQUAD"] < jumps["SLERP"] / 10, jumps     # C1 against C0
+    assert own["SLERP"]["travel_ratio"] == pytest.approx(1.0, abs=1e-4)      # geodesic arcs
+    assert own["EULER"]["travel_ratio"] > 1.05                                  # the Euler detour
+    assert own["EULER"]["rms_acceleration_deg_per_frame2"] > own["SQUAD"]["rms_acceleration_deg_per_frame2"]
+    assert own["EULER"]["gimbal_frames"] and own["EULER"]["max_euler_channel_step_deg"] > 0.5
+    assert own["QUATERNION"]["min_quaternion_norm"] < 0.99
+    assert own["SQUAD"]["max_deviation_from_squad_deg"] == 0
+    assert own["SLERP"]["mean_deviation_from_squad_deg"] > 0.5
+    # mean and peak differ, so a column showing one for the other is caught
+    for o in own.values():
+        assert o["mean_speed_deg_per_frame"] < 0.95 * o["peak_speed_deg_per_frame"]
+
+
+def test_verdicts_follow_the_figures(comparison):
+    flight, doc, own = comparison
+    for kind, m in doc["twins"].items():
+        v, o = m["verdict"], own[kind]
+        assert v.startswith({"EULER": "Euler", "QUATERNION": "Quaternion"}.get(kind, kind) + ":")
+        assert f"peak speed {o['peak_speed_deg_per_frame']:.1f}°/frame" in v
+        jump = max(o["key_velocity_jumps_deg_per_frame"])
+        if jump > verdicts.KEY_JUMP_DEG_PER_FRAME + 0.003:
+            assert f"speed jumps by up to {m['max_key_velocity_jump_deg_per_frame']:.2f}°/frame at keys" in v
+        elif jump < verdicts.KEY_JUMP_DEG_PER_FRAME - 0.003:
+            assert "no speed jumps at keys" in v, (kind, jump, v)
+        assert ("farther than needed" in v) == (o["travel_ratio"] > verdicts.DETOUR_RATIO), (kind, v)
+        assert ("near gimbal lock" in v) == (kind == "EULER" and bool(o["gimbal_frames"])), (kind, v)
+        assert ("|q| shrinks" in v) == (o.get("min_quaternion_norm", 1.0) < verdicts.SHRUNK_NORM), (kind, v)
+    g = doc["seed_claims"]["gimbal_lock"]
+    assert g["peak_speed_ratio_euler_to_squad"] == pytest.approx(
+        own["EULER"]["peak_speed_deg_per_frame"] / own["SQUAD"]["peak_speed_deg_per_frame"], rel=1e-3)
+    assert g["euler_gimbal_frames"] == len(own["EULER"]["gimbal_frames"])
+
+
+def test_export_remeasures_and_rederives_the_verdicts(registered, tmp_path):
+    cam, order, doc, twins = compared(gimbal_sample)
+    # The animator edits the SLERP twin after Compare: turn its last key poses further.
+    for fc in fcurves.object_fcurves(twins["SLERP"]):
+        if fc.data_path == "rotation_quaternion":
+            co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+            fc.keyframe_points.foreach_get("co", co)
+            co[1::2][len(co) // 4:] *= 1.0 + 0.3 * fc.array_index
+            fc.keyframe_points.foreach_set("co", co)
+            fc.update()
+    base = tmp_path / "flight"
+    assert run("export_metrics", cam, filepath=str(base) + ".json", plots=False) == {"FINISHED"}
+    data = json.loads((tmp_path / "flight.json").read_text())
+    own = figures(twins["SLERP"], doc["key_frames"], doc["samples_per_frame"], order=order)
+    m = data["twins"]["SLERP"]
+    assert m["peak_speed_deg_per_frame"] == pytest.approx(own["peak_speed_deg_per_frame"], rel=1e-3)
+    assert m["peak_speed_deg_per_frame"] > doc["twins"]["SLERP"]["peak_speed_deg_per_frame"] + 1
+    assert f"peak speed {own['peak_speed_deg_per_frame']:.1f}°/frame" in m["verdict"]
+    assert m["verdict"] != doc["twins"]["SLERP"]["verdict"]
+    assert json.loads(cam.qflight.comparison)["twins"] == data["twins"]        # the panel shows the same
+    rows = {r["twin"]: r for r in csv.DictReader(open(tmp_path / "flight.csv"))}
+    for kind, mk in data["twins"].items():
+        assert rows[kind]["verdict"] == mk["verdict"]
+        assert float(rows[kind]["mean_speed_deg_per_frame"]) == pytest.approx(mk["mean_speed_deg_per_frame"])
+        assert float(rows[kind]["max_key_velocity_jump_deg_per_frame"]) == pytest.approx(
+            mk["max_key_velocity_jump_deg_per_frame"])
+
+
+def test_twins_keep_the_key_poses_in_world_space(registered):
+    cam, order, doc, twins = compared(own_flight)
+    src, _ = depsgraph_samples(cam, doc["key_frames"])
+    for kind, tw in twins.items():
+        m, _ = depsgraph_samples(tw, doc["key_frames"])
+        assert angle_deg(src, m).max() < 0.01, kind
