@@ -108,7 +108,10 @@ def test_opposite_hemispheres_native_quaternion_goes_the_long_way(registered):
     assert sl == pytest.approx(160, abs=0.1) and sq == pytest.approx(160, abs=0.1)
     assert n == pytest.approx(200, abs=0.5)
     assert doc["twins"]["QUATERNION"]["min_quaternion_norm"] < 0.7      # |q| shrinks on the way
-    assert "farther" in doc["twins"]["QUATERNION"]["verdict"] or n > sl
+    q = doc["twins"]["QUATERNION"]
+    assert q["travel_ratio"] == pytest.approx(200 / 160, abs=0.005)
+    assert "turns 25% farther than needed" in q["verdict"]
+    assert "farther" not in doc["twins"]["SLERP"]["verdict"]
 
 
 def test_metrics_agree_with_rotation_matrices(registered):
@@ -180,10 +183,30 @@ def test_export_needs_a_comparison(registered):
         assert not bpy.ops.qflight.export_metrics.poll()
 
 
+def euler_camera(name, middle_deg, mode="XYZ"):
+    """A camera keyed in Euler ``mode`` whose middle angle takes ``middle_deg`` at its keys."""
+    cam = bpy.data.objects.new(name, bpy.data.cameras.new(name))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = mode
+    values = np.zeros((len(middle_deg), 3))
+    values[:, "XYZ".index(mode[1])] = np.radians(middle_deg)
+    values[:, "XYZ".index(mode[0])] = np.radians(np.linspace(10, 80, len(middle_deg)))
+    fcurves.key_property(cam, "rotation_euler", np.arange(len(middle_deg)) * 10 + 1, values)
+    return cam
+
+
 def test_gimbal_warning_for_the_users_euler_animation(registered):
-    assert "reaches gimbal lock" in near_gimbal_lock(keyed_camera("Dive"))
-    calm = keyed_camera("Calm", mode="QUATERNION")
-    assert near_gimbal_lock(calm) is None
+    assert "Euler XYZ: the Y angle reaches gimbal lock" in near_gimbal_lock(keyed_camera("Dive"))
+    # Euler cameras that reach the branch that reads the middle angle's keys
+    assert near_gimbal_lock(euler_camera("Clear", [0, 40, 84, 30])) is None              # 6° off: clear
+    assert near_gimbal_lock(euler_camera("Clear2", [-84, -20, -84])) is None
+    assert near_gimbal_lock(euler_camera("Clear3", [264, 250, 180])) is None               # 270° is -90°
+    assert "reaches gimbal lock" in near_gimbal_lock(euler_camera("Near", [0, 40, 86, 30]))   # 4° off
+    assert "reaches gimbal lock" in near_gimbal_lock(euler_camera("Below", [0, -40, -93.5]))  # 3.5° off
+    assert near_gimbal_lock(euler_camera("Margin", [0, 40, 86, 30]), margin_deg=3.0) is None
+    assert "the X angle" in near_gimbal_lock(euler_camera("Across", [60, 120], mode="ZXY"))   # crosses 90°
+    assert near_gimbal_lock(euler_camera("Calm", [60, 80], mode="ZXY")) is None
+    assert near_gimbal_lock(keyed_camera("Quat", mode="QUATERNION")) is None             # not Euler at all
 
 
 def test_optional_euler_filter_is_blenders_own(registered):

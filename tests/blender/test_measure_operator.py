@@ -1,11 +1,15 @@
 """qflight.measure, headless: reads keyed rotations in every mode, reports, refuses bad input."""
 
+import re
+
 import bpy
 import numpy as np
 import pytest
+from mathutils import Euler
 
 from addon import core
 from addon.blender.fcurves import keyed_rotations, object_fcurves
+from figures_oracle import angle_deg, depsgraph_samples, own_grid
 
 KEY_FRAMES = [1, 13, 30, 42]
 POSES = core.from_euler(np.radians([(80, 5, 0), (70, 30, 45), (60, 80, 100), (85, 20, 160)]), "XYZ")
@@ -43,14 +47,57 @@ def test_keyed_rotations_in_every_mode(mode):
     assert np.all(core.angle_between(quats, POSES) < 1e-5)          # float32 keys
 
 
-@pytest.mark.parametrize("method", list(core.METHODS))
-def test_report_matches_the_core_figures(registered, method):
+def reported(obj):
+    """(peak, peak frame, mean, largest key jump) as the operator printed them."""
+    m = re.fullmatch(r"(\w+) through (\d+) keys: peak ([\d.]+)°/frame at frame ([\d.]+), mean ([\d.]+)°/frame, "
+                     r"largest speed jump at a key ([\d.]+)°/frame", obj.qflight.last_report)
+    assert m, obj.qflight.last_report
+    return tuple(float(g) for g in m.groups()[2:])
+
+
+def keyed_quaternions(obj):
+    """The keyed Euler values as mathutils quaternions, read straight from the keys."""
+    fcs = sorted((fc for fc in object_fcurves(obj) if fc.data_path == "rotation_euler"), key=lambda f: f.array_index)
+    values = np.array([[kp.co[1] for kp in fc.keyframe_points] for fc in fcs]).T
+    return [Euler(tuple(v), obj.rotation_mode).to_quaternion() for v in values]
+
+
+def test_slerp_figures_against_mathutils(registered):
+    # SLERP turns at a constant rate on each segment: angle / duration, and the jump
+    # at a key is the change of that angular velocity (world frame).
     obj = keyed_object("XYZ")
-    assert run_measure(obj, method=method, samples_per_frame=2) == {"FINISHED"}
-    frames, quats = keyed_rotations(obj)
-    t = np.arange(1, 42.25, 0.5)
-    peak = core.metrics.speed_figures(core.sample(quats, frames, t, method), t)["peak"]
-    assert obj.qflight.last_report.startswith(f"{method} through 4 keys: peak {peak:.2f}°/frame")
+    assert run_measure(obj, method="SLERP", samples_per_frame=2) == {"FINISHED"}
+    q = keyed_quaternions(obj)
+    dt = np.diff(KEY_FRAMES)
+    omega = []
+    for a, b, d in zip(q[:-1], q[1:], dt):
+        axis, angle = (b @ a.inverted()).to_axis_angle()
+        angle = angle if angle <= np.pi else angle - 2 * np.pi
+        omega.append(np.degrees(np.array(axis) * angle / d))
+    speeds = np.linalg.norm(omega, axis=1)
+    peak, frame, mean, jump = reported(obj)
+    assert peak == pytest.approx(speeds.max(), abs=0.006)
+    assert KEY_FRAMES[int(np.argmax(speeds))] <= frame < KEY_FRAMES[int(np.argmax(speeds)) + 1]
+    assert mean == pytest.approx((speeds * dt).sum() / dt.sum(), abs=0.006)
+    assert jump == pytest.approx(np.linalg.norm(np.diff(omega, axis=0), axis=1).max(), abs=0.002)
+    assert jump > 0.5
+
+
+def test_squad_figures_against_blenders_evaluation_of_its_bake(registered):
+    # The SQUAD bake of the same keys, evaluated by the depsgraph and measured here.
+    obj = keyed_object("XYZ")
+    assert run_measure(obj, method="SQUAD", samples_per_frame=4) == {"FINISHED"}
+    copy = keyed_object("XYZ", name="Baked")
+    with bpy.context.temp_override(active_object=copy, object=copy, selected_objects=[copy]):
+        assert bpy.ops.qflight.capture_keys("EXEC_DEFAULT") == {"FINISHED"}
+        assert bpy.ops.qflight.bake("EXEC_DEFAULT", method="SQUAD", subframes=4, tolerance_deg=0.0) == {"FINISHED"}
+    t = own_grid(KEY_FRAMES, 4)
+    m, _ = depsgraph_samples(copy, t)
+    speed = angle_deg(m[:-1], m[1:]) / np.diff(t)
+    peak, frame, mean, jump = reported(obj)
+    assert peak == pytest.approx(speed.max(), abs=0.01)
+    assert mean == pytest.approx(speed.mean(), abs=0.01)
+    assert jump <= 0.003                                    # SQUAD is C1 at its keys
 
 
 def test_defaults_to_the_objects_method(registered):
