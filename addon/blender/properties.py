@@ -2,7 +2,7 @@
 
 import bpy
 
-from .. import core
+from .. import core, options
 from ..core.paths import LOCATION_INTERPOLATIONS
 from ..core.timing import TIMINGS
 
@@ -47,19 +47,23 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
                                    description="How the orientation is interpolated between key poses")
     timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
-    ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
-                                     description="Fraction of the flight spent speeding up (Constant Speed)")
-    ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
-                                      description="Fraction of the flight spent slowing down (Constant Speed)")
-    tolerance_deg: bpy.props.FloatProperty(
-        name="Tolerance", default=0.0, min=0.0, max=10.0, precision=3,
+    # Limits: addon.options, the one definition the operators and the CLI share.
+    ease_in: bpy.props.FloatProperty(**options.EASE.prop(
+        name="Ease In", default=0.0, subtype="FACTOR",
+        description="Fraction of the flight spent speeding up (Constant Speed)"))
+    ease_out: bpy.props.FloatProperty(**options.EASE.prop(
+        name="Ease Out", default=0.0, subtype="FACTOR",
+        description="Fraction of the flight spent slowing down (Constant Speed)"))
+    tolerance_deg: bpy.props.FloatProperty(**options.TOLERANCE.prop(
+        name="Tolerance", default=0.0, precision=3,
         description="0 keys every sample; above 0, write the fewest keys that keep Blender's own "
-                    "evaluation within this many degrees of the exact curve")
-    location_tolerance: bpy.props.FloatProperty(
-        name="Location Tolerance", default=0.001, min=0.0, precision=4, subtype="DISTANCE",
-        description="With Tolerance above 0: largest position error of the sparse location keys")
-    subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16,
-                                     description="Samples per frame (more than 1 for motion blur)")
+                    f"evaluation within this many degrees of the exact curve ({options.TOLERANCE.accepted})"))
+    location_tolerance: bpy.props.FloatProperty(**options.LOCATION_TOLERANCE.prop(
+        name="Location Tolerance", default=0.001, precision=4, subtype="DISTANCE",
+        description="With Tolerance above 0: largest position error of the sparse location keys"))
+    subframes: bpy.props.IntProperty(**options.BAKE_SUBFRAMES.prop(
+        name="Subframes", default=1,
+        description=f"Samples per frame (more than 1 for motion blur); {options.BAKE_SUBFRAMES.accepted}"))
     location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
 
     # What the bake changed, so that Restore can put it back exactly.

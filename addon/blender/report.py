@@ -2,18 +2,16 @@
 
 import csv
 import json
-import os
-
 import numpy as np
 
-from .. import core
+from .. import core, files
 from ..core.claims import seed_claims
 from ..core.metrics import verdict
 from ..render.plots import speed_chart, trace_chart
 from .compare import TWINS
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
+__all__ = ["comparison_document", "write_metrics", "check_metrics_path", "CSV_FIELDS"]
 
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
@@ -37,21 +35,19 @@ def comparison_document(source_name, request, key_frames, key_quats, metrics):
     }
 
 
+def check_metrics_path(base_path, plots=True):
+    """The paths :func:`write_metrics` would write, checked (``ValueError`` if one cannot be)."""
+    return files.metrics_outputs(base_path, "the metrics file", plots)
+
+
 def write_metrics(doc, evaluated, times, base_path, plots=True):
     """Write ``<base>.json``, ``<base>.csv`` and (optionally) ``<base>_speed.png`` and
-    ``<base>_trace.png``. Returns the list of paths written."""
-    folder = os.path.dirname(os.path.abspath(base_path))
-    try:
-        os.makedirs(folder, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"cannot create the folder {folder}: {exc.strerror}") from None
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"cannot write to the folder {folder}")
-    base = os.path.splitext(os.path.abspath(base_path))[0]
-    paths = [base + ".json", base + ".csv"]
-    with open(paths[0], "w") as f:
-        json.dump(doc, f, indent=2)
-    with open(paths[1], "w", newline="") as f:
+    ``<base>_trace.png``; ``base_path`` may be a folder (then ``metrics.json`` etc. inside,
+    :func:`addon.files.metrics_outputs`). Every path is checked before anything is written
+    and each file is written atomically. Returns the list of paths written."""
+    paths = check_metrics_path(base_path, plots)
+    files.write_text(paths[0], json.dumps(doc, indent=2))
+    with files.atomic_open(paths[1], "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=CSV_FIELDS, extrasaction="ignore")
         w.writeheader()
         for kind, m in doc["twins"].items():
@@ -60,7 +56,7 @@ def write_metrics(doc, evaluated, times, base_path, plots=True):
         labels = {k: TWINS[k] for k in evaluated}
         speeds = {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q, times), axis=1))
                   for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(speed_chart(times[:-1], speeds, labels), base + "_speed.png"))
+        save_png(speed_chart(times[:-1], speeds, labels), paths[2])
         dirs = {k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(trace_chart(dirs, labels), base + "_trace.png"))
+        save_png(trace_chart(dirs, labels), paths[3])
     return paths

@@ -12,9 +12,12 @@ way :class:`Session` puts every changed scene and setting back.
 """
 
 import os
+import shutil
+import tempfile
 
 import bpy
 
+from .. import files
 from .vse import add_text, eevee_id, set_mp4, set_png, strips_of
 
 __all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "prepare_panels", "remove_panels",
@@ -35,6 +38,13 @@ class ClipRequest:
         self.fps, self.title, self.panels = int(fps), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
         self.speeds = speeds          # kind -> {frame: °/frame} to print on each panel, or None
+        # Where the panel sequences go: beside the clip (farm, --keep-panels), or a private
+        # temporary folder for a one-shot render (set by render_steps, removed by Session).
+        self.panel_root = os.path.splitext(self.output)[0] + "_panels"
+        self.temporary_root = False
+
+    def panel_dir(self, kind):
+        return panel_dir(self.output, kind, self.panel_root)
 
     def validate(self, twins):
         if not twins:
@@ -51,20 +61,20 @@ class ClipRequest:
                              "least 16 (H.264 needs even sizes)")
         if self.engine not in ("BLENDER_WORKBENCH", "CYCLES", eevee_id()):
             raise ValueError(f"unknown engine {self.engine!r}: use BLENDER_WORKBENCH, EEVEE or CYCLES")
-        folder = os.path.dirname(self.output)
-        probe = folder
-        while not os.path.exists(probe):
-            probe = os.path.dirname(probe)
-        if not os.path.isdir(probe):
-            raise ValueError(f"the output folder {folder} cannot be made: {probe} is a file")
-        if not os.access(probe, os.W_OK):
-            raise ValueError(f"the output folder {folder} is not writable")
+        files.check_output(self.output, "output", (".mp4",))
+        if self.keep_panels:
+            kinds = self.panels if self.panels is not None else list(twins)
+            for kind in kinds:
+                d = self.panel_dir(kind)
+                files.check_output(d, "panel folder", folder=True)
+                if os.path.isdir(d) and os.listdir(d):
+                    raise ValueError(f"keeping the panels would replace the images in {d}: "
+                                     "move them away or choose another output")
 
 
-def panel_dir(output, kind):
-    """Folder of one twin's image sequence, beside the clip."""
-    base = os.path.splitext(output)[0]
-    return os.path.join(base + "_panels", kind.lower())
+def panel_dir(output, kind, root=None):
+    """Folder of one twin's image sequence: ``root`` (default ``<output>_panels``, beside the clip)."""
+    return os.path.join(root or os.path.splitext(output)[0] + "_panels", kind.lower())
 
 
 def grid(n):
@@ -100,8 +110,7 @@ def prepare_panels(source, twins, req):
             sc.cycles.samples = 16
         elif req.engine == eevee_id():
             sc.eevee.taa_render_samples = 8
-        os.makedirs(panel_dir(req.output, kind), exist_ok=True)
-        set_png(sc, os.path.join(panel_dir(req.output, kind), "f_"))
+        set_png(sc, os.path.join(req.panel_dir(kind), "f_"))     # Blender makes the folder when rendering
         sc["qflight_panel"] = kind
         scenes[kind] = sc
     return scenes
@@ -122,16 +131,20 @@ def render_chunk(scene, first, last):
         scene.frame_start, scene.frame_end = keep
 
 
-def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title=""):
-    """Lay the panel sequences out in a grid, label them, encode ``output`` (MP4).
+def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
+            root=None):
+    """Lay the panel sequences (in ``root``, default ``<output>_panels``) out in a grid,
+    label them, encode ``output`` (MP4).
 
-    The clip is written under a temporary name and renamed at the end, so a failed
-    encode never leaves a half-written file under the final name.
+    The clip is written under a temporary name and renamed at the end
+    (:func:`addon.files.atomic_path`), so a failed encode never leaves a half-written
+    file under the final name, and an old clip stays until the new one is complete.
     """
+    files.check_output(output, "output", (".mp4",))
     n = frame_end - frame_start + 1
     for kind in kinds:
         missing = [f for f in range(frame_start, frame_end + 1)
-                   if not os.path.isfile(os.path.join(panel_dir(output, kind), f"f_{f:04d}.png"))]
+                   if not os.path.isfile(os.path.join(panel_dir(output, kind, root), f"f_{f:04d}.png"))]
         if missing:
             raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
                              f"({len(missing)} of {n}): render them first")
@@ -141,7 +154,6 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
     if old is not None:
         bpy.data.scenes.remove(old)
     sc = bpy.data.scenes.new(COMPOSE_SCENE)
-    tmp = os.path.join(os.path.dirname(output), "." + os.path.basename(output) + ".partial.mp4")
     try:
         sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = width, height, 100
         sc.render.fps, sc.render.fps_base = fps, 1.0
@@ -150,7 +162,7 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
         strips = strips_of(sc)
         for i, kind in enumerate(kinds):
             col, row = i % cols, i // cols
-            d = panel_dir(output, kind)
+            d = panel_dir(output, kind, root)
             s = strips.new_image(name=kind, filepath=os.path.join(d, f"f_{frame_start:04d}.png"),
                                  channel=1 + i, frame_start=1, fit_method="ORIGINAL")
             for f in range(frame_start + 1, frame_end + 1):
@@ -166,12 +178,10 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
                      1 - (TITLE_H + (row + 1) * panel_height - size) / height, size)
         title_size = max(8, min(24, int(width / max(len(title), 1) / 0.6)))
         add_text(sc, "title", title, 20, 1, n, 0.5, 1 - TITLE_H / 2 / height, title_size, box=None)
-        set_mp4(sc, tmp)
-        bpy.ops.render.render(animation=True, scene=sc.name)
-        os.replace(tmp, output)
+        with files.atomic_path(output) as tmp:
+            set_mp4(sc, tmp)
+            bpy.ops.render.render(animation=True, scene=sc.name)
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
         bpy.data.scenes.remove(sc)
     return output
 
@@ -189,9 +199,13 @@ class Session:
         if self.window is not None and self.window.scene != self.scene:
             self.window.scene = self.scene
         self.scene.frame_set(self.frame[0], subframe=self.frame[1])
-        if not req.keep_panels:
-            import shutil
-            shutil.rmtree(os.path.splitext(req.output)[0] + "_panels", ignore_errors=True)
+        # Delete only what this render made: its private panel folder, or, when keeping
+        # the panels failed half-way, the panel folders it filled (they were empty before).
+        if req.temporary_root:
+            shutil.rmtree(req.panel_root, ignore_errors=True)
+        elif not success:
+            for d in reversed(getattr(req, "made_dirs", [])):
+                shutil.rmtree(d, ignore_errors=True)
 
 
 def annotate_speed(path, text, scale=2):
@@ -210,6 +224,12 @@ def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
     kinds = [k for k in twins if req.panels is None or k in req.panels]
+    if req.keep_panels:
+        req.made_dirs = [d for d in [req.panel_root] + [req.panel_dir(k) for k in kinds] if not os.path.exists(d)]
+        for d in req.made_dirs:
+            os.makedirs(d, exist_ok=True)
+    else:
+        req.panel_root, req.temporary_root = tempfile.mkdtemp(prefix="qflight_panels_"), True
     scenes = prepare_panels(source, {k: twins[k] for k in kinds}, req)
     chunks = [(k, f, min(f + req.chunk - 1, req.frame_end))
               for k in kinds for f in range(req.frame_start, req.frame_end + 1, req.chunk)]
@@ -219,9 +239,9 @@ def render_steps(source, twins, labels, req):
         render_chunk(scenes[kind], first, last)
         if req.speeds is not None:
             for f in range(first, last + 1):
-                annotate_speed(os.path.join(panel_dir(req.output, kind), f"f_{f:04d}.png"),
+                annotate_speed(os.path.join(req.panel_dir(kind), f"f_{f:04d}.png"),
                                f"{req.speeds[kind][f]:5.2f} DEG/FRAME")
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title)
+            req.fps, req.title, req.panel_root)
     yield total, total, f"wrote {req.output}"

@@ -2,7 +2,8 @@
 
 import html
 import os
-import shutil
+
+from .. import files
 
 __all__ = ["write_report"]
 
@@ -33,9 +34,9 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
 
     ``doc`` is the comparison record (``addon.blender.report.comparison_document``);
     the clip and plots are copied into the folder so that it travels as one piece.
-    Returns the path of ``index.html``.
+    Returns the path of ``index.html``. Every file is written atomically.
     """
-    os.makedirs(folder, exist_ok=True)
+    os.makedirs(files.check_output(folder, "the report folder", folder=True), exist_ok=True)
     e = html.escape
     parts = [f"<!doctype html><html lang=en><head><meta charset=utf-8><title>{e(title)}</title>"
              f"<style>{_CSS}</style></head><body>",
@@ -45,7 +46,7 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
     if clip_path:
         name = os.path.basename(clip_path)
         if os.path.abspath(os.path.dirname(clip_path)) != os.path.abspath(folder):
-            shutil.copyfile(clip_path, os.path.join(folder, name))
+            files.copy_file(clip_path, files.check_output(os.path.join(folder, name), "the report's clip"))
         parts.append(f"<h2>Comparison clip</h2><video id=clip src='{e(name)}' controls muted playsinline "
                      "preload=auto width=960></video><p class=muted>Duration: <span id=duration>…</span> s "
                      "(<span id=size>…</span>)</p><script>var v=document.getElementById('clip');"
@@ -67,7 +68,7 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
         for p in plot_paths:
             name = os.path.basename(p)
             if os.path.abspath(os.path.dirname(p)) != os.path.abspath(folder):
-                shutil.copyfile(p, os.path.join(folder, name))
+                files.copy_file(p, files.check_output(os.path.join(folder, name), "the report's plot"))
             parts.append(f"<p><img src='{e(name)}' alt='{e(name)}'></p>")
     if key_poses:
         parts.append("<h2>Key poses</h2><table><tr><th>Frame</th><th>Location</th><th>Rotation (w, x, y, z)</th></tr>")
@@ -96,7 +97,4 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=(), title
                  f"constraint ({e(cmp_['constraint_quaternion'])}) against {cmp_['matrix_numbers']} and "
                  f"{cmp_['matrix_constraints']} ({e(cmp_['constraints_matrix'])}).</li></ul>")
     parts.append("</body></html>")
-    path = os.path.join(folder, "index.html")
-    with open(path, "w", encoding="utf-8") as f:
-        f.write("\n".join(parts))
-    return path
+    return files.write_text(files.check_output(os.path.join(folder, "index.html"), "the report"), "\n".join(parts))

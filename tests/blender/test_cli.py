@@ -37,14 +37,16 @@ def test_help_and_listing(tmp_path):
 def test_errors_are_one_line_and_non_zero(tmp_path):
     out = cli("bake", "--blend", str(tmp_path / "missing.blend"), tmp=tmp_path)
     assert out.returncode == 1
-    assert out.stderr.strip().splitlines()[-1] == f"qflight: error: no such file: {tmp_path / 'missing.blend'}"
+    assert out.stderr.strip().splitlines()[-1] == f"qflight bake: error: --blend {tmp_path / 'missing.blend'}: no such file"
     built = cli("samples", "build", "orbit", "--output", str(tmp_path / "orbit.blend"), tmp=tmp_path)
     assert built.returncode == 0, built.stderr
     out = cli("render", "--blend", str(tmp_path / "orbit.blend"), tmp=tmp_path)
     assert out.returncode == 1 and out.stderr.strip().splitlines()[-1] == \
-        "qflight: error: 'Camera' has no comparison twins: run `compare` first"
+        "qflight render: error: 'Camera' has no comparison twins: run `compare` first"
     out = cli("render", "--frames", "a-b", tmp=tmp_path)
-    assert out.returncode == 2 and "frames must look like 1-50" in out.stderr
+    assert out.returncode == 2 and out.stderr.strip() == \
+        "qflight render: error: --frames 'a-b' is not a frame range; accepted: START..END, e.g. 1..50 or " \
+        "-20..10, frames from -1048574 to 1048574"
 
 
 def chromium():
@@ -66,7 +68,7 @@ def test_build_compare_render_farm_and_report(tmp_path):
     assert out.returncode == 0, out.stderr
     assert re.search(r"^Euler: \d+ frames near gimbal lock", out.stdout, re.M)
     clip_path = str(tmp_path / "clip.mp4")
-    out = cli("render", "--blend", compared, "--frames", "30-33", "--panel-size", "64x36",
+    out = cli("render", "--blend", compared, "--frames", "30..33", "--panel-size", "64x36",
               "--output", clip_path, tmp=tmp_path)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == clip_path and "[1/" in out.stdout + out.stderr

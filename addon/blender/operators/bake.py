@@ -2,6 +2,7 @@
 
 import bpy
 
+from ... import options
 from .. import flight
 from . import poll_active_object
 from ..properties import LOCATION_ITEMS, METHOD_ITEMS, TIMING_ITEMS
@@ -26,15 +27,26 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_label = "Bake Flight"
     bl_options = {"REGISTER", "UNDO"}
 
-    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD")
-    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED")
-    tolerance_deg: bpy.props.FloatProperty(name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3)
-    subframes: bpy.props.IntProperty(name="Subframes", default=1, min=1, max=16)
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH")
-    ease_in: bpy.props.FloatProperty(name="Ease In", default=0.0, min=0.0, max=0.5)
-    ease_out: bpy.props.FloatProperty(name="Ease Out", default=0.0, min=0.0, max=0.5)
-    location_tolerance: bpy.props.FloatProperty(name="Location Tolerance", default=0.001, min=0.0,
-                                                precision=4, subtype="DISTANCE")
+    # Numeric limits come from addon.options as soft limits: a script's out-of-range value
+    # is refused with a report in execute, never clamped.
+    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
+                                   description="How the orientation is interpolated between key poses")
+    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED",
+                                   description="When each key pose is reached")
+    tolerance_deg: bpy.props.FloatProperty(**options.TOLERANCE.op_prop(
+        name="Tolerance (°)", default=0.0, precision=3,
+        description=f"0 keys every sample; above 0, the largest error allowed; {options.TOLERANCE.accepted}"))
+    subframes: bpy.props.IntProperty(**options.BAKE_SUBFRAMES.op_prop(
+        name="Subframes", default=1, description=f"Samples per frame; {options.BAKE_SUBFRAMES.accepted}"))
+    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH",
+                                                   description="How the location moves between key poses")
+    ease_in: bpy.props.FloatProperty(**options.EASE.op_prop(
+        name="Ease In", default=0.0, description=f"Fraction of the flight spent speeding up; {options.EASE.accepted}"))
+    ease_out: bpy.props.FloatProperty(**options.EASE.op_prop(
+        name="Ease Out", default=0.0, description=f"Fraction of the flight spent slowing down; {options.EASE.accepted}"))
+    location_tolerance: bpy.props.FloatProperty(**options.LOCATION_TOLERANCE.op_prop(
+        name="Location Tolerance", default=0.001, precision=4, subtype="DISTANCE",
+        description=f"Largest position error of sparse location keys; {options.LOCATION_TOLERANCE.accepted}"))
 
     poll = classmethod(poll_active_object)
 
@@ -51,6 +63,11 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
         settings = obj.qflight
         values = {n: getattr(self, n) if self.properties.is_property_set(n) else getattr(settings, n)
                   for n in _SETTINGS}
+        try:
+            values = options.check_values(values)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         request = flight.BakeRequest(**values)
         wm = context.window_manager
         wm.progress_begin(0, 4)

@@ -3,8 +3,9 @@
 import json
 
 import bpy
+from bpy_extras.io_utils import ExportHelper
 
-from ... import core
+from ... import core, options
 from .. import compare, report
 from . import poll_active_object
 
@@ -29,9 +30,14 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     bl_label = "Compare"
     bl_options = {"REGISTER", "UNDO"}
 
-    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ")
-    subframes: bpy.props.IntProperty(name="Samples per Frame", default=4, min=1, max=16)
-    margin_deg: bpy.props.FloatProperty(name="Gimbal Margin (°)", default=5.0, min=0.1, max=45.0)
+    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ",
+                                        description="Rotation order of the Euler twin")
+    subframes: bpy.props.IntProperty(**options.COMPARE_SUBFRAMES.op_prop(
+        name="Samples per Frame", default=4,
+        description=f"Samples per frame of the measurements; {options.COMPARE_SUBFRAMES.accepted}"))
+    margin_deg: bpy.props.FloatProperty(**options.GIMBAL_MARGIN.op_prop(
+        name="Gimbal Margin (°)", default=5.0,
+        description=f"Euler middle angle this close to ±90° counts as gimbal lock; {options.GIMBAL_MARGIN.accepted}"))
     euler_filter: bpy.props.BoolProperty(
         name="Euler Filter", default=False,
         description="Run Blender's Discontinuity (Euler) Filter on the Euler twin, as an animator might")
@@ -51,8 +57,10 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
             self.report({"ERROR"}, "Select the flight's own object, not a comparison twin")
             return {"CANCELLED"}
         try:
+            checked = options.check_values({"subframes": self.subframes, "margin_deg": self.margin_deg},
+                                           ranges={"subframes": options.COMPARE_SUBFRAMES})
             request = compare.CompareRequest(self.euler_order, obj.qflight.location_interpolation,
-                                             self.subframes, self.margin_deg, self.euler_filter)
+                                             checked["subframes"], checked["margin_deg"], self.euler_filter)
             doc, _, _ = _run_comparison(obj, request)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
@@ -62,15 +70,17 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class QFLIGHT_OT_export_metrics(bpy.types.Operator):
+class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
     """Write the comparison metrics as JSON and CSV, with PNG plots of angular speed and view direction"""
     bl_idname = "qflight.export_metrics"
     bl_label = "Export Metrics"
     bl_options = {"REGISTER"}
 
-    filepath: bpy.props.StringProperty(name="File Path", subtype="FILE_PATH", default="//flight_metrics.json")
+    # ExportHelper: the file browser with a *.json filter and Blender's overwrite warning;
+    # headless callers pass filepath= with EXEC_DEFAULT. NAME.csv and NAME_*.png go beside it.
+    filename_ext = ".json"
+    filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"}, maxlen=255)
     plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
-    filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"})
 
     @classmethod
     def poll(cls, context):
@@ -80,12 +90,16 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator):
             return False
         return True
 
-    def invoke(self, context, event):
-        context.window_manager.fileselect_add(self)
-        return {"RUNNING_MODAL"}
-
     def execute(self, context):
         obj = context.active_object
+        if not self.filepath:
+            self.report({"ERROR"}, "No file path: give the .json file to write")
+            return {"CANCELLED"}
+        try:
+            report.check_metrics_path(bpy.path.abspath(self.filepath), self.plots)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         stored = json.loads(obj.qflight.comparison)
         twins = compare.twins_of(obj.name)
         if set(twins) != set(stored["twins"]):

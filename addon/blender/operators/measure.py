@@ -3,7 +3,7 @@
 import bpy
 import numpy as np
 
-from ... import core
+from ... import core, options
 from ...core.metrics import speed_figures
 from ..fcurves import keyed_rotations
 from . import poll_active_object
@@ -39,9 +39,9 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
     method: bpy.props.EnumProperty(
         name="Method", items=[(m, m, "") for m in core.METHODS],
         description="Interpolation to measure (defaults to the object's Flight method)")
-    samples_per_frame: bpy.props.IntProperty(
-        name="Samples per Frame", default=4, min=1, max=64,
-        description="More samples show shorter spikes of angular speed")
+    samples_per_frame: bpy.props.IntProperty(**options.MEASURE_SAMPLES.op_prop(
+        name="Samples per Frame", default=4,
+        description=f"More samples show shorter spikes of angular speed; {options.MEASURE_SAMPLES.accepted}"))
 
     poll = classmethod(poll_active_object)
 
@@ -57,7 +57,8 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
         if not self.properties.is_property_set("method"):
             self.method = obj.qflight.method
         try:
-            _, message = measure_flight(obj, self.method, self.samples_per_frame)
+            n = options.MEASURE_SAMPLES.check(self.samples_per_frame)
+            _, message = measure_flight(obj, self.method, n)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}

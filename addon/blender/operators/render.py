@@ -4,10 +4,11 @@ import json
 
 import bpy
 
+from ... import options
 from ...render import clip
 from .. import compare
 
-__all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "source_of", "frame_speeds"]
+__all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "clip_request", "source_of", "frame_speeds"]
 
 _ENGINES = (("BLENDER_WORKBENCH", "Workbench", "Fast, headless-friendly solid shading"),
             ("EEVEE", "EEVEE", "Blender's real-time renderer"),
@@ -44,20 +45,48 @@ def clip_labels(source):
             "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
 
 
+def clip_request(output, first, last, engine, width, height, fps, title, panels, keep_panels):
+    """A :class:`~addon.render.clip.ClipRequest` with every number checked against
+    :mod:`addon.options` (raises ``ValueError`` naming the setting and its range)."""
+    first, last = options.check_frame_range(first, last, "frame range")
+    width, height = options.PANEL_SIZE.check(width, "Panel Width"), options.PANEL_SIZE.check(height, "Panel Height")
+    fps = options.FPS.check(fps, "Frame Rate")
+    if not str(output).strip():
+        raise ValueError("Output: an empty path is no file name")
+    return clip.ClipRequest(bpy.path.abspath(output), first, last, engine, width, height, fps, title,
+                            panels=panels, keep_panels=keep_panels)
+
+
 class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     """Render the comparison twins side by side into one labelled MP4 (H.264)"""
     bl_idname = "qflight.render_comparison"
     bl_label = "Render Comparison Clip"
     bl_options = {"REGISTER"}
 
-    filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4")
-    engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH")
-    panel_width: bpy.props.IntProperty(name="Panel Width", default=480, min=16, max=4096, step=2)
-    panel_height: bpy.props.IntProperty(name="Panel Height", default=270, min=16, max=4096, step=2)
-    fps: bpy.props.IntProperty(name="FPS", default=24, min=1, max=240)
-    frame_start: bpy.props.IntProperty(name="Start", default=0, description="0: the first key pose")
-    frame_end: bpy.props.IntProperty(name="End", default=0, description="0: the last key pose")
-    keep_panels: bpy.props.BoolProperty(name="Keep Panel Images", default=False)
+    filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4",
+                                       description="The MP4 to write (a file, never a folder)")
+    engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH",
+                                   description="Render engine of the panels")
+    panel_width: bpy.props.IntProperty(**options.PANEL_SIZE.op_prop(
+        name="Panel Width", default=480, step=2, subtype="PIXEL",
+        description=f"Width of one panel; {options.PANEL_SIZE.accepted}"))
+    panel_height: bpy.props.IntProperty(**options.PANEL_SIZE.op_prop(
+        name="Panel Height", default=270, step=2, subtype="PIXEL",
+        description=f"Height of one panel; {options.PANEL_SIZE.accepted}"))
+    use_scene_fps: bpy.props.BoolProperty(name="Scene Frame Rate", default=True,
+                                          description="Use the scene's frame rate (FPS / Base) for the clip")
+    fps: bpy.props.FloatProperty(**options.FPS.op_prop(
+        name="FPS", default=24.0, precision=3,
+        description=f"Frame rate of the clip when not the scene's; {options.FPS.accepted}"))
+    use_key_range: bpy.props.BoolProperty(name="Key Range", default=True,
+                                          description="Render from the first to the last key pose")
+    frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="Start", default=1, description="First frame when not the key range (negative and 0 allowed)"))
+    frame_end: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="End", default=250, description="Last frame when not the key range (negative and 0 allowed)"))
+    keep_panels: bpy.props.BoolProperty(
+        name="Keep Panel Images", default=False,
+        description="Keep each panel's PNG sequence in <output>_panels (refused if it holds images already)")
     panels: bpy.props.EnumProperty(
         name="Panels", options={"ENUM_FLAG"}, default={"EULER", "QUATERNION", "SLERP", "SQUAD"},
         items=[(k, v, f"Show the {v} twin") for k, v in compare.TWINS.items()],
@@ -81,13 +110,17 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         if src is None:
             raise ValueError("No active object: select the flight's camera")
         twins = compare.twins_of(src.name)
-        frames = sorted(p.frame for p in src.qflight.keys)
-        first = self.frame_start or (int(frames[0]) if frames else 1)
-        last = self.frame_end or (int(frames[-1]) if frames else 0)
+        first, last = self.frame_start, self.frame_end
+        if self.use_key_range:
+            frames = sorted(p.frame for p in src.qflight.keys)
+            if not frames:
+                raise ValueError(f"'{src.name}' has no key poses: capture them, or give a frame range")
+            first, last = int(frames[0]), int(frames[-1])
+        sc = context.scene
+        fps = sc.render.fps / sc.render.fps_base if self.use_scene_fps else self.fps
         panels = [k for k in compare.TWINS if k in self.panels]
-        req = clip.ClipRequest(bpy.path.abspath(self.filepath), first, last, self.engine, self.panel_width,
-                               self.panel_height, self.fps, f"{context.scene.name}: {src.name}",
-                               panels=panels, keep_panels=self.keep_panels)
+        req = clip_request(self.filepath, first, last, self.engine, self.panel_width, self.panel_height, fps,
+                           f"{sc.name}: {src.name}", panels, self.keep_panels)
         req.validate(twins)
         if self.show_speed:
             req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)

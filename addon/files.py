@@ -1,0 +1,226 @@
+"""Safe output files: checked before any work starts, written atomically (plain Python, no bpy).
+
+Every file Quaternion Flight writes (.blend, MP4, JSON, CSV, PNG, HTML) goes through
+this module:
+
+- :func:`check_output` refuses, with one line naming the option, the path and why,
+  an output that cannot be written: a folder where a file is wanted (or a file where a
+  folder is wanted), a wrong extension, a parent that is a file, a place that is not
+  writable. It runs before any long work, so nothing is rendered or baked in vain.
+- Missing folders above an output are created (never refused), but only once the
+  checks passed; :class:`Folders` removes again the empty ones it made when the
+  command fails, so a failed command leaves the disk as it was.
+- :func:`atomic_path` / :func:`atomic_open` write under a temporary name in the same
+  folder and ``os.replace`` it onto the target at the end: the target is either the
+  old file or the complete new one, never half written, and a failed writer leaves
+  the old file untouched. A directory is never replaced.
+"""
+
+import contextlib
+import os
+import shutil
+import tempfile
+
+__all__ = ["check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
+           "write_text", "copy_file", "is_temporary", "metrics_outputs"]
+
+_TMP_MARK = ".qflight-tmp-"
+
+
+def _nearest_existing(path):
+    probe = path
+    while not os.path.lexists(probe):
+        parent = os.path.dirname(probe)
+        if parent == probe:
+            break
+        probe = parent
+    return probe
+
+
+def missing_folders(path):
+    """The folders above ``path`` that do not exist yet, outermost first."""
+    out, folder = [], os.path.dirname(os.path.abspath(path))
+    while folder and not os.path.lexists(folder):
+        out.append(folder)
+        parent = os.path.dirname(folder)
+        if parent == folder:
+            break
+        folder = parent
+    return out[::-1]
+
+
+def check_output(path, option="output", suffixes=(), folder=False):
+    """Check that ``path`` can be written as the output ``option``; return it absolute.
+
+    ``suffixes``: accepted extensions (lower case, with the dot), empty for any.
+    ``folder``: the output is a folder (written into) rather than a file.
+    Raises ``ValueError`` with one line naming the option, the path and the reason.
+    """
+    if not path or not str(path).strip():
+        raise ValueError(f"{option}: an empty path is no file name")
+    path = os.path.abspath(os.path.expanduser(str(path)))
+    what = "folder" if folder else "file"
+    if os.path.lexists(path):
+        if folder and not os.path.isdir(path):
+            raise ValueError(f"{option} {path}: is a file, not a folder")
+        if not folder and os.path.isdir(path):
+            raise ValueError(f"{option} {path}: is a folder; give a file name inside it")
+        if not folder and not os.path.isfile(path):
+            raise ValueError(f"{option} {path}: is not a regular file")
+        if not folder and not os.access(path, os.W_OK):
+            raise ValueError(f"{option} {path}: the file is read-only")
+    if suffixes and not folder and not path.lower().endswith(tuple(suffixes)):
+        raise ValueError(f"{option} {path}: must end in {' or '.join(suffixes)}")
+    base = path if folder and os.path.isdir(path) else _nearest_existing(os.path.dirname(path))
+    if not os.path.isdir(base):
+        raise ValueError(f"{option} {path}: cannot make the {what}'s folder, {base} is a file")
+    if not _writable(base):
+        raise ValueError(f"{option} {path}: the folder {base} is not writable")
+    return path
+
+
+def _writable(folder):
+    """Whether a file can be made in ``folder``: tried for real (permissions, read-only disks, root)."""
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return False
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=_TMP_MARK)
+    except OSError:
+        return False
+    os.close(fd)
+    os.remove(probe)
+    return True
+
+
+def check_input(path, option="input", kind="file"):
+    """Check that ``path`` is an existing, readable file (``kind='file'``) or folder; return it absolute."""
+    if not path or not str(path).strip():
+        raise ValueError(f"{option}: an empty path is no {kind} name")
+    path = os.path.abspath(os.path.expanduser(str(path)))
+    if not os.path.lexists(path):
+        raise ValueError(f"{option} {path}: no such {kind}")
+    if kind == "file" and os.path.isdir(path):
+        raise ValueError(f"{option} {path}: is a folder, not a file")
+    if kind == "file" and not os.path.isfile(path):
+        raise ValueError(f"{option} {path}: is not a regular file")
+    if not os.access(path, os.R_OK):
+        raise ValueError(f"{option} {path}: cannot be read (permission denied)")
+    return path
+
+
+def metrics_outputs(path, option="filepath", plots=True):
+    """The files a metrics export writes for ``path``, checked: ``[json, csv(, speed png, trace png)]``.
+
+    ``path`` is ``NAME.json`` (the others go beside it as ``NAME.csv``, ``NAME_speed.png``,
+    ``NAME_trace.png``) or a folder (an existing one, or a path ending in a separator):
+    then ``metrics.json`` and the others go inside it.
+    """
+    if not path or not str(path).strip():
+        raise ValueError(f"{option}: an empty path is no file name")
+    text = os.path.expanduser(str(path))
+    if os.path.isdir(text) or text.endswith((os.sep, "/")):
+        check_output(text, option, folder=True)
+        text = os.path.join(text, "metrics.json")
+    base = os.path.splitext(check_output(text, option, (".json",)))[0]
+    names = [base + ".json", base + ".csv"] + ([base + "_speed.png", base + "_trace.png"] if plots else [])
+    return [check_output(p, option) for p in names]
+
+
+class Folders:
+    """Creates missing folders for outputs and, on failure, removes those it made that stay empty.
+
+    Use as a context manager around a command: ``with Folders() as f: f.make_parent(p)``.
+    On an exception the folders it created are removed deepest first, if empty.
+    """
+
+    def __init__(self):
+        self.created = []
+
+    def make_parent(self, path):
+        return self.make(os.path.dirname(os.path.abspath(path)))
+
+    def make(self, folder):
+        for d in missing_folders(os.path.join(os.path.abspath(folder), "x")):
+            os.mkdir(d)
+            self.created.append(d)
+        return folder
+
+    def remove_created(self):
+        for d in reversed(self.created):
+            with contextlib.suppress(OSError):
+                os.rmdir(d)                       # only if empty
+        self.created = []
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is not None:
+            self.remove_created()
+        return False
+
+
+def is_temporary(name):
+    """True for the names :func:`atomic_path` uses while writing."""
+    return _TMP_MARK in os.path.basename(name)
+
+
+@contextlib.contextmanager
+def atomic_path(path, allow_empty=False):
+    """Yield a temporary path beside ``path``; on success move it onto ``path`` (``os.replace``).
+
+    The temporary name keeps ``path``'s extension (writers that pick the format by it
+    still work). If the block raises, or writes nothing (an empty file counts as nothing
+    unless ``allow_empty``), the temporary file is removed
+    and ``path`` is left as it was. ``path`` must not be a directory; missing folders
+    above it are created.
+    """
+    path = os.path.abspath(path)
+    if os.path.isdir(path):
+        raise ValueError(f"{path} is a folder; not replacing it with a file")
+    folder, name = os.path.split(path)
+    os.makedirs(folder, exist_ok=True)
+    stem, ext = os.path.splitext(name)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{stem}{_TMP_MARK}", suffix=ext)
+    os.close(fd)
+    os.remove(tmp)            # keep the unique name only: a writer finding a file there backs it up (.blend1)
+    try:
+        yield tmp
+        if not os.path.isfile(tmp) or (os.path.getsize(tmp) == 0 and not allow_empty):
+            raise OSError(f"nothing was written to {path}")
+        if os.path.lexists(path):
+            with contextlib.suppress(OSError):
+                shutil.copymode(path, tmp)      # keep the replaced file's permissions
+        else:
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(tmp, 0o666 & ~mask)        # mkstemp makes 0600; a new file gets the usual mode
+        os.replace(tmp, path)
+    finally:
+        if os.path.lexists(tmp):
+            os.remove(tmp)
+
+
+@contextlib.contextmanager
+def atomic_open(path, mode="w", **kwargs):
+    """``open`` for writing, atomically: the file appears complete under ``path`` or not at all."""
+    if "r" in mode or "a" in mode or "+" in mode:
+        raise ValueError(f"atomic_open writes new files only, not mode {mode!r}")
+    with atomic_path(path, allow_empty=True) as tmp, open(tmp, mode, **kwargs) as f:
+        yield f
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def write_text(path, text, encoding="utf-8"):
+    """Write ``text`` to ``path`` atomically; return ``path``."""
+    with atomic_open(path, "w", encoding=encoding, newline="") as f:
+        f.write(text)
+    return path
+
+
+def copy_file(src, dst):
+    """Copy ``src`` to ``dst`` atomically (``dst`` is the new file, not a folder); return ``dst``."""
+    with atomic_path(dst) as tmp:
+        shutil.copyfile(src, tmp)
+    return dst

@@ -1,0 +1,156 @@
+"""Accepted ranges of every numeric setting, in one place (plain Python, no bpy).
+
+Each :class:`Range` is the one definition of a concept: the Flight tab's properties
+take their ``min``/``max`` from it (Blender's own fields clamp what is typed, as every
+Blender field does), operators take it as soft limits and refuse out-of-range values
+from scripts with a report (no silent clamping), and the CLI parses its options with
+it and documents it in ``--help``. A value outside is refused with one line that
+names the setting, the value and the accepted range.
+"""
+
+import math
+import re
+
+__all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
+           "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "PANEL_NAMES",
+           "check_values", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
+
+
+def _fmt(v):
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+class Range:
+    """An accepted closed range ``[lo, hi]`` of an int or float setting.
+
+    Parameters
+    ----------
+    label : str, the name users read (property label)
+    kind : int or float
+    lo, hi : the limits, both accepted
+    default : the default value
+    unit : str, printed after the range ("degrees", "pixels", ...)
+    even : bool, only even integers are accepted
+    """
+
+    def __init__(self, label, kind, lo, hi, default, unit="", even=False):
+        self.label, self.kind, self.lo, self.hi = label, kind, kind(lo), kind(hi)
+        self.default, self.unit, self.even = kind(default), unit, even
+
+    @property
+    def accepted(self):
+        text = f"{'even numbers' if self.even else ('whole numbers' if self.kind is int else 'numbers')} " \
+               f"from {_fmt(self.lo)} to {_fmt(self.hi)}"
+        return f"{text} {self.unit}".rstrip()
+
+    def check(self, value, name=None):
+        """Return ``value`` as ``kind`` if accepted, else raise ``ValueError`` naming ``name``."""
+        name = name or self.label
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"{name} {value!r} is not a number; accepted: {self.accepted}")
+        if self.kind is int and (not math.isfinite(value) or value != int(value)):
+            raise ValueError(f"{name} {_fmt(value)} is not a whole number; accepted: {self.accepted}")
+        if not math.isfinite(value) or not self.lo <= value <= self.hi:
+            raise ValueError(f"{name} {_fmt(value)} is out of range; accepted: {self.accepted}")
+        value = self.kind(value)
+        if self.even and value % 2:
+            raise ValueError(f"{name} {value} is odd (H.264 needs even sizes); accepted: {self.accepted}")
+        return value
+
+    def parse(self, text, name=None):
+        """Parse a command-line word and check it."""
+        try:
+            value = int(text) if self.kind is int else float(text)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name or self.label} {text!r} is not a "
+                             f"{'whole number' if self.kind is int else 'number'}; accepted: {self.accepted}") from None
+        return self.check(value, name)
+
+    def prop(self, **kw):
+        """Keyword arguments for a PropertyGroup's ``bpy.props`` property: hard limits."""
+        return dict(kw, min=self.lo, max=self.hi, soft_min=self.lo, soft_max=self.hi)
+
+    def op_prop(self, **kw):
+        """Keyword arguments for an operator property: soft limits only, :meth:`check` refuses."""
+        return dict(kw, soft_min=self.lo, soft_max=self.hi)
+
+    def help(self, text=""):
+        return f"{text}; {self.accepted}" if text else self.accepted
+
+
+TOLERANCE = Range("Tolerance", float, 0.0, 10.0, 0.0, "degrees")
+BAKE_SUBFRAMES = Range("Subframes", int, 1, 16, 1, "samples per frame")
+EASE = Range("Ease", float, 0.0, 0.5, 0.0, "(fraction of the flight)")
+LOCATION_TOLERANCE = Range("Location Tolerance", float, 0.0, 1000.0, 0.001, "scene units")
+COMPARE_SUBFRAMES = Range("Samples per Frame", int, 1, 16, 4, "samples per frame")
+GIMBAL_MARGIN = Range("Gimbal Margin", float, 0.1, 45.0, 5.0, "degrees")
+MEASURE_SAMPLES = Range("Samples per Frame", int, 1, 64, 4, "samples per frame")
+PANEL_SIZE = Range("Panel Size", int, 16, 4096, 480, "pixels", even=True)
+FPS = Range("Frame Rate", float, 1.0, 240.0, 24.0, "frames per second")
+# Blender's own frame limits (MINAFRAME, MAXFRAME); negative frames and 0 are ordinary frames.
+FRAME = Range("Frame", int, -1048574, 1048574, 1, "")
+PANEL_NAMES = ("euler", "quaternion", "slerp", "squad")
+
+# Operator/property identifier -> its range (what check_values knows).
+_BY_NAME = {"tolerance_deg": TOLERANCE, "subframes": BAKE_SUBFRAMES, "ease_in": EASE, "ease_out": EASE,
+            "location_tolerance": LOCATION_TOLERANCE, "margin_deg": GIMBAL_MARGIN,
+            "samples_per_frame": MEASURE_SAMPLES, "panel_width": PANEL_SIZE, "panel_height": PANEL_SIZE,
+            "fps": FPS, "frame_start": FRAME, "frame_end": FRAME}
+
+
+def check_values(values, ranges=None, labels=None):
+    """Check each ``name: value`` of ``values`` against its range; return the checked dict.
+
+    ``ranges`` overrides the range of some names (the Compare's ``subframes`` is
+    :data:`COMPARE_SUBFRAMES`); ``labels`` the names printed. Names without a
+    range pass through unchanged. Raises ``ValueError`` on the first refused value.
+    """
+    table = dict(_BY_NAME, **(ranges or {}))
+    labels = labels or {}
+    out = {}
+    for name, value in values.items():
+        r = table.get(name)
+        out[name] = r.check(value, labels.get(name, r.label if r is not EASE else name.replace("_", " ").title())) \
+            if r is not None else value
+    return out
+
+
+def check_frame_range(first, last, name="frames"):
+    """``(first, last)`` checked against :data:`FRAME`, with ``first <= last``."""
+    first, last = FRAME.check(first, f"{name} start"), FRAME.check(last, f"{name} end")
+    if last < first:
+        raise ValueError(f"{name} {first}..{last} is empty: the end comes before the start")
+    return first, last
+
+
+_FRAMES_RE = re.compile(r"^\s*([+-]?\d+)\s*\.\.\s*([+-]?\d+)\s*$")
+_OLD_FRAMES_RE = re.compile(r"^\s*(\d+)\s*-\s*(\d+)\s*$")
+
+
+def parse_frames(text, name="--frames"):
+    """``'A..B'`` (negative frames and 0 allowed, e.g. ``-20..10``) or ``'A-B'`` for A, B >= 0."""
+    m = _FRAMES_RE.match(text) or _OLD_FRAMES_RE.match(text)
+    if not m:
+        raise ValueError(f"{name} {text!r} is not a frame range; accepted: START..END, "
+                         f"e.g. 1..50 or -20..10, frames from {FRAME.lo} to {FRAME.hi}")
+    return check_frame_range(int(m.group(1)), int(m.group(2)), name)
+
+
+def parse_size(text, name="--panel-size"):
+    """``'WxH'`` with both in :data:`PANEL_SIZE`."""
+    m = re.match(r"^\s*(\d+)\s*[xX×]\s*(\d+)\s*$", text)
+    if not m:
+        raise ValueError(f"{name} {text!r} is not a size; accepted: WIDTHxHEIGHT, e.g. 480x270, "
+                         f"{PANEL_SIZE.accepted}")
+    return tuple(PANEL_SIZE.check(int(v), f"{name} {text}: {part}") for part, v in zip(("width", "height"), m.groups()))
+
+
+def parse_panels(text, name="--panels"):
+    """A comma list of 2 to 4 distinct names of :data:`PANEL_NAMES`; returns their upper-case ids."""
+    names = [p.strip().lower() for p in text.split(",")]
+    unknown = [p for p in names if p not in PANEL_NAMES]
+    if unknown or len(set(names)) != len(names) or not 2 <= len(names) <= 4:
+        why = (f"unknown panel {unknown[0]!r}" if unknown else
+               "a panel is named twice" if len(set(names)) != len(names) else f"{len(names)} panel(s)")
+        raise ValueError(f"{name} {text!r}: {why}; accepted: 2 to 4 of {','.join(PANEL_NAMES)}")
+    return {p.upper() for p in names}
