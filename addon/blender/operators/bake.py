@@ -2,6 +2,7 @@
 
 import bpy
 
+from ... import options
 from .. import flight
 from . import poll_active_object
 from ..properties import BAKE_SETTINGS, bake_setting
@@ -25,14 +26,15 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_label = "Bake Flight"
     bl_options = {"REGISTER", "UNDO"}
 
-    method: bake_setting("method")
-    timing: bake_setting("timing")
-    tolerance_deg: bake_setting("tolerance_deg")
-    subframes: bake_setting("subframes")
-    location_interpolation: bake_setting("location_interpolation")
-    ease_in: bake_setting("ease_in")
-    ease_out: bake_setting("ease_out")
-    location_tolerance: bake_setting("location_tolerance")
+    # Numeric limits are soft here: execute refuses a script's out-of-range value.
+    method: bake_setting("method", operator=True)
+    timing: bake_setting("timing", operator=True)
+    tolerance_deg: bake_setting("tolerance_deg", operator=True)
+    subframes: bake_setting("subframes", operator=True)
+    location_interpolation: bake_setting("location_interpolation", operator=True)
+    ease_in: bake_setting("ease_in", operator=True)
+    ease_out: bake_setting("ease_out", operator=True)
+    location_tolerance: bake_setting("location_tolerance", operator=True)
 
     poll = classmethod(poll_active_object)
 
@@ -49,6 +51,11 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
         settings = obj.qflight
         values = {n: getattr(self, n) if self.properties.is_property_set(n) else getattr(settings, n)
                   for n in _SETTINGS}
+        try:
+            values = options.check_values(values)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         request = flight.BakeRequest(**values)
         wm = context.window_manager
         wm.progress_begin(0, 4)
