@@ -4,16 +4,19 @@ import csv
 import json
 import os
 
+import bpy
 import numpy as np
 
 from .. import core
 from ..core.claims import seed_claims
 from ..core.metrics import verdict
-from ..render.plots import speed_chart, trace_chart
+from ..render.plots import horizon_tilt_deg, roll_chart, speed_chart, trace_chart
 from .compare import TWINS
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
+__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS", "PLOTS", "frame_speeds", "world_quaternions"]
+
+PLOTS = ("speed", "roll", "trace")       # <base>_<name>.png, in the order the report shows them
 
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
@@ -58,9 +61,47 @@ def write_metrics(doc, evaluated, times, base_path, plots=True):
             w.writerow(dict(m, twin=kind, object=m["name"]))
     if plots:
         labels = {k: TWINS[k] for k in evaluated}
+        kf = doc["key_frames"]
+        mid = 0.5 * (times[1:] + times[:-1])
         speeds = {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q, times), axis=1))
                   for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(speed_chart(times[:-1], speeds, labels), base + "_speed.png"))
+        paths.append(save_png(speed_chart(mid, speeds, labels, kf), base + "_speed.png"))
+        tilts = {k: horizon_tilt_deg(q) for k, (q, _, _) in evaluated.items()}
+        paths.append(save_png(roll_chart(times, tilts, labels, kf), base + "_roll.png"))
         dirs = {k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(trace_chart(dirs, labels), base + "_trace.png"))
+        paths.append(save_png(trace_chart(dirs, labels, times, kf), base + "_trace.png"))
     return paths
+
+
+def world_quaternions(objects, times):
+    """World orientations (w, x, y, z) that Blender evaluates for each object at ``times``.
+
+    Reads ``matrix_world`` through the depsgraph (parents, constraints, drivers and
+    deltas included) after setting the scene to each (sub)frame; the scene's frame is
+    put back afterwards. Returns dict name -> (n, 4), each made sign-continuous.
+    """
+    scene = bpy.context.scene
+    keep = scene.frame_current, scene.frame_subframe
+    out = {name: np.empty((len(times), 4)) for name in objects}
+    try:
+        for i, t in enumerate(times):
+            f = int(np.floor(t))
+            scene.frame_set(f, subframe=float(t - f))
+            for name, obj in objects.items():
+                out[name][i] = obj.matrix_world.to_quaternion()
+    finally:
+        scene.frame_set(keep[0], subframe=keep[1])
+    return {name: core.make_continuous(q) for name, q in out.items()}
+
+
+def frame_speeds(twins, first, last):
+    """Angular speed of each twin at each whole frame of ``first..last``, °/frame.
+
+    The speed at frame f is the world rotation angle from f − ½ to f + ½ (what the
+    camera turns over the frame's own time), so it is the number a viewer of that
+    frame of the clip should read. Returns ``(frames (n,), dict kind -> (n,))``.
+    """
+    frames = np.arange(int(first), int(last) + 1)
+    t = np.arange(int(first) - 0.5, int(last) + 1.0)
+    q = world_quaternions(twins, t)
+    return frames, {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q[k], t), axis=1)) for k in twins}

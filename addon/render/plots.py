@@ -1,18 +1,23 @@
-"""Charts of the comparison: angular speed against frame, and the view-direction trace.
+"""Charts of the comparison: angular speed, horizon tilt (roll) and where the camera looks.
 
-numpy only: each chart is a :class:`Canvas`; ``addon.blender.images`` saves it as PNG.
+numpy only: each chart is a :class:`Canvas`; :mod:`addon.render.images` saves it as
+PNG. Every chart marks the key frames, so a jump or a swing can be read against the
+poses the animator set.
 """
 
 import numpy as np
 
+from .. import core
 from .raster import Canvas
 
-__all__ = ["COLORS", "speed_chart", "trace_chart"]
+__all__ = ["COLORS", "speed_chart", "roll_chart", "trace_chart", "horizon_tilt_deg", "mini_trace"]
 
-# One colour per twin, the same in every picture and in the clip labels.
+# One colour per twin, the same in every picture, in the clip and in the report.
 COLORS = {"EULER": (0.85, 0.20, 0.15, 1.0), "QUATERNION": (0.95, 0.60, 0.05, 1.0),
           "SLERP": (0.20, 0.45, 0.85, 1.0), "SQUAD": (0.15, 0.65, 0.30, 1.0)}
-_INK, _GRID = (0.1, 0.1, 0.1, 1.0), (0.88, 0.88, 0.88, 1.0)
+_INK, _GRID, _KEY = (0.1, 0.1, 0.1, 1.0), (0.90, 0.90, 0.90, 1.0), (0.45, 0.45, 0.45, 1.0)
+_WHITE = (1.0, 1.0, 1.0, 1.0)
+UNDEFINED_TILT_DEG = 5.0        # no horizon when the camera looks within this of straight up or down
 
 
 def _nice_step(span, target=6):
@@ -25,73 +30,253 @@ def _nice_step(span, target=6):
 
 
 def _legend(c, labels, x, y, scale):
+    """Colour swatches and names, boxed, with the top-left corner at (x, y)."""
+    w = max(c.text_size(t, scale)[0] for t in labels.values()) + 26 * scale
+    h = len(labels) * 11 * scale + 4 * scale
+    c.rect(x - 4 * scale, y - 3 * scale, x + w, y + h, _WHITE)
+    c.polyline([x - 4 * scale, x + w, x + w, x - 4 * scale, x - 4 * scale],
+               [y - 3 * scale, y - 3 * scale, y + h, y + h, y - 3 * scale], _GRID)
     for i, (kind, label) in enumerate(labels.items()):
-        yy = y + i * 10 * scale
-        c.rect(x, yy + 2 * scale, x + 14 * scale, yy + 5 * scale, COLORS.get(kind, _INK))
-        c.text(x + 18 * scale, yy, label, _INK, scale)
+        yy = y + i * 11 * scale
+        c.rect(x, yy + 3 * scale, x + 16 * scale, yy + 6 * scale, COLORS.get(kind, _INK))
+        c.text(x + 21 * scale, yy, label, _INK, scale)
 
 
-def speed_chart(times, speeds, labels, title="ANGULAR SPEED", width=960, height=480, scale=2):
-    """Angular speed (°/frame) against frame for every twin on one chart.
+def _legend_row(c, labels, x, y, scale):
+    """Colour swatches and names in one row from (x, y)."""
+    for kind, label in labels.items():
+        c.rect(x, y + 3 * scale, x + 16 * scale, y + 6 * scale, COLORS.get(kind, _INK))
+        c.text(x + 20 * scale, y, label, _INK, scale)
+        x += 20 * scale + c.text_size(label, scale)[0] + 14 * scale
+
+
+def _angle_step(span):
+    """A tick step for degrees: 1, 2, 5, 10, 15, 30, 45, 90, 180 or 360."""
+    for step in (1, 2, 5, 10, 15, 30, 45, 90, 180, 360):
+        if span / step <= 8:
+            return float(step)
+    return _nice_step(span, 8)
+
+
+class _Axes:
+    """A frame-axis chart area: maps frames and values to pixels, draws grid and keys."""
+
+    def __init__(self, c, t0, t1, v0, v1, scale, left=None):
+        self.c, self.scale = c, scale
+        self.left, self.right = left or 62 * scale, c.width - 14 * scale
+        self.top, self.bottom = 42 * scale, c.height - 44 * scale
+        self.t0, self.t1 = t0, (t1 if t1 > t0 else t0 + 1.0)
+        self.v0, self.v1 = v0, (v1 if v1 > v0 else v0 + 1.0)
+
+    def x(self, t):
+        return self.left + (np.asarray(t, dtype=np.float64) - self.t0) / (self.t1 - self.t0) * (self.right - self.left)
+
+    def y(self, v):
+        return self.bottom - (np.asarray(v, dtype=np.float64) - self.v0) / (self.v1 - self.v0) * (self.bottom - self.top)
+
+    def grid(self, unit, step=None):
+        c, s = self.c, self.scale
+        step = step or _nice_step(self.v1 - self.v0)
+        for v in np.arange(np.ceil(self.v0 / step) * step, self.v1 + 1e-9, step):
+            c.polyline([self.left, self.right], [self.y(v)] * 2, _INK if abs(v) < 1e-12 else _GRID)
+            c.text(self.left - 5 * s, int(self.y(v)) - 4 * s, f"{v:g}{unit}", _INK, s, "right")
+        tstep = max(_nice_step(self.t1 - self.t0), 1.0)
+        for f in np.arange(np.ceil(self.t0 / tstep) * tstep, self.t1 + 1e-9, tstep):
+            c.polyline([self.x(f)] * 2, [self.bottom, self.bottom + 4 * s], _INK)
+            c.text(int(self.x(f)), self.bottom + 7 * s, f"{f:g}", _INK, s, "center")
+        c.polyline([self.left, self.left, self.right], [self.top, self.bottom, self.bottom], _INK, 2)
+        c.text(self.right, self.bottom + 17 * s, "Frame", _INK, s, "right")
+
+    def keys(self, key_frames):
+        """Dashed grey line at each key frame, labelled "key N" above the chart (skipping
+        labels that would collide)."""
+        c, s = self.c, self.scale
+        last_right = -1e9
+        for i, f in enumerate(key_frames):
+            x = float(self.x(f))
+            ys = np.arange(self.top, self.bottom, 6 * s)
+            for y0 in ys:
+                c.polyline([x, x], [y0, min(y0 + 3 * s, self.bottom)], _KEY)
+            label = f"key {i + 1}"
+            w = c.text_size(label, s)[0]
+            lx = min(max(x - w / 2, self.left - 2 * s), c.width - w - 2 * s)      # inside the picture
+            if lx > last_right + 4 * s:
+                c.text(int(lx), self.top - 12 * s, label, _KEY, s)
+                last_right = lx + w
+            c.polygon([x - 3 * s, x + 3 * s, x], [self.top - 2 * s, self.top - 2 * s, self.top + 3 * s], _KEY)
+
+
+def speed_chart(times, speeds, labels, key_frames=(), title="Angular speed: how fast the camera turns",
+                width=960, height=480, scale=2):
+    """Angular speed (°/frame) against frame for every twin, key frames marked.
 
     Parameters
     ----------
-    times : (m,) interval start times; speeds : dict kind -> (m,) °/frame
+    times : array_like, shape (m,), the frame each speed belongs to (interval midpoints)
+    speeds : dict kind -> array_like, shape (m,), °/frame
     labels : dict kind -> legend text
+    key_frames : array_like, shape (K,)
     """
     c = Canvas(width, height)
-    left, right, top, bottom = 70 * scale // 2, width - 20, 30 * scale // 2 + 10, height - 40 * scale // 2
     t = np.asarray(times, dtype=np.float64)
-    vmax = max(float(np.max(v)) for v in speeds.values()) * 1.08 or 1.0
-    t0, t1 = float(t.min()), float(t.max()) if t.max() > t.min() else float(t.min()) + 1
-    sx = lambda v: left + (v - t0) / (t1 - t0) * (right - left)       # noqa: E731
-    sy = lambda v: bottom - v / vmax * (bottom - top)                 # noqa: E731
-    step = _nice_step(vmax)
-    for v in np.arange(0, vmax, step):
-        c.polyline([left, right], [sy(v)] * 2, _GRID)
-        c.text(left - 6, int(sy(v)) - 3 * scale, f"{v:g}", _INK, scale, "right")
-    tstep = _nice_step(t1 - t0)
-    for f in np.arange(np.ceil(t0 / tstep) * tstep, t1 + 1e-9, tstep):
-        c.polyline([sx(f)] * 2, [top, bottom], _GRID)
-        c.text(int(sx(f)), bottom + 6, f"{f:g}", _INK, scale, "center")
-    c.polyline([left, left, right], [top, bottom, bottom], _INK, 2)
+    vmax = max(float(np.max(v)) for v in speeds.values()) * 1.1 or 1.0
+    ax = _Axes(c, float(t.min()), float(t.max()), 0.0, vmax, scale)
+    ax.grid("°")
+    ax.keys(key_frames)
     for kind, v in speeds.items():
-        c.polyline(sx(t), sy(np.asarray(v)), COLORS.get(kind, _INK), 2)
-    c.text(width // 2, 6, title, _INK, scale, "center")
-    c.text(width // 2, height - 9 * scale, "FRAME", _INK, scale, "center")
-    c.text(4, top - 9 * scale, "DEG/FRAME", _INK, scale)
-    _legend(c, labels, right - 150 * scale // 2 - 60, top + 8, scale)
+        c.polyline(ax.x(t), ax.y(v), COLORS.get(kind, _INK), 2)
+    c.text(14 * scale, 8 * scale, title, _INK, scale)
+    c.text(14 * scale, 19 * scale, "degrees per frame; a spike or a step at a key is a jolt on screen",
+           _KEY, scale)
+    _legend_row(c, labels, ax.left, c.height - 13 * scale, scale)
     return c
 
 
-def trace_chart(directions, labels, title="VIEW DIRECTION ON THE UNIT SPHERE", size=640, scale=2):
-    """Each twin's view direction as a path on the unit sphere (orthographic, from +X+Y+Z).
+def horizon_tilt_deg(quats, undefined_deg=UNDEFINED_TILT_DEG):
+    """Horizon tilt (roll) of a camera, degrees: how far its picture's horizon is turned.
 
-    ``directions`` : dict kind -> (n, 3) unit vectors.
+    The angle of the camera's right axis (local +X) out of the horizontal plane, signed
+    so that positive turns the picture clockwise, 0 for a level camera, ±180° upside
+    down; unwrapped along the flight, NaN where the camera looks within
+    ``undefined_deg`` of straight up or down (no horizon there).
+
+    Parameters
+    ----------
+    quats : array_like, shape (n, 4), camera orientations (w, x, y, z); a camera looks along −Z, up +Y
+
+    Returns
+    -------
+    ndarray, shape (n,)
     """
-    c = Canvas(size, size)
-    cx = cy = size // 2
-    rad = size * 0.40
-    eye = np.array([1.0, -1.0, 0.8]) / np.linalg.norm([1.0, -1.0, 0.8])   # looking from the front right
+    q = np.asarray(quats, dtype=np.float64)
+    right, up, view = (core.rotate(q, v) for v in ([1.0, 0, 0], [0, 1.0, 0], [0, 0, -1.0]))
+    tilt = np.arctan2(right[:, 2], up[:, 2])
+    defined = np.abs(view[:, 2]) < np.cos(np.radians(undefined_deg))
+    out = np.full(len(q), np.nan)
+    # unwrap each defined run so a roll through 180° reads as one smooth turn
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], defined.astype(int), [0]])))
+    for a, b in zip(edges[::2], edges[1::2]):
+        out[a:b] = np.degrees(np.unwrap(tilt[a:b]))
+    return out
+
+
+def roll_chart(times, tilts, labels, key_frames=(), title="Horizon tilt (roll): is the picture level?",
+               width=960, height=480, scale=2):
+    """Horizon tilt (°) against frame for every twin, key frames marked.
+
+    ``tilts``: dict kind -> (m,) degrees, NaN where there is no horizon (gaps).
+    """
+    c = Canvas(width, height)
+    t = np.asarray(times, dtype=np.float64)
+    finite = np.concatenate([np.asarray(v)[np.isfinite(v)] for v in tilts.values()] + [np.zeros(1)])
+    lo, hi = float(finite.min()), float(finite.max())
+    pad = max(0.08 * (hi - lo), 5.0)
+    step = _angle_step(hi - lo + 2 * pad)
+    ax = _Axes(c, float(t.min()), float(t.max()), np.floor((lo - pad) / step) * step,
+               np.ceil((hi + pad) / step) * step, scale)
+    ax.grid("°", step)
+    ax.keys(key_frames)
+    for kind, v in tilts.items():
+        c.polyline(ax.x(t), ax.y(v), COLORS.get(kind, _INK), 2)
+    c.text(14 * scale, 8 * scale, title, _INK, scale)
+    c.text(14 * scale, 19 * scale, "0° level, +90° picture turned clockwise on its side; "
+           "gaps: looking straight up or down", _KEY, scale)
+    _legend_row(c, labels, ax.left, c.height - 13 * scale, scale)
+    return c
+
+
+def _key_indices(times, key_frames):
+    t = np.asarray(times, dtype=np.float64)
+    return [int(np.argmin(np.abs(t - f))) for f in key_frames]
+
+
+def trace_chart(directions, labels, times=None, key_frames=(),
+                title="Where the camera looks: its view direction on a globe", size=640, scale=2):
+    """Each twin's view direction as a path on the unit sphere, seen from the front right
+    and above (orthographic): world axes, the horizon, start, end, numbered key poses and
+    arrows for the direction of travel. The far side of the globe is drawn faint.
+
+    ``directions``: dict kind -> (n, 3) unit vectors sampled at ``times`` (n,).
+    """
+    c = Canvas(size, size + 30 * scale)
+    cx, cy, rad = size / 2, size / 2 + 32 * scale, size * 0.38
+    eye = np.array([1.0, -1.0, 0.8]) / np.linalg.norm([1.0, -1.0, 0.8])
     right = np.cross([0.0, 0.0, 1.0], eye)
     right /= np.linalg.norm(right)
     up = np.cross(eye, right)
+
+    def px(p):
+        p = np.asarray(p, dtype=np.float64)
+        return cx + rad * (p @ right), cy - rad * (p @ up)
+
     ang = np.linspace(0, 2 * np.pi, 361)
-    c.polyline(cx + rad * np.cos(ang), cy - rad * np.sin(ang), _INK, 2)           # the sphere's rim
-    for lat in np.radians([-60, -30, 0, 30, 60]):                                   # parallels, front half
+    c.polyline(cx + rad * np.cos(ang), cy - rad * np.sin(ang), _INK, 2)           # the globe's rim
+    for lat in np.radians([-60, -30, 0, 30, 60]):                                   # parallels, near half
         p = np.stack([np.cos(lat) * np.cos(ang), np.cos(lat) * np.sin(ang), np.full_like(ang, np.sin(lat))], 1)
-        front = p @ eye >= 0
-        pts = np.where(front[:, None], p, np.nan)
-        c.polyline(cx + rad * (pts @ right), cy - rad * (pts @ up), _GRID)
+        p[p @ eye < 0] = np.nan
+        c.polyline(*px(p), _KEY if lat == 0 else _GRID, 2 if lat == 0 else 1)
+    lon = np.radians(np.arange(0, 360, 15))
+    cand = np.stack([np.cos(lon), np.sin(lon), np.zeros_like(lon)], 1)
+    cand = cand[cand @ eye > 0.15]
+    seen = np.concatenate([np.asarray(d, dtype=np.float64) for d in directions.values()])
+    far = cand[np.argmax(np.min(np.linalg.norm(cand[:, None] - seen[None], axis=2), axis=1))]
+    hx, hy = px(far)
+    c.text(int(hx), int(hy) + 3 * scale, "horizon", _KEY, scale, "center", halo=_WHITE)
+    for axis, name in (((1, 0, 0), "+X"), ((0, 1, 0), "+Y"), ((0, 0, 1), "+Z up")):
+        ex, ey = px(np.array(axis) * 1.18)
+        c.polyline([cx, ex], [cy, ey], _KEY, 1)
+        c.arrowhead(ex, ey, ex - cx, ey - cy, 5 * scale, _KEY)
+        c.text(int(ex) + 4 * scale, int(ey) - 4 * scale, name, _INK, scale, halo=_WHITE)
     for kind, d in directions.items():
         d = np.asarray(d, dtype=np.float64)
         front = d @ eye >= 0
         col = np.array(COLORS.get(kind, _INK))
         faint = tuple(0.35 * col[:3] + 0.65) + (1.0,)
         for mask, colour, w in ((~front, faint, 1), (front, tuple(col), 3)):
-            pts = np.where(mask[:, None], d, np.nan)
-            c.polyline(cx + rad * (pts @ right), cy - rad * (pts @ up), colour, w)
-    c.text(size // 2, 6, title, _INK, scale, "center")
-    c.text(size // 2, size - 9 * scale, "FAINT: BEHIND THE SPHERE", _INK, scale, "center")
-    _legend(c, labels, 10, 30, scale)
+            c.polyline(*px(np.where(mask[:, None], d, np.nan)), colour, w)
+        xs, ys = px(d)
+        seg = np.hypot(np.diff(xs), np.diff(ys))
+        along = np.concatenate([[0], np.cumsum(seg)])
+        for s in np.linspace(0, along[-1], 7)[1:-1]:                 # direction of travel
+            i = int(np.searchsorted(along, s))
+            j = max(i - 2, 0)
+            if i < len(xs) and along[i] > along[j]:
+                c.arrowhead(xs[i], ys[i], xs[i] - xs[j], ys[i] - ys[j], 7 * scale,
+                            tuple(col) if front[i] else faint)
+    first = next(iter(directions.values()))
+    d0 = np.asarray(first, dtype=np.float64)
+    if times is not None and len(key_frames):
+        for n, i in enumerate(_key_indices(times, key_frames)):
+            if n == 0 or n == len(key_frames) - 1:
+                continue                                     # start and end are marked below
+            x, y = px(d0[i])
+            c.disc(x, y, 4 * scale, _INK)
+            c.disc(x, y, 2 * scale, _WHITE)
+            c.text(int(x) + 6 * scale, int(y) - 10 * scale, str(n + 1), _INK, scale, halo=_WHITE)
+    (sx, sy), (ex, ey) = px(d0[0]), px(d0[-1])
+    c.disc(sx, sy, 6 * scale, _INK)
+    c.text(int(sx) - 8 * scale, int(sy) + 6 * scale, "Start (key 1)", _INK, scale, "right", halo=_WHITE)
+    c.rect(ex - 5 * scale, ey - 5 * scale, ex + 5 * scale, ey + 5 * scale, _INK)
+    c.text(int(ex) + 8 * scale, int(ey) + 6 * scale, f"End (key {max(len(key_frames), 2)})" if len(key_frames)
+           else "End", _INK, scale, halo=_WHITE)
+    c.text(14 * scale, 8 * scale, title, _INK, scale)
+    c.text(14 * scale, 19 * scale, "numbers: key poses; arrows: direction of travel", _KEY, scale)
+    c.text(14 * scale, 30 * scale, "seen from front right, above; faint: far side", _KEY, scale)
+    _legend(c, labels, 14 * scale, c.height - len(labels) * 11 * scale - 6 * scale, scale)
     return c
+
+
+def mini_trace(times, speed, width, height, vmax=None, color=(1, 1, 1, 1), background=(0, 0, 0, 0)):
+    """A small speed trace for a clip caption: the curve only, transparent background.
+
+    Returns the canvas and a function frame -> x pixel, so a cursor can follow it.
+    """
+    c = Canvas(width, height, background)
+    t = np.asarray(times, dtype=np.float64)
+    v = np.asarray(speed, dtype=np.float64)
+    vmax = vmax or (float(v.max()) * 1.05 or 1.0)
+    t0, t1 = float(t[0]), float(t[-1]) if t[-1] > t[0] else float(t[0]) + 1.0
+    fx = lambda f: 1 + (np.asarray(f, dtype=np.float64) - t0) / (t1 - t0) * (width - 3)   # noqa: E731
+    c.polyline([0, width - 1], [height - 1] * 2, (0.6, 0.6, 0.6, 1.0))
+    c.polyline(fx(t), (height - 2) - v / vmax * (height - 4), color, 2 if height >= 16 else 1)
+    return c, fx

@@ -1,4 +1,4 @@
-"""A small RGBA canvas with vectorized lines, rectangles and bitmap text (numpy only).
+"""A small RGBA canvas with vectorized lines, discs, polygons and bitmap text (numpy only).
 
 Pixels are float32 RGBA in ``[0, 1]``, row 0 at the top. Blender's image API stores
 rows bottom-up; :func:`Canvas.blender_pixels` flips them.
@@ -6,7 +6,7 @@ rows bottom-up; :func:`Canvas.blender_pixels` flips them.
 
 import numpy as np
 
-from .font import GLYPH_H, GLYPH_W, glyph
+from .font import GLYPH_H, advance, glyph
 
 __all__ = ["Canvas"]
 
@@ -57,25 +57,69 @@ class Canvas:
                 ok = (x >= 0) & (x < self.width) & (y >= 0) & (y < self.height)
                 self.pixels[y[ok], x[ok]] = color
 
-    def text(self, x, y, string, color=(0, 0, 0, 1), scale=1, anchor="left"):
-        """Draw ``string`` with its top-left corner at (x, y); ``anchor`` left/center/right."""
-        advance = (GLYPH_W + 1) * scale
-        total = advance * len(string) - scale
+    def disc(self, x, y, r, color):
+        """Fill the disc of radius ``r`` around (x, y)."""
+        x0, x1 = int(max(0, np.floor(x - r))), int(min(self.width, np.ceil(x + r) + 1))
+        y0, y1 = int(max(0, np.floor(y - r))), int(min(self.height, np.ceil(y + r) + 1))
+        if x0 >= x1 or y0 >= y1:
+            return
+        yy, xx = np.mgrid[y0:y1, x0:x1]
+        inside = (xx - x) ** 2 + (yy - y) ** 2 <= r * r
+        self.pixels[y0:y1, x0:x1][inside] = color
+
+    def polygon(self, xs, ys, color):
+        """Fill the polygon through the points (even-odd rule, pixel centres)."""
+        xs, ys = np.asarray(xs, dtype=np.float64), np.asarray(ys, dtype=np.float64)
+        x0, x1 = int(max(0, np.floor(xs.min()))), int(min(self.width, np.ceil(xs.max()) + 1))
+        y0, y1 = int(max(0, np.floor(ys.min()))), int(min(self.height, np.ceil(ys.max()) + 1))
+        if x0 >= x1 or y0 >= y1:
+            return
+        yy, xx = np.mgrid[y0:y1, x0:x1] + 0.0
+        inside = np.zeros(yy.shape, dtype=bool)
+        for (ax, ay), (bx, by) in zip(zip(xs, ys), zip(np.roll(xs, 1), np.roll(ys, 1))):
+            crosses = (ay > yy) != (by > yy)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xc = ax + (yy - ay) * (bx - ax) / (by - ay)
+            inside ^= crosses & (xx < xc)
+        self.pixels[y0:y1, x0:x1][inside] = color
+
+    def arrowhead(self, x, y, dx, dy, size, color):
+        """A filled triangle pointing along (dx, dy) with its tip at (x, y)."""
+        n = np.hypot(dx, dy)
+        if not n > 0:
+            return
+        ux, uy = dx / n, dy / n
+        bx, by = x - size * ux, y - size * uy
+        self.polygon([x, bx - 0.55 * size * uy, bx + 0.55 * size * uy],
+                     [y, by + 0.55 * size * ux, by - 0.55 * size * ux], color)
+
+    def text(self, x, y, string, color=(0, 0, 0, 1), scale=1, anchor="left", halo=None):
+        """Draw ``string`` with its top-left corner at (x, y); ``anchor`` left/center/right.
+
+        ``halo``: a colour drawn one font pixel around the letters first, so that text
+        stays readable over lines.
+        """
+        total = self.text_size(string, scale)[0]
         if anchor == "center":
             x -= total // 2
         elif anchor == "right":
             x -= total
-        for i, ch in enumerate(string):
+        if halo is not None:
+            for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)):
+                self.text(x + dx * scale, y + dy * scale, string, halo, scale)
+        gx = int(x)
+        for ch in string:
             g = np.kron(glyph(ch), np.ones((scale, scale), dtype=bool))
-            gx, gy = int(x + i * advance), int(y)
             ys, xs = np.nonzero(g)
-            xs, ys = xs + gx, ys + gy
+            xs, ys = xs + gx, ys + int(y)
             ok = (xs >= 0) & (xs < self.width) & (ys >= 0) & (ys < self.height)
             self.pixels[ys[ok], xs[ok]] = color
+            gx += advance(ch) * scale
 
     @staticmethod
     def text_size(string, scale=1):
-        return (GLYPH_W + 1) * scale * len(string) - scale, GLYPH_H * scale
+        """(width, height) in pixels of ``string`` at ``scale`` (height includes descenders)."""
+        return max(sum(advance(ch) for ch in string) - 1, 0) * scale, GLYPH_H * scale
 
     def blender_pixels(self):
         """Flat float32 RGBA, bottom row first, as ``Image.pixels.foreach_set`` wants."""
