@@ -21,7 +21,7 @@ import os
 import shutil
 import tempfile
 
-__all__ = ["check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
+__all__ = ["METRICS_PLOTS", "check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
            "write_text", "copy_file", "is_temporary", "metrics_outputs"]
 
 _TMP_MARK = ".qflight-tmp-"
@@ -108,11 +108,15 @@ def check_input(path, option="input", kind="file"):
     return path
 
 
+# The plots a metrics export writes beside the JSON, as <base>_<name>.png, in report order.
+METRICS_PLOTS = ("speed", "roll", "trace")
+
+
 def metrics_outputs(path, option="filepath", plots=True):
-    """The files a metrics export writes for ``path``, checked: ``[json, csv(, speed png, trace png)]``.
+    """The files a metrics export writes for ``path``, checked: ``[json, csv(, one png per METRICS_PLOTS)]``.
 
     ``path`` is ``NAME.json`` (the others go beside it as ``NAME.csv``, ``NAME_speed.png``,
-    ``NAME_trace.png``) or a folder (an existing one, or a path ending in a separator):
+    ``NAME_roll.png``, ``NAME_trace.png``) or a folder (an existing one, or a path ending in a separator):
     then ``metrics.json`` and the others go inside it.
     """
     if not path or not str(path).strip():
@@ -122,7 +126,7 @@ def metrics_outputs(path, option="filepath", plots=True):
         check_output(text, option, folder=True)
         text = os.path.join(text, "metrics.json")
     base = os.path.splitext(check_output(text, option, (".json",)))[0]
-    names = [base + ".json", base + ".csv"] + ([base + "_speed.png", base + "_trace.png"] if plots else [])
+    names = [base + ".json", base + ".csv"] + ([f"{base}_{name}.png" for name in METRICS_PLOTS] if plots else [])
     return [check_output(p, option) for p in names]
 
 
