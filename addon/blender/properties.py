@@ -2,7 +2,7 @@
 
 import bpy
 
-from .. import core
+from .. import core, options
 from ..core.paths import LOCATION_INTERPOLATIONS
 from ..core.timing import TIMINGS
 
@@ -30,37 +30,47 @@ assert {i[0] for i in LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location
 
 
 # The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
+# The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
+# Numeric limits come from addon.options (the ranges the CLI uses too): hard limits on
+# the Flight tab's fields, soft limits on the operator, whose execute refuses a
+# script's out-of-range value with a report instead of clamping it.
 BAKE_SETTINGS = {
-    "method": (bpy.props.EnumProperty, dict(
+    "method": (bpy.props.EnumProperty, None, dict(
         name="Method", items=METHOD_ITEMS, default="SQUAD",
         description="How the orientation is interpolated between key poses")),
-    "timing": (bpy.props.EnumProperty, dict(
+    "timing": (bpy.props.EnumProperty, None, dict(
         name="Timing", items=TIMING_ITEMS, default="KEYED", description="When the flight passes each key pose")),
-    "ease_in": (bpy.props.FloatProperty, dict(
-        name="Ease In", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
+    "ease_in": (bpy.props.FloatProperty, options.EASE, dict(
+        name="Ease In", default=0.0, subtype="FACTOR",
         description="Fraction of the flight spent speeding up (Constant Speed)")),
-    "ease_out": (bpy.props.FloatProperty, dict(
-        name="Ease Out", default=0.0, min=0.0, max=0.5, subtype="FACTOR",
+    "ease_out": (bpy.props.FloatProperty, options.EASE, dict(
+        name="Ease Out", default=0.0, subtype="FACTOR",
         description="Fraction of the flight spent slowing down (Constant Speed)")),
-    "tolerance_deg": (bpy.props.FloatProperty, dict(
-        name="Tolerance (°)", default=0.0, min=0.0, max=10.0, precision=3,
+    "tolerance_deg": (bpy.props.FloatProperty, options.TOLERANCE, dict(
+        name="Tolerance (°)", default=0.0, precision=3,
         description="In degrees. 0 keys every sample; above 0, write the fewest keys that keep "
-                    "Blender's own evaluation within this angle of the exact curve")),
-    "location_tolerance": (bpy.props.FloatProperty, dict(
-        name="Location Tolerance", default=0.001, min=0.0, precision=4, subtype="DISTANCE",
+                    f"Blender's own evaluation within this angle of the exact curve ({options.TOLERANCE.accepted})")),
+    "location_tolerance": (bpy.props.FloatProperty, options.LOCATION_TOLERANCE, dict(
+        name="Location Tolerance", default=0.001, precision=4, subtype="DISTANCE",
         description="With Tolerance above 0: largest position error of the sparse location keys")),
-    "subframes": (bpy.props.IntProperty, dict(
-        name="Subframes", default=1, min=1, max=16,
-        description="Samples per frame (more than 1 for motion blur)")),
-    "location_interpolation": (bpy.props.EnumProperty, dict(
+    "subframes": (bpy.props.IntProperty, options.BAKE_SUBFRAMES, dict(
+        name="Subframes", default=1,
+        description=f"Samples per frame (more than 1 for motion blur); {options.BAKE_SUBFRAMES.accepted}")),
+    "location_interpolation": (bpy.props.EnumProperty, None, dict(
         name="Location", items=LOCATION_ITEMS, default="SMOOTH",
         description="How the location moves between key poses")),
 }
 
 
-def bake_setting(name):
-    """A new property definition of bake setting ``name`` (for a class annotation)."""
-    kind, kw = BAKE_SETTINGS[name]
+def bake_setting(name, operator=False):
+    """A new property definition of bake setting ``name`` (for a class annotation).
+
+    ``operator=True`` gives the operator's form: soft limits only, so that an
+    out-of-range value from a script reaches ``execute`` and is refused there.
+    """
+    kind, limits, kw = BAKE_SETTINGS[name]
+    if limits is not None:
+        kw = limits.op_prop(**kw) if operator else limits.prop(**kw)
     return kind(**kw)
 
 
@@ -70,10 +80,15 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
     frame: bpy.props.FloatProperty(name="Frame", description="Frame at which the pose is reached "
                                    "(fractional frames allowed)")
     location: bpy.props.FloatVectorProperty(name="Location", size=3, subtype="TRANSLATION",
-                                            description="World location of the pose")
+                                            description="Location of the pose in the object's own (parent) space")
     rotation: bpy.props.FloatVectorProperty(name="Rotation", size=4, subtype="QUATERNION",
                                             default=(1.0, 0.0, 0.0, 0.0),
-                                            description="World orientation of the pose (quaternion W, X, Y, Z)")
+                                            description="Orientation of the pose in the object's own "
+                                                        "(parent) space, as a quaternion W, X, Y, Z")
+    turn_deg: bpy.props.FloatProperty(
+        name="Turn (°)", default=0.0, min=0.0,
+        description="Degrees the source animation turned from the previous key pose to this one "
+                    "(above 180°, a key pose keeps only the short way)")
 
 
 class QFLIGHT_PG_object(bpy.types.PropertyGroup):
@@ -109,6 +124,12 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
                                                      description="The rotation mode before the bake")
     original_fake_user: bpy.props.BoolProperty(name="Original Fake User",
                                                description="Whether the replaced action had a fake user")
+    original_delta_quaternion: bpy.props.FloatVectorProperty(
+        name="Original Delta Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        description="delta_rotation_quaternion before the bake carried the delta rotation over into it")
+    original_rotation_quaternion: bpy.props.FloatVectorProperty(
+        name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        description="rotation_quaternion before the bake")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")
 

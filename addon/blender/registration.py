@@ -3,7 +3,7 @@
 import bpy
 
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
-from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
+from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics, QFLIGHT_OT_remove_comparison
 from .operators.farm import QFLIGHT_OT_compose_prepared
 from .operators.render import QFLIGHT_OT_render_comparison
 from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, menu_func
@@ -29,6 +29,7 @@ classes = (
     QFLIGHT_OT_measure,
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
+    QFLIGHT_OT_remove_comparison,
     QFLIGHT_OT_render_comparison,
     QFLIGHT_OT_compose_prepared,
     QFLIGHT_OT_add_sample,

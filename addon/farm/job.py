@@ -10,7 +10,8 @@ YAML too.
 import json
 import os
 import re
-import tempfile
+
+from .. import files
 
 __all__ = ["TEMPLATE", "PANELS", "template_text", "fill_template", "write_job"]
 
@@ -78,34 +79,18 @@ def fill_template(values, panels=None, text=None):
     return "".join(lines)
 
 
-def write_job(path, values, panels=None):
-    """Write the filled-in template to ``path`` atomically (never onto a folder). Returns the path.
+def write_job(path, values, panels=None, option="job file"):
+    """Write the filled-in template to ``path`` atomically (:mod:`addon.files`). Returns the path.
 
     Absolute paths among ``values`` are written relative to the job file's folder, as
     Open Job Description requires of a PATH parameter's default: move the job file
     together with the prepared .blend (or pass the paths with ``-p NAME=PATH``).
+    Raises ``ValueError`` (one line) for a bad value or a path that cannot be written.
     """
-    path = os.path.abspath(path)
-    if os.path.isdir(path):
-        raise ValueError(f"the job file {path} is a folder: give a file name such as job.yaml")
+    path = files.check_output(path, option, (".yaml", ".yml"))
     folder = os.path.dirname(path)
-    if not os.path.isdir(folder):
-        raise ValueError(f"the job file's folder {folder} does not exist")
     values = dict(values)
-    for name in _PATHS:                        # Open Job Description: default paths are relative,
-        if isinstance(values.get(name), str) and os.path.isabs(values[name]):    # to the job file
+    for name in _PATHS:
+        if isinstance(values.get(name), str) and os.path.isabs(values[name]):
             values[name] = os.path.relpath(values[name], folder)
-    text = fill_template(values, panels)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".partial", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)                  # as open() would have made it
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
-    return path
+    return files.write_text(path, fill_template(values, panels))

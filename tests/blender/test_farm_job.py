@@ -99,8 +99,8 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
     compared = str(tmp_path / "compared.blend")
     bpy.ops.wm.save_as_mainfile(filepath=compared, copy=True)
     one = str(tmp_path / "one.mp4")
-    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH,
-               frame_start=FRAMES[0], frame_end=FRAMES[1], fps=24) == {"FINISHED"}
+    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH, use_key_range=False,
+               frame_start=FRAMES[0], frame_end=FRAMES[1], use_scene_fps=False, fps=24) == {"FINISHED"}
 
     shots = tmp_path / "shots"
     shots.mkdir()
@@ -108,7 +108,7 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
     # --job without --prepare, or onto a folder: one line, non-zero, nothing written
     common = ["--blend", compared, "--output", clip_path]
     for extra, needle in ((["--job", job_path], "--job needs --prepare"),
-                          (["--prepare", prepared, "--job", str(shots)], "that is a folder")):
+                          (["--prepare", prepared, "--job", str(shots)], "is a folder")):
         out = cli("render", *common, *extra, tmp=tmp_path)
         assert out.returncode != 0 and needle in out.stderr, out.stderr
         assert out.stderr.strip().count("\n") == 0 or "Traceback" not in out.stderr
@@ -138,8 +138,7 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
         assert sorted(os.listdir(panels / kind)) == [f"f_{f:04d}.png" for f in range(FRAMES[0], FRAMES[1] + 1)]
     starts = [res.stdout.count(f"ChunkStart(INT) = {f}") for f in range(FRAMES[0], FRAMES[1] + 1)]
     assert starts == [4, 0, 4] and res.stdout.count("Running step 'Compose'") == 1
-    prepared_panels = tmp_path / "shots" / "clip_panels"             # made by --prepare, left empty
-    assert all(os.listdir(prepared_panels / d) == [] for d in os.listdir(prepared_panels))
+    assert not os.path.exists(tmp_path / "shots" / "clip_panels")    # not where the file was prepared for
     mc = bpy.data.movieclips.load(clip_path)
     assert mc.frame_duration == FRAMES[1] - FRAMES[0] + 1
     ref = bpy.data.movieclips.load(one)
