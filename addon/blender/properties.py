@@ -125,10 +125,10 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_fake_user: bpy.props.BoolProperty(name="Original Fake User",
                                                description="Whether the replaced action had a fake user")
     original_delta_quaternion: bpy.props.FloatVectorProperty(
-        name="Original Delta Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        name="Original Delta Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0), subtype="QUATERNION",
         description="delta_rotation_quaternion before the bake carried the delta rotation over into it")
     original_rotation_quaternion: bpy.props.FloatVectorProperty(
-        name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
+        name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0), subtype="QUATERNION",
         description="rotation_quaternion before the bake")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")

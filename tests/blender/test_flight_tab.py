@@ -234,6 +234,9 @@ def test_every_setting_and_operator_has_a_description(registered):
                 missing.append(f"{cls.__name__}.{p.identifier}")
             if p.type == "FLOAT" and p.identifier.endswith("_deg") and "°" not in p.name:
                 missing.append(f"{cls.__name__}.{p.identifier} (an angle in degrees must say °)")
+            if p.type == "FLOAT" and getattr(p, "array_length", 0) == 4 and "quaternion" in p.identifier \
+                    and p.subtype != "QUATERNION":
+                missing.append(f"{cls.__name__}.{p.identifier} (a quaternion has subtype QUATERNION)")
             if p.type == "FLOAT" and p.subtype == "ANGLE" and p.identifier.endswith("_deg"):
                 missing.append(f"{cls.__name__}.{p.identifier} (ANGLE is radians, the name says degrees)")
     assert not missing, "\n".join(missing)
