@@ -35,20 +35,70 @@ def evaluated_rotations(objects, times):
     t = np.asarray(times, dtype=np.float64)
     whole = np.floor(t)
     frames, subs = whole.astype(int).tolist(), (t - whole).tolist()
-    paths = [rotation_channel(o) for o in objects]
-    mats = np.empty((len(objects), len(t), 4, 4))
-    chans = [np.empty((len(t), length)) for _, length in paths]
+    paths = [rotation_channel(o)[0] for o in objects]
+    reader = _Bulk(objects, paths, len(t)) if _Bulk.shared(objects) else _OneByOne(objects, paths, len(t))
     scene = bpy.context.scene
     keep = scene.frame_current, scene.frame_subframe
     try:
         for i, (f, s) in enumerate(zip(frames, subs)):
             scene.frame_set(f, subframe=s)
-            for j, o in enumerate(objects):
-                mats[j, i] = o.matrix_world
-                chans[j][i] = getattr(o, paths[j][0])
+            reader.read(i)
     finally:
         scene.frame_set(keep[0], subframe=keep[1])
+    mats, chans = reader.result()                                   # (m, n, 4, 4), path -> (m, n, L)
     rot = mats[:, :, :3, :3]
     rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)          # columns: M = R S
     quats = core.make_continuous(core.from_matrix(rot)) if len(t) else np.empty((len(objects), 0, 4))
-    return [(quats[j], chans[j], paths[j][0]) for j in range(len(objects))]
+    return [(quats[j], chans[p][j], p) for j, p in enumerate(paths)]
+
+
+_SIZES = {"rotation_euler": 3, "rotation_quaternion": 4, "rotation_axis_angle": 4}
+
+
+class _Bulk:
+    """Reads all objects with one ``foreach_get`` per property and step, straight into
+    preallocated rows, when they share a collection (the comparison's)."""
+
+    @staticmethod
+    def shared(objects):
+        return next((c for c in (objects[0].users_collection if objects else ())
+                     if all(o.name in c.objects and c.objects[o.name] == o for o in objects)), None)
+
+    def __init__(self, objects, paths, n):
+        self.coll = self.shared(objects)
+        members = self.coll.objects[:]
+        self.idx = np.array([next(k for k, m in enumerate(members) if m == o) for o in objects])
+        self.size = len(members)
+        self.paths = paths
+        self.raw = {"matrix_world": np.empty((n, 16 * self.size), dtype=np.float32)}
+        for p in set(paths):
+            self.raw[p] = np.empty((n, _SIZES[p] * self.size), dtype=np.float32)
+
+    def read(self, i):
+        for p, rows in self.raw.items():
+            self.coll.objects.foreach_get(p, rows[i])
+
+    def result(self):
+        n = len(self.raw["matrix_world"])
+        # foreach_get gives matrix_world column-major (as stored): transpose to rows
+        m = self.raw["matrix_world"].reshape(n, self.size, 4, 4)[:, self.idx].transpose(1, 0, 3, 2)
+        chans = {p: np.swapaxes(self.raw[p].reshape(n, self.size, -1)[:, self.idx], 0, 1).astype(np.float64)
+                 for p in set(self.paths)}
+        return m.astype(np.float64), chans
+
+
+class _OneByOne:
+    """Reads each object's matrix and channel in turn (objects in no shared collection)."""
+
+    def __init__(self, objects, paths, n):
+        self.objects, self.paths = objects, paths
+        self.mats = np.empty((len(objects), n, 4, 4))
+        self.chans = {p: np.empty((len(objects), n, _SIZES[p])) for p in set(paths)}
+
+    def read(self, i):
+        for j, (o, p) in enumerate(zip(self.objects, self.paths)):
+            self.mats[j, i] = o.matrix_world
+            self.chans[p][j, i] = getattr(o, p)
+
+    def result(self):
+        return self.mats, self.chans

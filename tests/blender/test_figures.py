@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import compare, fcurves
+from addon.blender import compare, fcurves, world
 from addon.core import verdicts
 from addon.samples.scenes import build_sample
 from figures_oracle import angle_deg, depsgraph_samples, figures
@@ -166,3 +166,30 @@ def test_twins_keep_the_key_poses_in_world_space(registered):
     for kind, tw in twins.items():
         m, _ = depsgraph_samples(tw, doc["key_frames"])
         assert angle_deg(src, m).max() < 0.01, kind
+
+
+def test_world_reader_with_and_without_a_shared_collection(registered):
+    cam, _ = own_flight()
+    other = bpy.data.collections.new("Other")
+    bpy.context.scene.collection.children.link(other)
+    spin = bpy.data.objects.new("Spin", None)
+    other.objects.link(spin)
+    spin.rotation_mode = "AXIS_ANGLE"
+    fcurves.key_property(spin, "rotation_axis_angle", [-6, 37], [(0.2, 0, 0.6, 0.8), (2.5, 0, 0.6, 0.8)])
+    t = np.array([-6.0, -2.25, 0.0, 3.5, 20.125, 37.0])
+    bpy.context.scene.frame_set(7, subframe=0.5)
+    for objs in ([cam, spin], [cam, cam.parent]):                     # apart; together in the scene's
+        got = world.evaluated_rotations(objs, t)
+        assert bpy.context.scene.frame_current == 7 and bpy.context.scene.frame_subframe == pytest.approx(0.5)
+        for o, (q, chan, path) in zip(objs, got):
+            m, ch = depsgraph_samples(o, t)
+            assert np.allclose(np.abs(np.einsum("ni,ni->n", q, q_of(m))), 1.0, atol=1e-6), o.name
+            assert path == {"AXIS_ANGLE": "rotation_axis_angle", "ZXY": "rotation_euler"}.get(o.rotation_mode,
+                                                                                              "rotation_euler")
+            assert np.allclose(chan, ch, atol=1e-6), o.name
+
+
+def q_of(m):
+    """Quaternions of rotation matrices via mathutils (the test's oracle)."""
+    from mathutils import Matrix
+    return np.array([tuple(Matrix(r.tolist()).to_quaternion()) for r in m])
