@@ -1,9 +1,10 @@
 """qflight.measure: angular-speed figures of the keyed rotation, re-interpolated."""
 
 import bpy
+import numpy as np
 
 from ... import core, options
-from ...core.metrics import key_probe_times, key_velocity_jumps, speed_figures
+from ...core.metrics import speed_figures
 from ..fcurves import keyed_rotations
 from . import poll_active_object
 
@@ -14,7 +15,8 @@ def measure_flight(obj, method, subframes):
     """Angular-speed figures of ``obj``'s keyed rotation re-interpolated by ``method``.
 
     Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
-    interior key is the difference of the one-sided velocity limits there.
+    interior key is the difference of the curve's analytic one-sided angular
+    velocities there (``core.angular_velocity``, sides 'left' and 'right').
     Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
     object's animation cannot be measured.
     """
@@ -24,13 +26,9 @@ def measure_flight(obj, method, subframes):
                          "key its rotation at two or more frames first")
     times = core.sample_grid(frames, subframes)
     fig = speed_figures(core.sample(quats, frames, times, method), times)
-    probes = key_probe_times(frames)
-    if len(probes):
-        probe_q = core.sample(quats, frames, probes.ravel(), method).reshape(probes.shape + (4,))
-        jumps = key_velocity_jumps(core.sample(quats, frames, frames[1:-1], method), probe_q)[0]
-        fig["max_key_jump"] = float(jumps.max())
-    else:
-        fig["max_key_jump"] = 0.0
+    inner = frames[1:-1]
+    left, right = (core.angular_velocity(quats, frames, inner, method, side=side) for side in ("left", "right"))
+    fig["max_key_jump"] = float(np.degrees(np.linalg.norm(right - left, axis=-1)).max()) if len(inner) else 0.0
     message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
                f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
                f"largest speed jump at a key {fig['max_key_jump']:.3f}°/frame")
