@@ -314,9 +314,14 @@ def world(obj, times):
     return out
 
 
+def angle_deg(p, q):
+    """Angle of the rotation between quaternions p and q (mathutils), in [0, 180]."""
+    a = math.degrees(p.rotation_difference(q).angle) % 360.0
+    return min(a, 360.0 - a)
+
+
 def rotation_error_deg(a, b):
-    return max(math.degrees(x.to_quaternion().rotation_difference(y.to_quaternion()).angle) % 360.0
-               for x, y in zip(a, b))
+    return max(angle_deg(x.to_quaternion(), y.to_quaternion()) for x, y in zip(a, b))
 
 
 def location_error(a, b):

@@ -1,18 +1,18 @@
 """Comparison twins never change the user's render or file: hidden, removable, undoable."""
 
-import math
 
 import bpy
 import pytest
+from mathutils import Quaternion
 
 from addon.blender import compare
 from flight_scene import run
-from test_fidelity import euler_keyed, refused, state, world
+from test_fidelity import angle_deg, euler_keyed, refused, world
 
 
-def compared(obj):
+def compared(obj, **kw):
     run("capture_keys", obj)
-    assert run("compare", obj) == {"FINISHED"}
+    assert run("compare", obj, **kw) == {"FINISHED"}
     return compare.twins_of(obj.name)
 
 
@@ -56,14 +56,17 @@ def test_compare_a_baked_object_copies_its_original(registered):
     obj.delta_rotation_euler = (0.3, -0.2, 0.5)
     times = [1.0, 12.0, 25.0, 40.0]
     before = world(obj, times)
+    before_q = [m.to_quaternion() for m in before]
     run("capture_keys", obj)
+    pose = obj.qflight.keys[1]
+    pose.rotation = (0.0, 1.0, 0.0, 0.0)          # an edited pose: the bake differs at frame 12
     assert run("bake", obj) == {"FINISHED"}
-    run("capture_keys", obj)                     # reads the original, not the bake
-    twins = compared(obj)
+    twins = compared(obj, euler_order="ZYX")      # capture reads the original, not the bake
+    poses = [Quaternion(tuple(p.rotation)) for p in obj.qflight.keys]
+    assert max(angle_deg(p, b) for p, b in zip(poses, before_q)) < 1e-3
     for kind, twin in twins.items():
         got = world(twin, times)
-        assert max(math.degrees(x.to_quaternion().rotation_difference(y.to_quaternion()).angle) % 360
-                   for x, y in zip(got, before)) < 0.01, kind
+        assert max(angle_deg(x.to_quaternion(), y.to_quaternion()) for x, y in zip(got, before)) < 0.01, kind
     assert obj.qflight.is_baked and obj.rotation_mode == "QUATERNION"
 
 
