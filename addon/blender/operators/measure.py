@@ -1,7 +1,6 @@
 """qflight.measure: angular-speed figures of the keyed rotation, re-interpolated."""
 
 import bpy
-import numpy as np
 
 from ... import core
 from ...core.metrics import speed_figures
@@ -21,7 +20,7 @@ def measure_flight(obj, method, subframes):
     if len(frames) < 2:
         raise ValueError(f"'{obj.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
                          "key its rotation at two or more frames first")
-    times = np.arange(frames[0], frames[-1] + 0.5 / subframes, 1.0 / subframes)
+    times = core.sample_grid(frames, subframes)          # every key time, fractional ones too
     fig = speed_figures(core.sample(quats, frames, times, method), times)
     message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
                f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
