@@ -328,6 +328,10 @@ def location_error(a, b):
     return max((x.translation - y.translation).length for x, y in zip(a, b))
 
 
+def scale_error(a, b):
+    return max((x.to_scale() - y.to_scale()).length for x, y in zip(a, b))
+
+
 def state(obj):
     """Everything a bake may touch on ``obj``, as plain values."""
     bpy.context.scene.frame_set(bpy.context.scene.frame_current)
@@ -387,7 +391,10 @@ def test_fidelity(registered, name, tmp_path, capfd):
         return
 
     capfd.readouterr()
+    sc = bpy.context.scene
+    sc.frame_set(7, subframe=0.25)
     assert run("capture_keys", obj) == {"FINISHED"}
+    assert (sc.frame_current, sc.frame_subframe) == (7, 0.25)         # the frame is put back
     assert_said(capfd.readouterr().out, case.capture_warn)
     assert [p.frame for p in obj.qflight.keys] == pytest.approx(times, abs=0)
     before = state(obj)                          # capture wrote the key poses, nothing else
@@ -401,6 +408,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert obj.qflight.is_baked
         assert rotation_error_deg(world(obj, times), at_keys) < ROT_TOL_DEG
         assert location_error(world(obj, times), at_keys) < LOC_TOL
+        assert scale_error(world(obj, frames), at_frames) < 1e-6
         if not case.relocated:
             assert location_error(world(obj, frames), at_frames) < 1e-5
         for o in case.others:
@@ -418,6 +426,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
         got = world(twin, times)
         assert rotation_error_deg(got, at_keys) < ROT_TOL_DEG, kind
         assert location_error(got, at_keys) < LOC_TOL, kind
+        assert scale_error(got, at_keys) < 1e-6, kind
         assert twin.hide_render and twin.data == obj.data
         assert len(twin.constraints) == len(obj.constraints) and twin.parent == obj.parent
     assert state(obj) == before                  # Compare changed nothing of the user's
