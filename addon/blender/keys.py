@@ -40,7 +40,8 @@ def turn_warnings(frames, turns):
 
 
 def capture(obj, warnings=None):
-    """Replace ``obj.qflight.keys`` by one pose per frame that holds a rotation or location key.
+    """Replace ``obj.qflight.keys`` by one pose per frame that holds a rotation or location key
+    (in the active action; without one, in the NLA strips beneath).
 
     Each pose is what Blender evaluates for the object's local transform at the key's
     exact time (fractional frames included): active action, NLA beneath, drivers,
@@ -59,6 +60,8 @@ def capture(obj, warnings=None):
     path, length = fcurves.rotation_path(mode)
     frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in (path, "location")
                      for kp in fc.keyframe_points})
+    if not frames:                   # everything pushed down into the NLA: its keys, in scene time
+        frames = stack.nla_key_times(obj, (path, "location"))
     if not frames:
         raise ValueError(f"'{obj.name}' has no rotation or location keys to capture")
     values = fcurves.evaluate_channel(obj, path, length, frames, curves)

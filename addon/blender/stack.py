@@ -19,6 +19,7 @@ from .. import core
 from . import fcurves
 
 __all__ = ["ROTATION_PATHS", "editable_problem", "rotation_constraints", "drivers", "nla_channels",
+           "nla_key_times",
            "delta_quaternion", "user_rotation_mode", "Plan", "plan_bake", "evaluated_basis",
            "evaluating_original"]
 
@@ -82,6 +83,32 @@ def nla_channels(obj):
             for fc in fcurves.action_fcurves(strip.action, slot.identifier if slot else None):
                 out.setdefault((fc.data_path, fc.array_index), track.name)
     return out
+
+
+def nla_key_times(obj, paths):
+    """Scene times of the keys on ``paths`` in the NLA strips beneath (strip offset, scale
+    and repeats applied): sorted list of floats."""
+    ad = obj.animation_data
+    if ad is None or not ad.use_nla:
+        return []
+    out = set()
+    for track in (t for t in ad.nla_tracks if not t.mute):
+        for strip in (s for s in track.strips if not s.mute and s.action is not None):
+            slot = getattr(strip, "action_slot", None)
+            a0, a1 = strip.action_frame_start, strip.action_frame_end
+            period = (a1 - a0) * strip.scale
+            for fc in fcurves.action_fcurves(strip.action, slot.identifier if slot else None):
+                if fc.data_path not in paths:
+                    continue
+                for kp in fc.keyframe_points:
+                    k = float(kp.co[0])
+                    if not a0 - 1e-6 <= k <= a1 + 1e-6:
+                        continue
+                    for r in range(max(1, int(np.ceil(strip.repeat - 1e-9)))):
+                        t = strip.frame_start + r * period + (k - a0) * strip.scale
+                        if t <= strip.frame_end + 1e-6:
+                            out.add(float(np.float32(t)))
+    return sorted(out)
 
 
 def user_rotation_mode(obj):

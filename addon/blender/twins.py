@@ -32,9 +32,8 @@ def twins_in(source_name=None):
 
 
 def _own_action(action, name):
-    if action is None:
-        return None
-    own = action.copy()
+    """A copy of ``action`` (or a new empty action) marked as the twin's own."""
+    own = action.copy() if action is not None else bpy.data.actions.new(name)
     own.name = name
     own.use_fake_user = False
     own[TWIN_ACTION] = True
@@ -53,20 +52,17 @@ def copy_object(obj, kind, label, coll):
     coll.objects.link(twin)
     twin["qflight_twin_of"], twin["qflight_twin"] = obj.name, kind
     twin.hide_render = True
-    ad = twin.animation_data
-    if ad is not None:
-        copied = ad.action
-        source = s.original_action if s.is_baked else (obj.animation_data.action if obj.animation_data else None)
-        slot = (s.original_slot or None) if s.is_baked else fcurves.slot_identifier(obj)
-        own = _own_action(source, f"{twin.name} Action")
-        fcurves.assign_action(twin, own, slot)
-        if own is None:
-            ad.action = None
-        if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
-            bpy.data.actions.remove(copied)           # an action Object.copy() duplicated
-        for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
-            ad.drivers.remove(d)
-        ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
+    ad = twin.animation_data or twin.animation_data_create()
+    copied = ad.action
+    source = s.original_action if s.is_baked else (obj.animation_data.action if obj.animation_data else None)
+    slot = (s.original_slot or None) if s.is_baked else fcurves.slot_identifier(obj)
+    own = _own_action(source, f"{twin.name} Action")
+    fcurves.assign_action(twin, own, slot)
+    if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
+        bpy.data.actions.remove(copied)           # an action Object.copy() duplicated
+    for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
+        ad.drivers.remove(d)
+    ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
     ts = twin.qflight
     if s.is_baked:
         stack.set_rotation_mode(twin, s.original_rotation_mode or twin.rotation_mode)

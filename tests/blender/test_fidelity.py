@@ -166,6 +166,17 @@ def case_nla_rotation(tmp, blend="REPLACE"):
                 compare_warn=["the twins replace the NLA rotation (rotation_euler[0])"])
 
 
+def case_nla_only(tmp):
+    obj = new_object("Obj")
+    _to_nla(obj, "rotation_euler", [[math.radians(a) for a in e] for e in EULERS])
+    strip = obj.animation_data.nla_tracks[0].strips[0]
+    strip.frame_start = 5.0                      # moved: its keys are at 5, 16, 29, 44 in the scene
+    obj.animation_data.nla_tracks[0].strips[0].scale = 1.0
+    case = Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0], rotation_euler[1], rotation_euler[2]"])
+    case.key_times = [5.0, 16.0, 29.0, 44.0]
+    return case
+
+
 def case_partial(tmp):
     obj = euler_keyed(indices=(0, 2))
     obj.rotation_euler[1] = math.radians(25)
@@ -290,7 +301,7 @@ CASES = {**{f"euler_{o}": case_euler(o) for o in ("XYZ", "XZY", "YXZ", "YZX", "Z
          "axis_angle": case_axis_angle, "quaternion": case_quaternion, "euler_delta": case_euler_delta,
          "quaternion_delta": case_quaternion_delta, "driver": case_driver,
          "driver_on_quaternion": case_driver_on_quaternion, "nla_location": case_nla_location,
-         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"),
+         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"), "nla_only": case_nla_only,
          "partial_keys": case_partial, "static_channels": case_static, "parent": case_parent,
          "track_to": case_track("TRACK_TO"), "damped_track": case_track("DAMPED_TRACK"),
          "fractional_keys": case_fractional, "negative_keys": case_negative, "fps_29_97": case_fps_2997,
