@@ -26,6 +26,8 @@ __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_
 # Above this many samples a bake is refused (a million frames would need ~0.6 GB of
 # keyframes and many seconds); the limit is the reason given to the user.
 MAX_SAMPLES = 1_000_000
+
+
 class BakeRequest:
     """What to bake; defaults as ``Object.qflight``'s."""
 
@@ -124,6 +126,7 @@ def _ensure_flight_action(obj, delta):
     if not s.is_baked:
         s.original_delta_quaternion = tuple(obj.delta_rotation_quaternion)
         s.original_rotation_quaternion = tuple(obj.rotation_quaternion)
+        s.original_location = tuple(obj.location)
         ad = obj.animation_data
         original = ad.action if ad else None
         s.original_action = original
@@ -220,6 +223,8 @@ def bake(obj, request, progress=None):
         write_key_pose_path(obj, loc_keys)
     elif p is not None:
         fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
+    else:                                    # the user's action keys no location: none of ours either
+        fcurves.remove_fcurves(obj, ("location",))
 
     if len(rot_idx) == n:
         # Every sample is a key and a curve evaluated at a key returns it: what Blender
@@ -252,6 +257,7 @@ def restore(obj):
     stack.set_rotation_mode(obj, s.original_rotation_mode or obj.rotation_mode)
     obj.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
     obj.rotation_quaternion = tuple(s.original_rotation_quaternion)
+    obj.location = tuple(s.original_location)
     s.is_baked = False
     s.flight_action = None
     s.original_action = None

@@ -78,6 +78,9 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_rotation_quaternion: bpy.props.FloatVectorProperty(
         name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
         description="rotation_quaternion before the bake")
+    original_location: bpy.props.FloatVectorProperty(
+        name="Original Location", size=3, subtype="TRANSLATION",
+        description="location before the bake (a static location the bake may animate)")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False)
 
     # Results shown in the panel.

@@ -444,3 +444,22 @@ def test_fidelity(registered, name, tmp_path, capfd):
     assert world(obj, frames) == at_frames
     assert run("remove_comparison", obj) == {"FINISHED"}
     assert not compare.twins_of(obj.name) and state(obj) == before
+
+
+def test_key_poses_moved_by_hand_get_their_path_and_restore_puts_the_static_location_back(registered):
+    obj = euler_keyed()                          # location static at (1, -2, 3)
+    obj.delta_location = (0.0, 0.0, 1.0)
+    run("capture_keys", obj)
+    before, frames = state(obj), frames_around(KEYS)
+    at_frames = world(obj, frames)
+    moved = [(5.0, 0.0, 0.0), (0.0, 5.0, 0.0), (0.0, 0.0, 5.0), (5.0, 5.0, 5.0)]
+    for pose, loc in zip(obj.qflight.keys, moved):
+        pose.location = loc                      # the user asks for a location path
+    assert run("bake", obj) == {"FINISHED"}
+    assert location_error(world(obj, KEYS), [Matrix.Translation(v) for v in moved]) < LOC_TOL
+    for pose in obj.qflight.keys:
+        pose.location = (1.0, -2.0, 4.0)         # back where the object stands: no path any more
+    assert run("bake", obj) == {"FINISHED"}
+    assert location_error(world(obj, frames), at_frames) < 1e-6
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert state(obj) == before and world(obj, frames) == at_frames
