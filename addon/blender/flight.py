@@ -225,6 +225,7 @@ def bake(obj, request, progress=None):
         fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
     else:                                    # the user's action keys no location: none of ours either
         fcurves.remove_fcurves(obj, ("location",))
+        obj.location = tuple(obj.qflight.original_location)
 
     if len(rot_idx) == n:
         # Every sample is a key and a curve evaluated at a key returns it: what Blender

@@ -179,7 +179,8 @@ def plan_bake(obj, key_locations=None):
     elif location_sources:
         plan.write_location = False
     else:
-        static = np.array(obj.location) + np.array(obj.delta_location)
+        s = obj.qflight
+        static = np.array(s.original_location if s.is_baked else obj.location) + np.array(obj.delta_location)
         plan.write_location = key_locations is not None and len(key_locations) > 0 and \
             not np.allclose(key_locations, static, atol=1e-6)
     written = ("rotation_quaternion", "delta_rotation_quaternion")
