@@ -457,6 +457,9 @@ def test_key_poses_moved_by_hand_get_their_path_and_restore_puts_the_static_loca
         pose.location = loc                      # the user asks for a location path
     assert run("bake", obj) == {"FINISHED"}
     assert location_error(world(obj, KEYS), [Matrix.Translation(v) for v in moved]) < LOC_TOL
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert state(obj) == before and world(obj, frames) == at_frames
+    assert run("bake", obj) == {"FINISHED"}
     for pose in obj.qflight.keys:
         pose.location = (1.0, -2.0, 4.0)         # back where the object stands: no path any more
     assert run("bake", obj) == {"FINISHED"}
