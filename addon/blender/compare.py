@@ -45,7 +45,8 @@ def twins_of(source_name):
 
 def _user_rotation_curves(obj, mode_wanted):
     """True when the user's own rotation curves, in rotation ``mode_wanted``, are the whole
-    rotation (no rotation driver, no NLA rotation beneath): a twin then keeps them."""
+    rotation (no driver or NLA beneath on a rotation or delta rotation channel): a twin
+    then keeps them."""
     s = obj.qflight
     if s.is_baked:
         curves, mode = fcurves.action_fcurves(s.original_action, s.original_slot or None), s.original_rotation_mode
@@ -53,7 +54,8 @@ def _user_rotation_curves(obj, mode_wanted):
         curves, mode = fcurves.object_fcurves(obj), obj.rotation_mode
     path = "rotation_quaternion" if mode_wanted == "QUATERNION" else "rotation_euler"
     own = [fc for fc in curves if fc.data_path == path]
-    others = [c for c in stack.drivers(obj) + list(stack.nla_channels(obj)) if c[0] in stack.ROTATION_PATHS]
+    others = [c for c in stack.drivers(obj) + list(stack.nla_channels(obj))
+              if c[0] in stack.ROTATION_PATHS + stack.DELTA_ROTATION_PATHS]
     return mode == mode_wanted and bool(own) and not others
 
 

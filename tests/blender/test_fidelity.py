@@ -132,6 +132,21 @@ def case_driver_on_quaternion(tmp):
                             "and move the key poses: remove or mute the driver first")
 
 
+def case_driven_delta(tmp):
+    obj = euler_keyed()
+    add_driver(obj, "delta_rotation_euler", 2, "frame * 0.01")
+    return Case(obj, refuse="a driver on delta_rotation_euler[2] of 'Obj' would override what the bake writes",
+                compare_warn=["the twins leave out the driver on delta_rotation_euler[2]"])
+
+
+def case_driver_over_location_keys(tmp):
+    obj = euler_keyed()
+    for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+        key(obj, "location", f, x, 0)
+    add_driver(obj, "location", 0, "frame * 0.1")                    # the driver wins, before and after
+    return Case(obj, warn=["the driver on location[0] overrides the baked location path"])
+
+
 def _to_nla(obj, path, values, index=-1):
     """Key ``path`` at KEYS into an action and push it into an NLA strip beneath."""
     for f, v in zip(KEYS, values):
@@ -164,6 +179,14 @@ def case_nla_rotation(tmp, blend="REPLACE"):
     return Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0]: the baked rotation replaces its "
                            "motion between key poses"],
                 compare_warn=["the twins replace the NLA rotation (rotation_euler[0])"])
+
+
+def case_nla_location_under_keys(tmp):
+    obj = case_nla_location(tmp).obj
+    for f, z in zip(KEYS, (0.0, 1.0, 3.0, 2.0)):
+        key(obj, "location", f, z, 2)
+    return Case(obj, relocated=True, warn=["the baked location path overrides location[0], location[1] "
+                                           "from NLA track 'Beneath'"])
 
 
 def case_nla_only(tmp):
@@ -302,6 +325,8 @@ CASES = {**{f"euler_{o}": case_euler(o) for o in ("XYZ", "XZY", "YXZ", "YZX", "Z
          "quaternion_delta": case_quaternion_delta, "driver": case_driver,
          "driver_on_quaternion": case_driver_on_quaternion, "nla_location": case_nla_location,
          "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"), "nla_only": case_nla_only,
+         "nla_location_under_keys": case_nla_location_under_keys, "driven_delta": case_driven_delta,
+         "driver_over_location_keys": case_driver_over_location_keys,
          "partial_keys": case_partial, "static_channels": case_static, "parent": case_parent,
          "track_to": case_track("TRACK_TO"), "damped_track": case_track("DAMPED_TRACK"),
          "fractional_keys": case_fractional, "negative_keys": case_negative, "fps_29_97": case_fps_2997,
