@@ -467,6 +467,8 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert len(twin.constraints) == len(obj.constraints) and twin.parent == obj.parent
     assert state(obj) == before                  # Compare changed nothing of the user's
     assert world(obj, frames) == at_frames
+    for o in case.others:
+        assert world(o, frames) == others[o.name], f"{o.name} moved"
     assert run("remove_comparison", obj) == {"FINISHED"}
     assert not compare.twins_of(obj.name) and state(obj) == before
 
