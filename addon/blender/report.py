@@ -2,18 +2,20 @@
 
 import csv
 import json
-import os
-
 import numpy as np
 
-from .. import core
-from ..core.claims import seed_claims
-from ..core.metrics import verdict
-from ..render.plots import speed_chart, trace_chart
+from .. import core, files
+from ..core.claims import gimbal_claim, seed_claims
+from ..core.verdicts import with_verdicts
+from ..render.plots import horizon_tilt_deg, roll_chart, speed_chart, trace_chart
 from .compare import TWINS
+from . import world
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS"]
+__all__ = ["comparison_document", "remeasured_document", "write_metrics", "check_metrics_path", "CSV_FIELDS",
+           "PLOTS", "frame_speeds"]
+
+PLOTS = files.METRICS_PLOTS      # <base>_<name>.png, in the order the report shows them
 
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
@@ -31,36 +33,66 @@ def comparison_document(source_name, request, key_frames, key_quats, metrics):
         "samples_per_frame": request.subframes,
         "gimbal_margin_deg": request.margin_deg,
         "key_frames": [float(f) for f in key_frames],
-        "twins": {k: dict(metrics[k], verdict=verdict(TWINS[k], metrics[k], euler=(k == "EULER")))
-                  for k in metrics},
+        "twins": with_verdicts(metrics, TWINS),
         "seed_claims": seed_claims(key_quats, metrics),
     }
 
 
+def remeasured_document(doc, metrics):
+    """``doc`` with new ``metrics`` (kind -> figures): the twins' figures, their verdicts
+    and the claims measured on the twins are all replaced, so nothing in it is stale."""
+    out = dict(doc, twins=with_verdicts(metrics, TWINS), seed_claims=dict(doc["seed_claims"]))
+    out["seed_claims"].pop("gimbal_lock", None)
+    g = gimbal_claim(metrics)
+    if g is not None:
+        out["seed_claims"]["gimbal_lock"] = g
+    return out
+
+
+def check_metrics_path(base_path, plots=True):
+    """The paths :func:`write_metrics` would write, checked (``ValueError`` if one cannot be)."""
+    return files.metrics_outputs(base_path, "the metrics file", plots)
+
+
 def write_metrics(doc, evaluated, times, base_path, plots=True):
     """Write ``<base>.json``, ``<base>.csv`` and (optionally) ``<base>_speed.png`` and
-    ``<base>_trace.png``. Returns the list of paths written."""
-    folder = os.path.dirname(os.path.abspath(base_path))
-    try:
-        os.makedirs(folder, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"cannot create the folder {folder}: {exc.strerror}") from None
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"cannot write to the folder {folder}")
-    base = os.path.splitext(os.path.abspath(base_path))[0]
-    paths = [base + ".json", base + ".csv"]
-    with open(paths[0], "w") as f:
-        json.dump(doc, f, indent=2)
-    with open(paths[1], "w", newline="") as f:
+    ``<base>_trace.png``; ``base_path`` may be a folder (then ``metrics.json`` etc. inside,
+    :func:`addon.files.metrics_outputs`). Every path is checked before anything is written
+    and each file is written atomically. Returns the list of paths written."""
+    paths = check_metrics_path(base_path, plots)
+    files.write_text(paths[0], json.dumps(doc, indent=2))
+    with files.atomic_open(paths[1], "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=CSV_FIELDS, extrasaction="ignore")
         w.writeheader()
         for kind, m in doc["twins"].items():
             w.writerow(dict(m, twin=kind, object=m["name"]))
     if plots:
         labels = {k: TWINS[k] for k in evaluated}
+        kf = doc["key_frames"]
+        mid = 0.5 * (times[1:] + times[:-1])
         speeds = {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q, times), axis=1))
                   for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(speed_chart(times[:-1], speeds, labels), base + "_speed.png"))
-        dirs = {k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()}
-        paths.append(save_png(trace_chart(dirs, labels), base + "_trace.png"))
+        charts = {
+            "speed": lambda: speed_chart(mid, speeds, labels, kf),
+            "roll": lambda: roll_chart(times, {k: horizon_tilt_deg(q) for k, (q, _, _) in evaluated.items()},
+                                       labels, kf),
+            "trace": lambda: trace_chart({k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()},
+                                         labels, times, kf),
+        }
+        for name, path in zip(PLOTS, paths[2:]):
+            save_png(charts[name](), path)
     return paths
+
+
+def frame_speeds(twins, first, last):
+    """Angular speed of each twin at each whole frame of ``first..last``, °/frame.
+
+    The speed at frame f is the world rotation angle from f − ½ to f + ½ (what the
+    camera turns over the frame's own time), so it is the number a viewer of that
+    frame of the clip should read. Returns ``(frames (n,), dict kind -> (n,))``.
+    """
+    frames = np.arange(int(first), int(last) + 1)
+    t = np.arange(int(first) - 0.5, int(last) + 1.0)
+    kinds = list(twins)
+    q = {k: r[0] for k, r in zip(kinds, world.evaluated_rotations([twins[k] for k in kinds], t))}
+    return frames, {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q[k], t), axis=1)) for k in kinds}
