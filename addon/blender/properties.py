@@ -86,7 +86,7 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
                                             description="Orientation of the pose in the object's own "
                                                         "(parent) space, as a quaternion W, X, Y, Z")
     turn_deg: bpy.props.FloatProperty(
-        name="Turn", default=0.0, min=0.0,
+        name="Turn (°)", default=0.0, min=0.0,
         description="Degrees the source animation turned from the previous key pose to this one "
                     "(above 180°, a key pose keeps only the short way)")
 
