@@ -86,7 +86,7 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
                                             description="Orientation of the pose in the object's own "
                                                         "(parent) space, as a quaternion W, X, Y, Z")
     turn_deg: bpy.props.FloatProperty(
-        name="Turn", default=0.0, min=0.0,
+        name="Turn (°)", default=0.0, min=0.0,
         description="Degrees the source animation turned from the previous key pose to this one "
                     "(above 180°, a key pose keeps only the short way)")
 
@@ -130,6 +130,9 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_rotation_quaternion: bpy.props.FloatVectorProperty(
         name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0),
         description="rotation_quaternion before the bake")
+    original_location: bpy.props.FloatVectorProperty(
+        name="Original Location", size=3, subtype="TRANSLATION",
+        description="location before the bake (a static location the bake may animate)")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")
 
