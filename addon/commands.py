@@ -168,9 +168,9 @@ def cmd_render(args, folders):
         kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
               "keep_panels": args.keep_panels, "show_speed": args.speed}
         if args.fps is not None:
-            kw.update(use_scene_fps=False, fps=args.fps)
+            kw["fps"] = args.fps
         if args.frames is not None:
-            kw.update(use_key_range=False, frame_start=args.frames[0], frame_end=args.frames[1])
+            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
         if args.panels:
             kw["panels"] = args.panels
         folders.make_parent(out)

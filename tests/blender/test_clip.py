@@ -145,13 +145,13 @@ def test_bad_inputs_render_nothing(registered, tmp_path):
     with pytest.raises(ValueError, match="no comparison twins: run Compare first"):
         clip.ClipRequest(str(tmp_path / "a.mp4"), 1, 10).validate(twins)
     run("compare", cam)
-    with pytest.raises(RuntimeError, match="the frame range 40-30 is empty"):
+    with pytest.raises(RuntimeError, match="frame range 40..30 is empty"):
         render(cam, tmp_path / "a.mp4", frame_start=40, frame_end=30)
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
-    with pytest.raises(RuntimeError, match="cannot be made: .*file is a file"):
+    with pytest.raises(RuntimeError, match="cannot make the file's folder, .*file is a file"):
         render(cam, blocker / "sub" / "a.mp4")
-    with pytest.raises(RuntimeError, match="must be even"):
+    with pytest.raises(RuntimeError, match="Panel Width 161 is odd"):
         render(cam, tmp_path / "a.mp4", panel_width=161)
     assert sorted(os.listdir(tmp_path)) == ["file"]
     assert [s.name for s in bpy.data.scenes] == [scene.name]

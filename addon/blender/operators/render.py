@@ -73,17 +73,14 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     panel_height: bpy.props.IntProperty(**options.PANEL_SIZE.op_prop(
         name="Panel Height", default=270, step=2, subtype="PIXEL",
         description=f"Height of one panel; {options.PANEL_SIZE.accepted}"))
-    use_scene_fps: bpy.props.BoolProperty(name="Scene Frame Rate", default=True,
-                                          description="Use the scene's frame rate (FPS / Base) for the clip")
+    # Unless set, the frame rate is the scene's (FPS / Base) and the range the key poses'.
     fps: bpy.props.FloatProperty(**options.FPS.op_prop(
         name="FPS", default=24.0, precision=3,
-        description=f"Frame rate of the clip when not the scene's; {options.FPS.accepted}"))
-    use_key_range: bpy.props.BoolProperty(name="Key Range", default=True,
-                                          description="Render from the first to the last key pose")
+        description=f"Frame rate of the clip (unset: the scene's); {options.FPS.accepted}"))
     frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(
-        name="Start", default=1, description="First frame when not the key range (negative and 0 allowed)"))
+        name="Start", default=1, description="First frame (unset: the first key pose; negative and 0 allowed)"))
     frame_end: bpy.props.IntProperty(**options.FRAME.op_prop(
-        name="End", default=250, description="Last frame when not the key range (negative and 0 allowed)"))
+        name="End", default=250, description="Last frame (unset: the last key pose; negative and 0 allowed)"))
     keep_panels: bpy.props.BoolProperty(
         name="Keep Panel Images", default=False,
         description="Keep each panel's PNG sequence in <output>_panels (refused if it holds images already)")
@@ -110,14 +107,16 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         if src is None:
             raise ValueError("No active object: select the flight's camera")
         twins = compare.twins_of(src.name)
+        is_set = self.properties.is_property_set
         first, last = self.frame_start, self.frame_end
-        if self.use_key_range:
+        if not (is_set("frame_start") and is_set("frame_end")):
             frames = sorted(p.frame for p in src.qflight.keys)
             if not frames:
                 raise ValueError(f"'{src.name}' has no key poses: capture them, or give a frame range")
-            first, last = int(frames[0]), int(frames[-1])
+            first = first if is_set("frame_start") else int(frames[0])
+            last = last if is_set("frame_end") else int(frames[-1])
         sc = context.scene
-        fps = sc.render.fps / sc.render.fps_base if self.use_scene_fps else self.fps
+        fps = self.fps if is_set("fps") else sc.render.fps / sc.render.fps_base
         panels = [k for k in compare.TWINS if k in self.panels]
         req = clip_request(self.filepath, first, last, self.engine, self.panel_width, self.panel_height, fps,
                            f"{sc.name}: {src.name}", panels, self.keep_panels)
