@@ -3,13 +3,14 @@
 import bpy
 
 from .operators.bake import QFLIGHT_OT_bake, QFLIGHT_OT_restore_keys
-from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics
+from .operators.compare import QFLIGHT_OT_compare, QFLIGHT_OT_export_metrics, QFLIGHT_OT_remove_comparison
 from .operators.render import QFLIGHT_OT_render_comparison
 from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, menu_func
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
 from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from . import ui_state
 from .ui import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
 __all__ = ["classes", "register", "unregister"]
@@ -27,6 +28,7 @@ classes = (
     QFLIGHT_OT_measure,
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
+    QFLIGHT_OT_remove_comparison,
     QFLIGHT_OT_render_comparison,
     QFLIGHT_OT_add_sample,
     QFLIGHT_MT_add_sample,
@@ -47,3 +49,4 @@ def unregister():
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
     del bpy.types.Object.qflight
     _unregister_classes()
+    ui_state.clear()

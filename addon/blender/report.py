@@ -5,13 +5,17 @@ import json
 import numpy as np
 
 from .. import core, files
-from ..core.claims import seed_claims
-from ..core.metrics import verdict
-from ..render.plots import speed_chart, trace_chart
+from ..core.claims import gimbal_claim, seed_claims
+from ..core.verdicts import with_verdicts
+from ..render.plots import horizon_tilt_deg, roll_chart, speed_chart, trace_chart
 from .compare import TWINS
+from . import world
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "check_metrics_path", "CSV_FIELDS"]
+__all__ = ["comparison_document", "remeasured_document", "write_metrics", "check_metrics_path", "CSV_FIELDS",
+           "PLOTS", "frame_speeds"]
+
+PLOTS = files.METRICS_PLOTS      # <base>_<name>.png, in the order the report shows them
 
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
@@ -29,10 +33,20 @@ def comparison_document(source_name, request, key_frames, key_quats, metrics):
         "samples_per_frame": request.subframes,
         "gimbal_margin_deg": request.margin_deg,
         "key_frames": [float(f) for f in key_frames],
-        "twins": {k: dict(metrics[k], verdict=verdict(TWINS[k], metrics[k], euler=(k == "EULER")))
-                  for k in metrics},
+        "twins": with_verdicts(metrics, TWINS),
         "seed_claims": seed_claims(key_quats, metrics),
     }
+
+
+def remeasured_document(doc, metrics):
+    """``doc`` with new ``metrics`` (kind -> figures): the twins' figures, their verdicts
+    and the claims measured on the twins are all replaced, so nothing in it is stale."""
+    out = dict(doc, twins=with_verdicts(metrics, TWINS), seed_claims=dict(doc["seed_claims"]))
+    out["seed_claims"].pop("gimbal_lock", None)
+    g = gimbal_claim(metrics)
+    if g is not None:
+        out["seed_claims"]["gimbal_lock"] = g
+    return out
 
 
 def check_metrics_path(base_path, plots=True):
@@ -54,9 +68,31 @@ def write_metrics(doc, evaluated, times, base_path, plots=True):
             w.writerow(dict(m, twin=kind, object=m["name"]))
     if plots:
         labels = {k: TWINS[k] for k in evaluated}
+        kf = doc["key_frames"]
+        mid = 0.5 * (times[1:] + times[:-1])
         speeds = {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q, times), axis=1))
                   for k, (q, _, _) in evaluated.items()}
-        save_png(speed_chart(times[:-1], speeds, labels), paths[2])
-        dirs = {k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()}
-        save_png(trace_chart(dirs, labels), paths[3])
+        charts = {
+            "speed": lambda: speed_chart(mid, speeds, labels, kf),
+            "roll": lambda: roll_chart(times, {k: horizon_tilt_deg(q) for k, (q, _, _) in evaluated.items()},
+                                       labels, kf),
+            "trace": lambda: trace_chart({k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()},
+                                         labels, times, kf),
+        }
+        for name, path in zip(PLOTS, paths[2:]):
+            save_png(charts[name](), path)
     return paths
+
+
+def frame_speeds(twins, first, last):
+    """Angular speed of each twin at each whole frame of ``first..last``, °/frame.
+
+    The speed at frame f is the world rotation angle from f − ½ to f + ½ (what the
+    camera turns over the frame's own time), so it is the number a viewer of that
+    frame of the clip should read. Returns ``(frames (n,), dict kind -> (n,))``.
+    """
+    frames = np.arange(int(first), int(last) + 1)
+    t = np.arange(int(first) - 0.5, int(last) + 1.0)
+    kinds = list(twins)
+    q = {k: r[0] for k, r in zip(kinds, world.evaluated_rotations([twins[k] for k in kinds], t))}
+    return frames, {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q[k], t), axis=1)) for k in kinds}

@@ -5,12 +5,11 @@ import bpy
 from ... import options
 from .. import flight
 from . import poll_active_object
-from ..properties import LOCATION_ITEMS, METHOD_ITEMS, TIMING_ITEMS
+from ..properties import BAKE_SETTINGS, bake_setting
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
 
-_SETTINGS = ("method", "timing", "tolerance_deg", "subframes", "location_interpolation",
-             "ease_in", "ease_out", "location_tolerance")
+_SETTINGS = tuple(BAKE_SETTINGS)
 
 
 def _active_editable(op, context):
@@ -27,26 +26,15 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     bl_label = "Bake Flight"
     bl_options = {"REGISTER", "UNDO"}
 
-    # Numeric limits come from addon.options as soft limits: a script's out-of-range value
-    # is refused with a report in execute, never clamped.
-    method: bpy.props.EnumProperty(name="Method", items=METHOD_ITEMS, default="SQUAD",
-                                   description="How the orientation is interpolated between key poses")
-    timing: bpy.props.EnumProperty(name="Timing", items=TIMING_ITEMS, default="KEYED",
-                                   description="When each key pose is reached")
-    tolerance_deg: bpy.props.FloatProperty(**options.TOLERANCE.op_prop(
-        name="Tolerance (°)", default=0.0, precision=3,
-        description=f"0 keys every sample; above 0, the largest error allowed; {options.TOLERANCE.accepted}"))
-    subframes: bpy.props.IntProperty(**options.BAKE_SUBFRAMES.op_prop(
-        name="Subframes", default=1, description=f"Samples per frame; {options.BAKE_SUBFRAMES.accepted}"))
-    location_interpolation: bpy.props.EnumProperty(name="Location", items=LOCATION_ITEMS, default="SMOOTH",
-                                                   description="How the location moves between key poses")
-    ease_in: bpy.props.FloatProperty(**options.EASE.op_prop(
-        name="Ease In", default=0.0, description=f"Fraction of the flight spent speeding up; {options.EASE.accepted}"))
-    ease_out: bpy.props.FloatProperty(**options.EASE.op_prop(
-        name="Ease Out", default=0.0, description=f"Fraction of the flight spent slowing down; {options.EASE.accepted}"))
-    location_tolerance: bpy.props.FloatProperty(**options.LOCATION_TOLERANCE.op_prop(
-        name="Location Tolerance", default=0.001, precision=4, subtype="DISTANCE",
-        description=f"Largest position error of sparse location keys; {options.LOCATION_TOLERANCE.accepted}"))
+    # Numeric limits are soft here: execute refuses a script's out-of-range value.
+    method: bake_setting("method", operator=True)
+    timing: bake_setting("timing", operator=True)
+    tolerance_deg: bake_setting("tolerance_deg", operator=True)
+    subframes: bake_setting("subframes", operator=True)
+    location_interpolation: bake_setting("location_interpolation", operator=True)
+    ease_in: bake_setting("ease_in", operator=True)
+    ease_out: bake_setting("ease_out", operator=True)
+    location_tolerance: bake_setting("location_tolerance", operator=True)
 
     poll = classmethod(poll_active_object)
 

@@ -9,7 +9,7 @@ from ... import core, options
 from .. import compare, report
 from . import poll_active_object
 
-__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics"]
+__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics", "QFLIGHT_OT_remove_comparison"]
 
 _ORDER_ITEMS = [(o, o, f"Euler order {o}") for o in core.ORDERS]
 
@@ -31,7 +31,7 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ",
-                                        description="Rotation order of the Euler twin")
+                                        description="Rotation order of the Euler twin (default: the object's own)")
     subframes: bpy.props.IntProperty(**options.COMPARE_SUBFRAMES.op_prop(
         name="Samples per Frame", default=4,
         description=f"Samples per frame of the measurements; {options.COMPARE_SUBFRAMES.accepted}"))
@@ -65,8 +65,32 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        for note in compare.comparison_notes(obj):
+            self.report({"WARNING"}, note)
         for m in doc["twins"].values():
             self.report({"INFO"}, m["verdict"])
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_remove_comparison(bpy.types.Operator):
+    """Remove the comparison twins (all of them, or the active object's) and the actions made for them"""
+    bl_idname = "qflight.remove_comparison"
+    bl_label = "Remove Comparison"
+    bl_options = {"REGISTER", "UNDO"}
+
+    only_active: bpy.props.BoolProperty(
+        name="Only the Active Object's", default=False,
+        description="Remove only the twins of the active object, not every comparison")
+
+    def execute(self, context):
+        obj = context.active_object
+        if self.only_active and obj is None:
+            self.report({"ERROR"}, "No active object: select the object whose twins to remove")
+            return {"CANCELLED"}
+        name = (obj.get("qflight_twin_of") or obj.name) if self.only_active else None
+        n = len(compare.twins_in(name))
+        compare.remove_comparison(name)
+        self.report({"INFO"}, f"Removed {n} comparison twin{'s' if n != 1 else ''}")
         return {"FINISHED"}
 
 
@@ -108,11 +132,12 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
         request = compare.CompareRequest(stored["euler_order"], obj.qflight.location_interpolation,
                                          stored["samples_per_frame"], stored["gimbal_margin_deg"])
         metrics, times, evaluated = compare.measure_twins(twins, stored["key_frames"], request)
-        stored["twins"] = {k: dict(metrics[k], verdict=stored["twins"][k]["verdict"]) for k in metrics}
+        doc = report.remeasured_document(stored, metrics)
         try:
-            paths = report.write_metrics(stored, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
+            paths = report.write_metrics(doc, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
         except (ValueError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        obj.qflight.comparison = json.dumps(doc)          # the panel shows what the files say
         self.report({"INFO"}, "Wrote " + ", ".join(paths))
         return {"FINISHED"}
