@@ -13,6 +13,7 @@ import sys
 import bpy
 import pytest
 
+from addon import files
 from conftest import ROOT
 
 ORBIT = "orbit.blend"           # a sample scene without comparison twins
@@ -205,8 +206,8 @@ def test_save_replaces_the_named_file_only_and_metrics_dir_gets_files_inside(scr
     assert set(os.listdir(target.parent)) == {"baked.blend"}                 # no .blend1, no temporary
     with bpy.data.libraries.load(str(target)) as (src, _):              # Blender reads it back
         assert "Camera" in src.objects and "Flight Comparison" in src.collections
-    assert sorted(os.listdir(tmp_path / "m")) == ["metrics.csv", "metrics.json", "metrics_speed.png",
-                                                  "metrics_trace.png"]
+    assert sorted(os.listdir(tmp_path / "m")) == sorted(
+        ["metrics.json", "metrics.csv"] + [f"metrics_{n}.png" for n in files.METRICS_PLOTS])
     # missing folders are made for the output (and only then)
     r = cli("bake", "--blend", str(d / ORBIT), "--save", str(tmp_path / "new" / "deep" / "b.blend"), user=user)
     assert r.returncode == 0 and os.listdir(tmp_path / "new" / "deep") == ["b.blend"]

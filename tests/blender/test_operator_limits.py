@@ -6,7 +6,7 @@ import bpy
 import pytest
 from bpy_extras.io_utils import ExportHelper
 
-from addon import options
+from addon import files, options
 from addon.blender import compare
 from flight_scene import keyed_camera, run
 
@@ -90,5 +90,5 @@ def test_export_uses_export_helper_and_checks_every_file_first(cam, tmp_path):
     assert os.listdir(tmp_path) == ["m.csv"]
     (tmp_path / "dir").mkdir()
     assert run("export_metrics", cam, filepath=str(tmp_path / "dir")) == {"FINISHED"}
-    assert sorted(os.listdir(tmp_path / "dir")) == ["metrics.csv", "metrics.json", "metrics_speed.png",
-                                                    "metrics_trace.png"]
+    assert sorted(os.listdir(tmp_path / "dir")) == sorted(
+        ["metrics.json", "metrics.csv"] + [f"metrics_{n}.png" for n in files.METRICS_PLOTS])

@@ -167,8 +167,9 @@ def test_check_input(tmp_path):
 
 def test_metrics_outputs_file_or_folder(tmp_path):
     base = str(tmp_path / "m")
-    assert files.metrics_outputs(base + ".json") == [base + ".json", base + ".csv", base + "_speed.png",
-                                                     base + "_trace.png"]
+    assert files.metrics_outputs(base + ".json") == [base + ".json", base + ".csv"] + [
+        f"{base}_{name}.png" for name in files.METRICS_PLOTS]
+    assert {"speed", "trace"} <= set(files.METRICS_PLOTS)
     (tmp_path / "dir").mkdir()
     inside = str(tmp_path / "dir" / "metrics")
     assert files.metrics_outputs(str(tmp_path / "dir"), plots=False) == [inside + ".json", inside + ".csv"]
