@@ -179,6 +179,7 @@ def cmd_render(args, folders):
         return
     req = _checked(_render_request, args, obj, twins)
     _checked(req.validate, twins)
+    _checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
     first, last = req.frame_start, req.frame_end
     from addon.blender.operators.render import clip_labels
     try:

@@ -12,7 +12,7 @@ import math
 import re
 
 __all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
-           "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "PANEL_NAMES",
+           "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
            "check_values", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
 
 
@@ -89,6 +89,7 @@ PANEL_SIZE = Range("Panel Size", int, 16, 4096, 480, "pixels", even=True)
 FPS = Range("Frame Rate", float, 1.0, 240.0, 24.0, "frames per second")
 # Blender's own frame limits (MINAFRAME, MAXFRAME); negative frames and 0 are ordinary frames.
 FRAME = Range("Frame", int, -1048574, 1048574, 1, "")
+KEY_FRAME = Range("Frame", float, -1048574, 1048574, 1, "(subframes allowed)")   # a key pose's time
 PANEL_NAMES = ("euler", "quaternion", "slerp", "squad")
 
 # Operator/property identifier -> its range (what check_values knows).

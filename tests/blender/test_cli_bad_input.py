@@ -48,6 +48,7 @@ def scratch(tmp_path_factory):
     r = cli("compare", "--blend", str(d / ORBIT), "--save", str(d / COMPARED), user=user)
     assert r.returncode == 0, r.stderr
     (d / "notes.txt").write_text("not a blend file\n")
+    (d / "blocked_panels").write_text("a file where the farm's panel folder would go")
     (d / "shots").mkdir()
     (d / "shots" / "take1.txt").write_text("the user's")
     (d / "corrupt.blend").write_bytes((d / ORBIT).read_bytes()[:3000])     # a .blend cut short
@@ -138,6 +139,9 @@ FILES = [
      "qflight render: error: 'Camera' has no comparison twins: run `compare` first", None),
     ("report before compare", ["report", "--blend", "{d}/" + ORBIT, "--output", "{d}/rep"],
      "qflight report: error: 'Camera' has no comparison: run `compare` first", None),
+    ("panels folder is a file", ["render", "--blend", "{d}/" + COMPARED, "--output", "{d}/blocked.mp4",
+                                 "--panel", "euler"],
+     "qflight render: error: the panel folder of --output {d}/blocked_panels: is a file, not a folder", None),
     ("compose before the panels", ["render", "--blend", "{d}/" + COMPARED, "--frames", "1..3", "--panel-size",
                                    "64x36", "--output", "{d}/farm/c.mp4", "--compose"],
      "qflight render: error: panel euler lacks frames 1…3 (3 of 3): render them first", None),

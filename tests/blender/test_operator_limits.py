@@ -20,7 +20,7 @@ LIMITS = [("bake", "tolerance_deg", options.TOLERANCE), ("bake", "subframes", op
           ("compare", "subframes", options.COMPARE_SUBFRAMES), ("compare", "margin_deg", options.GIMBAL_MARGIN),
           ("measure", "samples_per_frame", options.MEASURE_SAMPLES),
           ("render_comparison", "panel_width", options.PANEL_SIZE), ("render_comparison", "fps", options.FPS),
-          ("render_comparison", "frame_start", options.FRAME)]
+          ("render_comparison", "frame_start", options.FRAME), ("add_key", "frame", options.KEY_FRAME)]
 
 
 def test_limits_come_from_the_options(registered):
@@ -49,11 +49,14 @@ def cam(registered):
     ("compare", {"subframes": 0}, "Samples per Frame 0 is out of range"),
     ("compare", {"margin_deg": 90.0}, "Gimbal Margin 90 is out of range"),
     ("measure", {"samples_per_frame": 65}, "Samples per Frame 65 is out of range"),
+    ("add_key", {"frame": float("nan")}, "Frame nan is out of range"),
+    ("add_key", {"frame": 2e6}, "Frame 2e\\+06 is out of range"),
 ])
 def test_out_of_range_values_are_refused_not_clamped(cam, op, kw, message):
-    actions = sorted(a.name for a in bpy.data.actions)
+    actions, poses = sorted(a.name for a in bpy.data.actions), [p.frame for p in cam.qflight.keys]
     with pytest.raises(RuntimeError, match=message):
         run(op, cam, **kw)
+    assert [p.frame for p in cam.qflight.keys] == poses
     assert not cam.qflight.is_baked and not cam.qflight.comparison and not cam.qflight.last_report
     assert sorted(a.name for a in bpy.data.actions) == actions
     assert compare.COLLECTION not in bpy.data.collections

@@ -2,6 +2,7 @@
 
 import bpy
 
+from ... import options
 from .. import keys
 from . import poll_active_object
 
@@ -55,13 +56,15 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
     aim: bpy.props.BoolProperty(
         name="Aim at Target", default=False,
         description="Aim at the Flight tab's Aim At object with a level horizon")
-    frame: bpy.props.FloatProperty(name="Frame", description="Frame of the pose (default: the current frame)")
+    frame: bpy.props.FloatProperty(**options.KEY_FRAME.op_prop(
+        name="Frame", description=f"Frame of the pose (default: the current frame); {options.KEY_FRAME.accepted}"))
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
         obj = context.active_object
         frame = self.frame if self.properties.is_property_set("frame") else context.scene.frame_current
         try:
+            frame = options.KEY_FRAME.check(frame)
             if self.source == "VIEW":
                 region = _view_region(context)
                 if region is None:
