@@ -168,9 +168,9 @@ def cmd_render(args, folders):
         kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
               "keep_panels": args.keep_panels, "show_speed": args.speed}
         if args.fps is not None:
-            kw.update(use_scene_fps=False, fps=args.fps)
+            kw["fps"] = args.fps
         if args.frames is not None:
-            kw.update(use_key_range=False, frame_start=args.frames[0], frame_end=args.frames[1])
+            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
         if args.panels:
             kw["panels"] = args.panels
         folders.make_parent(out)
@@ -179,6 +179,7 @@ def cmd_render(args, folders):
         return
     req = _checked(_render_request, args, obj, twins)
     _checked(req.validate, twins)
+    _checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
     first, last = req.frame_start, req.frame_end
     from addon.blender.operators.render import clip_labels
     try:
