@@ -158,6 +158,7 @@ def cmd_render(args, folders):
     from addon.render import clip
     out = _out(args.output, "--output", (".mp4",))
     prepare = _out(args.prepare, "--prepare")
+    job = _out(getattr(args, "job", None), "--job", (".yaml", ".yml"))
     _open(args)
     obj = _object(args)
     twins = compare_lib.twins_of(obj.name)
@@ -195,6 +196,8 @@ def cmd_render(args, folders):
         elif args.prepare:
             clip.prepare_panels(bpy.context.scene, twins, req)
             save_blend(prepare, folders)
+            if job:
+                _write_job(job, prepare, req.output)
             say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
         else:
             say("composing")
@@ -204,6 +207,15 @@ def cmd_render(args, folders):
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None
+
+
+def _write_job(path, prepared, output):
+    """The farm job (addon/farm/comparison_job.yaml) filled in for the file just prepared."""
+    from addon.blender.farm import prepared_job_values
+    from addon.farm.job import write_job
+    values, panels = prepared_job_values(output)
+    values["PreparedBlend"] = prepared
+    say(f"wrote the farm job {_checked(write_job, path, values, panels)}: openjd run it, or submit it to a farm")
 
 
 def _print_verdicts(obj):

@@ -4,9 +4,13 @@ Drawing reads simple properties and :mod:`.ui_state`'s caches only: no JSON is
 parsed and no F-curve is read on a redraw.
 """
 
+import textwrap
+
 import bpy
 
 from . import ui_state
+
+WRAP = 40          # characters per line of a sentence in the sidebar (it cuts longer labels short)
 
 __all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight", "draw_flight"]
 
@@ -20,12 +24,21 @@ class QFLIGHT_UL_key_poses(bpy.types.UIList):
         row.label(text="({:.2f}, {:.2f}, {:.2f})".format(*item.location))
 
 
+def sentence(layout, text, icon="NONE"):
+    """``text`` as labels of at most :data:`WRAP` characters (the icon on the first)."""
+    for i, line in enumerate(textwrap.wrap(text, WRAP) or [""]):
+        layout.label(text=line, icon=icon if i == 0 else "BLANK1" if icon != "NONE" else "NONE")
+
+
 def _refusal(layout, obj):
-    """The line shown instead of the Flight UI for an object it cannot fly, else None."""
-    if obj.library is not None:
-        lib = obj.library.filepath or obj.library.name
-        layout.label(text=f"'{obj.name}' is linked from {bpy.path.basename(lib)}", icon="LIBRARY_DATA_DIRECT")
-        layout.label(text="Make it local or add a library override to fly it")
+    """Draw why the Flight UI is not shown for ``obj`` and return True, else False."""
+    if obj.library is not None or obj.override_library is not None:
+        if obj.library is not None:
+            lib = bpy.path.basename(obj.library.filepath or obj.library.name)
+            layout.label(text=f"'{obj.name}' is linked from {lib}", icon="LIBRARY_DATA_DIRECT")
+        else:
+            layout.label(text=f"'{obj.name}' is a library override", icon="LIBRARY_DATA_OVERRIDE")
+        layout.label(text="Make it local to fly it")
         return True
     if obj.type == "ARMATURE":
         layout.label(text="Armature bones are not supported", icon="ERROR")
@@ -61,7 +74,19 @@ def _draw_keys(layout, obj):
     layout.prop(s, "aim_target")
 
 
-def _draw_bake(layout, obj):
+def _draw_stack(layout, view):
+    """Why a bake or Compare is refused, and what a bake changes in the object's stack."""
+    if view.refusal:
+        box = layout.box()
+        box.alert = True
+        sentence(box, view.refusal, icon="ERROR")
+    if view.warnings:
+        box = layout.box()
+        for w in view.warnings:
+            sentence(box, w, icon="INFO")
+
+
+def _draw_bake(layout, obj, view):
     s = obj.qflight
     col = layout.column()
     col.prop(s, "method")
@@ -78,7 +103,7 @@ def _draw_bake(layout, obj):
     row = layout.row(align=True)
     row.scale_y = 1.3
     bake = row.row(align=True)
-    bake.enabled = len(s.keys) > 0                 # the box above says why not
+    bake.enabled = len(s.keys) > 0 and not view.refusal        # the boxes above say why not
     bake.operator("qflight.bake", icon="RENDER_ANIMATION")
     restore = row.row(align=True)
     restore.enabled = s.is_baked
@@ -94,30 +119,35 @@ def _draw_bake(layout, obj):
             box.label(text=line)
 
 
-def _draw_comparison(layout, obj):
+def _draw_comparison(layout, obj, stack):
     layout.separator()
-    warning = ui_state.gimbal_warning(obj)
-    if warning:
+    if stack.gimbal:
         box = layout.box()
         box.alert = True
-        box.label(text=warning, icon="ERROR")
-        box.label(text="Compare shows what it does to the camera")
+        sentence(box, stack.gimbal, icon="ERROR")
+        sentence(box, "Compare shows what it does to the camera")
     view = ui_state.comparison_view(obj)
     row = layout.row(align=True)
-    row.operator("qflight.compare", icon="MOD_INSTANCE")
+    compare = row.row(align=True)
+    compare.enabled = len(obj.qflight.keys) >= 2 and not stack.refusal
+    compare.operator("qflight.compare", icon="MOD_INSTANCE")
     export = row.row(align=True)
     export.enabled = view is not None
     export.operator("qflight.export_metrics", icon="EXPORT", text="Export")
-    render = layout.row()
-    render.enabled = view is not None
-    render.operator("qflight.render_comparison", icon="RENDER_ANIMATION")
+    row = layout.row(align=True)
+    row.enabled = view is not None
+    row.operator("qflight.render_comparison", icon="RENDER_ANIMATION")
+    row.operator("qflight.remove_comparison", icon="TRASH", text="").only_active = True
+    if len(obj.qflight.keys) < 2:
+        layout.label(text="Compare needs two or more key poses")
+    elif view is None:
+        sentence(layout, "Compare to see Blender's interpolation beside SLERP and SQUAD")
     if view is None:
-        layout.label(text="Compare to see Blender's interpolation beside SLERP and SQUAD")
         return
     if view.problem:
         box = layout.box()
         box.alert = True
-        box.label(text=view.problem, icon="ERROR")
+        sentence(box, view.problem, icon="ERROR")
         return
     grid = layout.grid_flow(row_major=True, columns=4, even_columns=True, align=True)
     for cell in view.HEAD:
@@ -127,9 +157,9 @@ def _draw_comparison(layout, obj):
             grid.label(text=cell)
     box = layout.box()
     for line in view.verdicts:
-        box.label(text=line)
+        sentence(box, line)
     for line in view.warnings:
-        box.label(text=line, icon="ERROR")
+        sentence(box, line, icon="ERROR")
 
 
 def draw_flight(layout, context):
@@ -145,9 +175,11 @@ def draw_flight(layout, context):
         article = "an" if kind[0] in "aeiou" else "a"
         layout.label(text=f"'{obj.name}' is {article} {kind}, not a camera", icon="INFO")
         layout.label(text="Its rotation bakes and compares as a camera's would")
+    stack = ui_state.stack_view(obj)
     _draw_keys(layout, obj)
-    _draw_bake(layout, obj)
-    _draw_comparison(layout, obj)
+    _draw_stack(layout, stack)
+    _draw_bake(layout, obj, stack)
+    _draw_comparison(layout, obj, stack)
 
 
 class QFLIGHT_PT_flight(bpy.types.Panel):
