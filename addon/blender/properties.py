@@ -38,6 +38,10 @@ BAKE_SETTINGS = {
     "method": (bpy.props.EnumProperty, None, dict(
         name="Method", items=METHOD_ITEMS, default="SQUAD",
         description="How the orientation is interpolated between key poses")),
+    "clamp": (bpy.props.BoolProperty, None, dict(
+        name="Clamp Overshoot", default=False,
+        description="SQUAD: limit the turn at each key pose so the camera never swings past a pose "
+                    "and back (as Auto Clamped handles against Auto); off is Shoemake's SQUAD")),
     "timing": (bpy.props.EnumProperty, None, dict(
         name="Timing", items=TIMING_ITEMS, default="KEYED", description="When the flight passes each key pose")),
     "ease_in": (bpy.props.FloatProperty, options.EASE, dict(
@@ -105,6 +109,7 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
 
     # Bake settings (the defaults of qflight.bake, defined once in BAKE_SETTINGS).
     method: bake_setting("method")
+    clamp: bake_setting("clamp")
     timing: bake_setting("timing")
     ease_in: bake_setting("ease_in")
     ease_out: bake_setting("ease_out")
@@ -130,6 +135,9 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_rotation_quaternion: bpy.props.FloatVectorProperty(
         name="Original Quaternion", size=4, default=(1.0, 0.0, 0.0, 0.0), subtype="QUATERNION",
         description="rotation_quaternion before the bake")
+    original_location: bpy.props.FloatVectorProperty(
+        name="Original Location", size=3, subtype="TRANSLATION",
+        description="location before the bake (a static location the bake may animate)")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")
 

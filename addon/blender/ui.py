@@ -90,6 +90,8 @@ def _draw_bake(layout, obj, view):
     s = obj.qflight
     col = layout.column()
     col.prop(s, "method")
+    if s.method == "SQUAD":
+        col.prop(s, "clamp")
     col.prop(s, "timing")
     if s.timing == "CONSTANT_SPEED":
         sub = col.row(align=True)
