@@ -9,6 +9,7 @@ labels and title) and calls :func:`addon.render.clip.compose`.
 
 import bpy
 
+from .. import options
 from ..render import clip
 from . import compare
 from .operators.render import clip_labels, source_of
@@ -54,8 +55,7 @@ def compose_prepared(output, frame_start=None, frame_end=None):
     sc = next(iter(scenes.values()))
     first = sc.frame_start if frame_start is None else int(frame_start)
     last = sc.frame_end if frame_end is None else int(frame_end)
-    if last < first:
-        raise ValueError(f"the frame range {first}-{last} is empty")
+    first, last = options.check_frame_range(first, last, "the frame range")
     title = f"{home.name if home else sc.name}: {source.name}"
     return clip.compose(bpy.path.abspath(output), list(scenes), clip_labels(source), first, last,
                         sc.render.resolution_x, sc.render.resolution_y, sc.render.fps, title)

@@ -119,8 +119,7 @@ steps:
           if not hasattr(bpy.types, "QFLIGHT_OT_compose_prepared"):
               raise SystemExit("Quaternion Flight is not enabled in this Blender: install the extension")
           try:
-              bpy.ops.qflight.compose_prepared(filepath=output, use_prepared_range=False,
-                                               frame_start=int(first), frame_end=int(last))
+              bpy.ops.qflight.compose_prepared(filepath=output, frame_start=int(first), frame_end=int(last))
           except RuntimeError as exc:                   # the operator's one-line report
               raise SystemExit(str(exc).splitlines()[0].removeprefix("Error: "))
         - '--'

@@ -2,6 +2,7 @@
 
 import bpy
 
+from ... import options
 from .. import farm
 
 __all__ = ["QFLIGHT_OT_compose_prepared"]
@@ -16,20 +17,17 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
     filepath: bpy.props.StringProperty(
         name="Output", subtype="FILE_PATH", default="//comparison.mp4",
         description="The clip to write; its panel images are read from <output>_panels beside it")
-    use_prepared_range: bpy.props.BoolProperty(
-        name="Prepared Range", default=True,
-        description="Compose the frames the panels were prepared for")
-    frame_start: bpy.props.IntProperty(name="Start", default=1,
-                                       description="First frame when not the prepared range")
-    frame_end: bpy.props.IntProperty(name="End", default=250,
-                                     description="Last frame when not the prepared range")
+    # Unless set, the frame range is the one the panels were prepared for.
+    frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="Start", default=1, description="First frame (unset: the prepared range's first)"))
+    frame_end: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="End", default=250, description="Last frame (unset: the prepared range's last)"))
 
     def execute(self, context):
         try:
-            if self.use_prepared_range:
-                out = farm.compose_prepared(self.filepath)
-            else:
-                out = farm.compose_prepared(self.filepath, self.frame_start, self.frame_end)
+            given = self.properties.is_property_set
+            out = farm.compose_prepared(self.filepath, self.frame_start if given("frame_start") else None,
+                                        self.frame_end if given("frame_end") else None)
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
