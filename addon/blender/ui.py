@@ -67,7 +67,7 @@ def _draw_keys(layout, obj):
     if not s.keys:
         box = layout.box()
         box.label(text="No key poses yet", icon="INFO")
-        box.label(text="Key the rotation and Capture, or Add Key Pose per frame")
+        sentence(box, "Key the rotation and Capture, or Add Key Pose per frame")
     row = layout.row(align=True)
     row.operator("qflight.capture_keys", icon="IMPORT")
     row.operator("qflight.add_key", text="From View", icon="VIEW_CAMERA").source = "VIEW"
