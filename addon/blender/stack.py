@@ -12,11 +12,10 @@ comparison twin can keep, must warn about, or must refuse
 
 from contextlib import contextmanager
 
-import bpy
 import numpy as np
 
 from .. import core
-from . import fcurves
+from . import fcurves, world
 
 __all__ = ["ROTATION_PATHS", "editable_problem", "rotation_constraints", "drivers", "nla_channels",
            "nla_key_times",
@@ -228,18 +227,7 @@ def evaluated_basis(obj, times):
     Everything that animates the object's own transform counts: active action, NLA,
     drivers, deltas, static channels. The scene's frame is restored afterwards.
     """
-    scene = bpy.context.scene
-    keep = scene.frame_current, scene.frame_subframe
-    out = np.empty((len(times), 4, 4))
-    try:
-        for i, t in enumerate(times):
-            whole = int(np.floor(t))
-            scene.frame_set(whole, subframe=float(t - whole))
-            dg = bpy.context.evaluated_depsgraph_get()
-            out[i] = np.array(obj.evaluated_get(dg).matrix_basis)
-    finally:
-        scene.frame_set(keep[0], subframe=keep[1])
-    return out
+    return world.evaluated_matrices(obj, times, "matrix_basis")
 
 
 def _rotation_values(obj):

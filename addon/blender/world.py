@@ -11,7 +11,7 @@ import numpy as np
 from .. import core
 from .fcurves import rotation_channel
 
-__all__ = ["evaluated_rotations"]
+__all__ = ["evaluated_rotations", "evaluated_matrices"]
 
 
 def evaluated_rotations(objects, times):
@@ -52,3 +52,24 @@ def evaluated_rotations(objects, times):
     rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)          # columns: M = R S
     quats = core.make_continuous(core.from_matrix(rot)) if len(t) else np.empty((len(objects), 0, 4))
     return [(quats[j], chans[j], paths[j][0]) for j in range(len(objects))]
+
+
+def evaluated_matrices(obj, times, attr="matrix_world"):
+    """The evaluated 4×4 matrix ``attr`` of ``obj`` at each time: array (n, 4, 4).
+
+    ``attr`` is ``'matrix_world'`` or ``'matrix_basis'`` (the local transform from the
+    object's own channels after action, NLA, drivers and deltas, before parent and
+    constraints). Same stepping and frame restore as :func:`evaluated_rotations`.
+    """
+    t = np.asarray(times, dtype=np.float64)
+    whole = np.floor(t)
+    out = np.empty((len(t), 4, 4))
+    scene = bpy.context.scene
+    keep = scene.frame_current, scene.frame_subframe
+    try:
+        for i, (f, s) in enumerate(zip(whole.astype(int).tolist(), (t - whole).tolist())):
+            scene.frame_set(f, subframe=s)
+            out[i] = getattr(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()), attr)
+    finally:
+        scene.frame_set(keep[0], subframe=keep[1])
+    return out
