@@ -94,8 +94,10 @@ def key_poses(obj):
     if len(merged):
         notes.append("merged key poses sharing frame " + ", ".join(f"{f:g}" for f in merged)
                      + " (the later one in the list is used)")
-    notes += turn_warnings(frames[last_of_frame], turns[last_of_frame].astype(float))
-    return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
+    keep = last_of_frame
+    frames, locs, quats, turns = frames[keep], locs[keep], core.normalize(quats[keep]), turns[keep]
+    notes += turn_warnings(frames, turns, quats)
+    return frames, locs, quats, notes
 
 
 def key_poses_path(frames, locs, mode):

@@ -27,15 +27,26 @@ def _matrix_poses(m):
     return m[:, :3, 3].copy(), core.from_matrix(rot)
 
 
-def turn_warnings(frames, turns):
-    """One warning per key segment whose source animation turns more than 180°."""
+# Consecutive key poses at least this far apart (degrees) have no clear short way round.
+_HALF_TURN_DEG = 179.5
+
+
+def turn_warnings(frames, turns, quats=None):
+    """Warnings for key segments that are ambiguous: the source animation turned more than
+    180° (``turns`` (K,), degrees), or the poses ``quats`` (K, 4) are about 180° apart."""
+    turns = np.asarray(turns, dtype=np.float64)
+    half = np.zeros(len(turns), dtype=bool)
+    if quats is not None and len(quats) > 1:
+        half[1:] = np.degrees(core.angle_between(quats[1:], quats[:-1])) >= _HALF_TURN_DEG
     out = []
-    for i in np.flatnonzero(np.asarray(turns) > 180.0):
-        if i == 0:
-            continue
-        out.append(f"the animation turns {turns[i]:.0f}° between frames {frames[i - 1]:g} and {frames[i]:g}: "
-                   "a key pose keeps only the short way (under 180°); add a key pose in between "
-                   "to keep the long turn")
+    for i in range(1, len(turns)):
+        span = f"frames {frames[i - 1]:g} and {frames[i]:g}"
+        if turns[i] > 180.0:
+            out.append(f"the animation turns {turns[i]:.0f}° between {span}: a key pose keeps only the "
+                       "short way (under 180°); add a key pose in between to keep the long turn")
+        elif half[i]:
+            out.append(f"the key poses at {span} are 180° apart: which way round is ambiguous; "
+                       "add a key pose in between")
     return out
 
 
@@ -83,7 +94,7 @@ def capture(obj, warnings=None):
         pose.frame, pose.location, pose.rotation, pose.turn_deg = f, tuple(loc), tuple(q), turn
     obj.qflight.active_key = 0
     if warnings is not None:
-        warnings += turn_warnings(frames, turns)
+        warnings += turn_warnings(frames, turns, quats[at_keys])
     return len(frames)
 
 

@@ -305,7 +305,8 @@ def case_linked_action(tmp):
     obj.animation_data.action = bpy.data.actions["LibAction"]
     if SLOTTED:
         obj.animation_data.action_slot = obj.animation_data.action.slots[0]
-    return Case(obj, capture_refuse="the action 'LibAction' of 'Obj' is linked from a library: make it local first")
+    return Case(obj, capture_refuse="the action 'LibAction' of 'Obj' is linked from a library: "
+                                    "make it local first")
 
 
 def case_long_turn(tmp):
@@ -324,7 +325,8 @@ CASES = {**{f"euler_{o}": case_euler(o) for o in ("XYZ", "XZY", "YXZ", "YZX", "Z
          "axis_angle": case_axis_angle, "quaternion": case_quaternion, "euler_delta": case_euler_delta,
          "quaternion_delta": case_quaternion_delta, "driver": case_driver,
          "driver_on_quaternion": case_driver_on_quaternion, "nla_location": case_nla_location,
-         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"), "nla_only": case_nla_only,
+         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"),
+         "nla_only": case_nla_only,
          "nla_location_under_keys": case_nla_location_under_keys, "driven_delta": case_driven_delta,
          "driver_over_location_keys": case_driver_over_location_keys,
          "partial_keys": case_partial, "static_channels": case_static, "parent": case_parent,
@@ -493,3 +495,14 @@ def test_key_poses_moved_by_hand_get_their_path_and_restore_puts_the_static_loca
     assert location_error(world(obj, frames), at_frames) < 1e-6
     assert run("restore_keys", obj) == {"FINISHED"}
     assert state(obj) == before and world(obj, frames) == at_frames
+
+
+def test_key_poses_half_a_turn_apart_warn_at_bake(registered, capfd):
+    obj = new_object("Obj")
+    run("add_key", obj, frame=1.0)
+    obj.rotation_euler = (0.0, 0.0, math.pi)
+    run("add_key", obj, frame=20.0)
+    capfd.readouterr()
+    assert run("bake", obj) == {"FINISHED"}
+    assert_said(capfd.readouterr().out, ["the key poses at frames 1 and 20 are 180° apart: which way round "
+                                         "is ambiguous; add a key pose in between"])
