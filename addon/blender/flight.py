@@ -4,7 +4,10 @@ Operators are thin adapters over these functions (as Blender's ``NLA_OT_bake`` o
 ``bpy_extras.anim_utils``). Non-destructive: the bake goes into its own action, a
 copy of the user's (so channels other than rotation and location keep animating);
 the user's action is kept with a fake user and remembered, and :func:`restore`
-puts it back exactly.
+puts it back exactly. What the rest of the transform stack needs (deltas, drivers,
+NLA, constraints, linked data) is decided by :func:`.stack.plan_bake`: the bake
+writes ``rotation_quaternion`` (the delta carried over as ``delta_rotation_quaternion``)
+and a location path only where the user's action keys location or the key poses move.
 """
 
 import time
