@@ -158,6 +158,7 @@ def cmd_render(args, folders):
     from addon.render import clip
     out = _out(args.output, "--output", (".mp4",))
     prepare = _out(args.prepare, "--prepare")
+    job = _out(getattr(args, "job", None), "--job", (".yaml", ".yml"))
     _open(args)
     obj = _object(args)
     twins = compare_lib.twins_of(obj.name)
@@ -168,9 +169,9 @@ def cmd_render(args, folders):
         kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
               "keep_panels": args.keep_panels, "show_speed": args.speed}
         if args.fps is not None:
-            kw.update(use_scene_fps=False, fps=args.fps)
+            kw["fps"] = args.fps
         if args.frames is not None:
-            kw.update(use_key_range=False, frame_start=args.frames[0], frame_end=args.frames[1])
+            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
         if args.panels:
             kw["panels"] = args.panels
         folders.make_parent(out)
@@ -179,6 +180,7 @@ def cmd_render(args, folders):
         return
     req = _checked(_render_request, args, obj, twins)
     _checked(req.validate, twins)
+    _checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
     first, last = req.frame_start, req.frame_end
     from addon.blender.operators.render import clip_labels
     try:
@@ -194,6 +196,8 @@ def cmd_render(args, folders):
         elif args.prepare:
             clip.prepare_panels(bpy.context.scene, twins, req)
             save_blend(prepare, folders)
+            if job:
+                _write_job(job, prepare, req.output)
             say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
         else:
             say("composing")
@@ -203,6 +207,15 @@ def cmd_render(args, folders):
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None
+
+
+def _write_job(path, prepared, output):
+    """The farm job (addon/farm/comparison_job.yaml) filled in for the file just prepared."""
+    from addon.blender.farm import prepared_job_values
+    from addon.farm.job import write_job
+    values, panels = prepared_job_values(output)
+    values["PreparedBlend"] = prepared
+    say(f"wrote the farm job {_checked(write_job, path, values, panels)}: openjd run it, or submit it to a farm")
 
 
 def _print_verdicts(obj):

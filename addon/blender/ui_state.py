@@ -2,9 +2,10 @@
 
 A panel redraws on every mouse move over the sidebar, so :mod:`.ui` reads only
 simple properties and these caches. Each cache entry is keyed by a cheap
-fingerprint of what it depends on (the comparison record's text; the action,
-rotation mode, bake state and key poses), so the JSON is parsed and the F-curves
-are read again only when one of those changed.
+fingerprint of what it depends on (the comparison record's text; the action, its
+blending, the rotation mode, the bake state, the key poses, the counts of drivers,
+NLA tracks and constraints), so the JSON is parsed and the F-curves are read again
+only when one of those changed.
 """
 
 import json
@@ -12,11 +13,13 @@ import json
 import numpy as np
 
 from .gimbal import near_gimbal_lock
+from .flight import key_poses
+from .stack import plan_bake
 
-__all__ = ["ComparisonView", "comparison_view", "gimbal_warning", "clear"]
+__all__ = ["ComparisonView", "StackView", "comparison_view", "stack_view", "gimbal_warning", "clear"]
 
 _comparisons = {}       # object pointer -> (record text, ComparisonView)
-_gimbal = {}            # object pointer -> (fingerprint, warning or None)
+_stacks = {}            # object pointer -> (fingerprint, StackView)
 
 
 class ComparisonView:
@@ -67,32 +70,62 @@ def comparison_view(obj):
     return hit[1]
 
 
+class StackView:
+    """What the object's animation means for a bake: gimbal warning, refusal, warnings."""
+
+    def __init__(self, gimbal=None, refusal=None, warnings=()):
+        self.gimbal, self.refusal, self.warnings = gimbal, refusal, tuple(warnings)
+
+
+def _pointer(idblock):
+    return idblock.as_pointer() if idblock is not None else 0
+
+
 def _fingerprint(obj):
     s = obj.qflight
     ad = obj.animation_data
-    action = ad.action if ad is not None else None
     n = len(s.keys)
-    poses = np.empty(5 * n, dtype=np.float32)
+    poses = np.empty(0, dtype=np.float32)
     if n:
-        frames, rot = np.empty(n, dtype=np.float32), np.empty(4 * n, dtype=np.float32)
+        frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
         s.keys.foreach_get("frame", frames)
+        s.keys.foreach_get("location", loc)
         s.keys.foreach_get("rotation", rot)
-        poses = np.concatenate([frames, rot])
-    return (action.as_pointer() if action is not None else 0, obj.rotation_mode, s.is_baked,
-            s.original_action.as_pointer() if s.original_action is not None else 0,
-            s.original_rotation_mode, poses.tobytes())
+        poses = np.concatenate([frames, loc, rot])
+    anim = () if ad is None else (
+        _pointer(ad.action), ad.use_tweak_mode, ad.action_blend_type, ad.action_influence, len(ad.drivers),
+        tuple((t.mute, t.is_solo, len(t.strips)) for t in ad.nla_tracks))
+    return (anim, obj.rotation_mode, tuple(obj.delta_rotation_euler), tuple(obj.delta_rotation_quaternion),
+            tuple(obj.location), tuple(obj.delta_location), _pointer(obj.library), _pointer(obj.override_library),
+            tuple((c.type, c.mute, c.influence) for c in obj.constraints),
+            s.is_baked, _pointer(s.original_action), s.original_rotation_mode, poses.tobytes())
+
+
+def _stack_of(obj):
+    gimbal = near_gimbal_lock(obj)
+    try:
+        _, locs, _, notes = key_poses(obj)
+    except ValueError as exc:                          # a NaN or zero key pose: what the bake would say
+        return StackView(gimbal, str(exc))
+    plan = plan_bake(obj, locs)
+    return StackView(gimbal, plan.refusal, list(notes) + list(plan.warnings))
+
+
+def stack_view(obj):
+    """The :class:`StackView` of ``obj``, read again only when its fingerprint changes."""
+    key, fp = obj.as_pointer(), _fingerprint(obj)
+    hit = _stacks.get(key)
+    if hit is None or hit[0] != fp:
+        hit = _stacks[key] = (fp, _stack_of(obj))
+    return hit[1]
 
 
 def gimbal_warning(obj):
-    """:func:`.gimbal.near_gimbal_lock` of ``obj``, read again only when its fingerprint changes."""
-    key, fp = obj.as_pointer(), _fingerprint(obj)
-    hit = _gimbal.get(key)
-    if hit is None or hit[0] != fp:
-        hit = _gimbal[key] = (fp, near_gimbal_lock(obj))
-    return hit[1]
+    """:func:`.gimbal.near_gimbal_lock` of ``obj`` (cached with :func:`stack_view`)."""
+    return stack_view(obj).gimbal
 
 
 def clear():
     """Forget every cached entry (on unregister, and when a file is loaded)."""
     _comparisons.clear()
-    _gimbal.clear()
+    _stacks.clear()
