@@ -12,6 +12,7 @@ comparison twin can keep, must warn about, or must refuse
 
 from contextlib import contextmanager
 
+import bpy
 import numpy as np
 
 from .. import core
@@ -267,3 +268,5 @@ def evaluating_original(obj):
         fcurves.assign_action(obj, baked[0], baked[1])
         set_rotation_mode(obj, baked[2])
         obj.delta_rotation_quaternion = baked[3]
+        scene = bpy.context.scene
+        scene.frame_set(scene.frame_current, subframe=scene.frame_subframe)   # the bake's values again
