@@ -2,12 +2,12 @@
 
 
 import bpy
-import pytest
 from mathutils import Quaternion
 
 from addon.blender import compare
 from flight_scene import run
-from test_fidelity import angle_deg, euler_keyed, refused, world
+from fidelity_oracle import angle_deg, refused, world
+from fidelity_scenes import euler_keyed
 
 
 def compared(obj, **kw):
