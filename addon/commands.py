@@ -149,9 +149,8 @@ def _render_request(args, obj, twins):
         frames = options.check_frame_range(int(keys[0]), int(keys[-1]))
     w, h = args.panel_size
     sc = bpy.context.scene
-    fps = args.fps if args.fps is not None else sc.render.fps / sc.render.fps_base
-    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, fps,
-                        f"{sc.name}: {obj.name}", None, False)
+    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, args.fps,
+                        f"{sc.name}: {obj.name}", None, False, sc)
 
 
 def cmd_render(args, folders):
@@ -200,7 +199,7 @@ def cmd_render(args, folders):
             say("composing")
             folders.make_parent(req.output)
             clip.compose(req.output, list(twins), clip_labels(obj), first, last, req.panel_width,
-                         req.panel_height, req.fps, req.title)
+                         req.panel_height, req.fps, req.title, fps_base=req.fps_base)
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None

@@ -13,7 +13,7 @@ import re
 
 __all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
            "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
-           "check_values", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
+           "check_values", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
 
 
 def _fmt(v):
@@ -114,6 +114,13 @@ def check_values(values, ranges=None, labels=None):
         out[name] = r.check(value, labels.get(name, r.label if r is not EASE else name.replace("_", " ").title())) \
             if r is not None else value
     return out
+
+
+def fps_pair(fps):
+    """Blender's ``(fps, fps_base)`` for a frame rate: 24 -> (24, 1.0), 29.97 -> (30, 1.001001...)."""
+    fps = FPS.check(fps)
+    whole = math.ceil(fps)
+    return whole, (1.0 if whole == fps else whole / fps)
 
 
 def check_frame_range(first, last, name="frames"):

@@ -30,12 +30,13 @@ TITLE_H = 40
 
 class ClipRequest:
     def __init__(self, output, frame_start, frame_end, engine="BLENDER_WORKBENCH", panel_width=480,
-                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25, speeds=None):
+                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25, speeds=None,
+                 fps_base=1.0):
         self.output = os.path.abspath(output)
         self.frame_start, self.frame_end = int(frame_start), int(frame_end)
         self.engine = eevee_id() if engine in ("BLENDER_EEVEE", "BLENDER_EEVEE_NEXT", "EEVEE") else engine
         self.panel_width, self.panel_height = int(panel_width), int(panel_height)
-        self.fps, self.title, self.panels = int(fps), title, panels
+        self.fps, self.fps_base, self.title, self.panels = int(fps), float(fps_base), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
         self.speeds = speeds          # kind -> {frame: °/frame} to print on each panel, or None
         # Where the panel sequences go: beside the clip (farm, --keep-panels), or a private
@@ -100,7 +101,7 @@ def prepare_panels(source, twins, req):
         sc.render.engine = req.engine
         sc.render.resolution_x, sc.render.resolution_y = req.panel_width, req.panel_height
         sc.render.resolution_percentage = 100
-        sc.render.fps, sc.render.fps_base = req.fps, 1.0
+        sc.render.fps, sc.render.fps_base = req.fps, req.fps_base
         sc.frame_start, sc.frame_end = req.frame_start, req.frame_end
         sc.view_settings.view_transform = "Standard"
         sh, src = sc.display.shading, source.display.shading
@@ -132,7 +133,7 @@ def render_chunk(scene, first, last):
 
 
 def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
-            root=None):
+            fps_base=1.0, root=None):
     """Lay the panel sequences (in ``root``, default ``<output>_panels``) out in a grid,
     label them, encode ``output`` (MP4).
 
@@ -156,7 +157,7 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
     sc = bpy.data.scenes.new(COMPOSE_SCENE)
     try:
         sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = width, height, 100
-        sc.render.fps, sc.render.fps_base = fps, 1.0
+        sc.render.fps, sc.render.fps_base = fps, fps_base
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
         strips = strips_of(sc)
@@ -243,5 +244,5 @@ def render_steps(source, twins, labels, req):
                                f"{req.speeds[kind][f]:5.2f} DEG/FRAME")
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title, req.panel_root)
+            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root)
     yield total, total, f"wrote {req.output}"

@@ -188,11 +188,12 @@ def test_render_keeps_what_it_did_not_make(scratch, tmp_path):
     (farm / "f_0001.png").write_bytes(b"a farm's frame")
     before = listing(str(tmp_path))
     r = cli("render", "--blend", str(d / COMPARED), "--frames", "1..2", "--panel-size", "32x18",
-            "--output", str(out), user=user)
+            "--fps", "29.97", "--output", str(out), user=user)
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip().splitlines()[-1] == str(out)
     assert listing(str(tmp_path)) == dict(before, **{os.path.join("shots", "clip.mp4"): out.stat().st_size})
-    assert bpy.data.movieclips.load(str(out)).frame_duration == 2
+    mc = bpy.data.movieclips.load(str(out))
+    assert mc.frame_duration == 2 and mc.fps == pytest.approx(29.97, abs=0.01)       # not clamped to 29
     refused(scratch, ["render", "--blend", "{d}/" + COMPARED, "--frames", "1..2", "--panel-size", "32x18",
                       "--output", str(out), "--keep-panels"], 1,
             f"qflight render: error: keeping the panels would replace the images in {farm}: move them away or "

@@ -56,6 +56,15 @@ def test_bad_frame_ranges(text, why):
         options.parse_frames(text)
 
 
+def test_fps_pair_is_blenders_fps_and_base():
+    for rate in (24, 25, 29.97, 23.976, 59.94, 1, 240, 12.5):
+        fps, base = options.fps_pair(rate)
+        assert isinstance(fps, int) and fps / base == pytest.approx(rate, rel=1e-12) and base >= 1.0
+    assert options.fps_pair(24.0) == (24, 1.0)
+    with pytest.raises(ValueError, match="Frame Rate 0 is out of range"):
+        options.fps_pair(0)
+
+
 def test_sizes_and_panels():
     assert options.parse_size("64x36") == (64, 36) and options.parse_size("480X270") == (480, 270)
     for text, why in (("0x0", "--panel-size 0x0: width 0 is out of range"),

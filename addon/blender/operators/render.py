@@ -45,16 +45,20 @@ def clip_labels(source):
             "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
 
 
-def clip_request(output, first, last, engine, width, height, fps, title, panels, keep_panels):
+def clip_request(output, first, last, engine, width, height, fps, title, panels, keep_panels, scene=None):
     """A :class:`~addon.render.clip.ClipRequest` with every number checked against
-    :mod:`addon.options` (raises ``ValueError`` naming the setting and its range)."""
+    :mod:`addon.options` (raises ``ValueError`` naming the setting and its range).
+    ``fps`` None: ``scene``'s own frame rate (fps / fps_base, e.g. 29.97)."""
     first, last = options.check_frame_range(first, last, "frame range")
     width, height = options.PANEL_SIZE.check(width, "Panel Width"), options.PANEL_SIZE.check(height, "Panel Height")
-    fps = options.FPS.check(fps, "Frame Rate")
+    if fps is None:
+        fps, fps_base = scene.render.fps, scene.render.fps_base
+    else:
+        fps, fps_base = options.fps_pair(options.FPS.check(fps, "Frame Rate"))
     if not str(output).strip():
         raise ValueError("Output: an empty path is no file name")
     return clip.ClipRequest(bpy.path.abspath(output), first, last, engine, width, height, fps, title,
-                            panels=panels, keep_panels=keep_panels)
+                            panels=panels, keep_panels=keep_panels, fps_base=fps_base)
 
 
 class QFLIGHT_OT_render_comparison(bpy.types.Operator):
@@ -116,10 +120,10 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
             first = first if is_set("frame_start") else int(frames[0])
             last = last if is_set("frame_end") else int(frames[-1])
         sc = context.scene
-        fps = self.fps if is_set("fps") else sc.render.fps / sc.render.fps_base
+        fps = self.fps if is_set("fps") else None
         panels = [k for k in compare.TWINS if k in self.panels]
         req = clip_request(self.filepath, first, last, self.engine, self.panel_width, self.panel_height, fps,
-                           f"{sc.name}: {src.name}", panels, self.keep_panels)
+                           f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
         req.validate(twins)
         if self.show_speed:
             req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)
