@@ -42,7 +42,10 @@ def _op(name, obj, **kw):
         try:
             return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
         except RuntimeError as exc:                  # an operator's ERROR report
-            raise CliError(str(exc).strip().splitlines()[0].removeprefix("Error: ")) from None
+            lines = str(exc).strip().splitlines() or [type(exc).__name__]
+            if "Traceback" in lines[0]:              # the operator itself failed: its last line says why
+                raise CliError(f"qflight.{name} failed: {lines[-1].strip()}") from None
+            raise CliError(lines[0].removeprefix("Error: ")) from None
 
 
 def check_blend(path, option="--blend"):
@@ -274,6 +277,9 @@ def run(args):
         msg = str(exc).strip().splitlines()[0].removeprefix("Error: ") if str(exc).strip() else type(exc).__name__
     except OSError as exc:
         msg = f"{exc.strerror or exc}: {exc.filename}" if exc.filename else str(exc)
+    except KeyboardInterrupt:                           # Ctrl-C: temporaries and new folders are gone
+        print(f"qflight {args.command}: cancelled; no output was replaced", file=sys.stderr)
+        return 130
     finally:
         addon.unregister()
     print(f"qflight {args.command}: error: {msg}", file=sys.stderr)

@@ -216,3 +216,24 @@ def test_save_replaces_the_named_file_only_and_metrics_dir_gets_files_inside(scr
     # missing folders are made for the output (and only then)
     r = cli("bake", "--blend", str(d / ORBIT), "--save", str(tmp_path / "new" / "deep" / "b.blend"), user=user)
     assert r.returncode == 0 and os.listdir(tmp_path / "new" / "deep") == ["b.blend"]
+
+
+def test_ctrl_c_during_a_render_leaves_the_old_clip(scratch, tmp_path):
+    import signal
+    if bpy.app.binary_path:
+        pytest.skip("Blender's own binary handles Ctrl-C itself")
+    d, user = scratch
+    out = tmp_path / "c.mp4"
+    out.write_bytes(b"the previous clip")
+    env = dict(os.environ, BLENDER_USER_RESOURCES=user)
+    p = subprocess.Popen([sys.executable, "-m", "addon.cli", "render", "--blend", str(d / COMPARED), "--frames",
+                          "1..400", "--panel-size", "32x18", "--output", str(out)], cwd=ROOT, env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in p.stdout:                        # interrupt once the first chunk has been rendered
+        if "[2/" in line:
+            p.send_signal(signal.SIGINT)
+            break
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 1 and "Traceback" not in err
+    assert err.strip().splitlines()[-1] == "qflight render: error: Comparison render interrupted; no output was replaced"
+    assert os.listdir(tmp_path) == ["c.mp4"] and out.read_bytes() == b"the previous clip"

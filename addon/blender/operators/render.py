@@ -149,6 +149,9 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, f"Rendering failed: {exc}")
             return {"CANCELLED"}
+        except KeyboardInterrupt:                     # Ctrl-C in a terminal: as Esc in the UI
+            self.report({"ERROR"}, "Comparison render interrupted; no output was replaced")
+            return {"CANCELLED"}
         finally:
             wm.progress_end()
             session.restore(req, ok)
