@@ -82,9 +82,11 @@ def _object(args):
     raise CliError("no object given and the scene has no camera: pass --object NAME")
 
 
-def save_blend(path, folders):
+def save_blend(path, folders=None):
     """Save the open file as ``path`` (checked), atomically; the open file keeps its own path."""
-    folders.make_parent(path)
+    path = _checked(files.check_output, path, "the .blend", (".blend",))
+    if folders is not None:
+        folders.make_parent(path)
     with files.atomic_path(path) as tmp:
         bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, check_existing=False)
     say(f"saved {path}")

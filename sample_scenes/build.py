@@ -16,6 +16,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import bpy  # noqa: E402
 
 import addon  # noqa: E402
+from addon.commands import save_blend  # noqa: E402
 from addon.samples.flights import FLIGHTS  # noqa: E402
 from addon.samples.scenes import build_sample  # noqa: E402
 
@@ -23,7 +24,6 @@ from addon.samples.scenes import build_sample  # noqa: E402
 def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
     out = os.path.abspath(args[0] if args else os.path.join("out", "samples"))
-    os.makedirs(out, exist_ok=True)
     addon.register()
     try:
         for name in FLIGHTS:
@@ -31,7 +31,7 @@ def main():
             scene, cam = build_sample(name, bpy.context.scene)
             scene.name = name
             path = os.path.join(out, f"{name}.blend")
-            bpy.ops.wm.save_as_mainfile(filepath=path)
+            save_blend(path)                     # atomic; never onto a folder
             print(f"{path}: {len(cam.qflight.keys)} key poses, frames {scene.frame_start}-{scene.frame_end}")
     finally:
         addon.unregister()
