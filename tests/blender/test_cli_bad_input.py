@@ -111,6 +111,19 @@ def test_bad_command_lines_are_refused_before_anything_runs(scratch, args, cmd, 
     refused(scratch, args, 2, f"qflight {cmd}: error: {message}")
 
 
+def test_help_documents_the_ranges_it_enforces(scratch):
+    """What --help says is accepted is what the parser accepts: the limit passes, one past it is refused."""
+    from addon import options
+    _, user = scratch
+    for cmd, option, r in (("bake", "--tolerance", options.TOLERANCE), ("bake", "--subframes", options.BAKE_SUBFRAMES),
+                           ("render", "--fps", options.FPS)):
+        assert r.accepted in " ".join(cli(cmd, "--help", user=user).stdout.split()), option
+        over = r.hi + 1
+        refused(scratch, [cmd, option, f"{over:g}"], 2,
+                f"qflight {cmd}: error: {option} {over:g} is out of range; accepted: {r.accepted}")
+    assert "-20..10" in " ".join(cli("render", "--help", user=user).stdout.split())
+
+
 # Need the file: refused with exit 1 before any long work, nothing written.
 NOT_BLEND = "qflight bake: error: --blend {d}/notes.txt: is not a .blend file"
 FILES = [
