@@ -87,6 +87,8 @@ RANGES = [
      "samples per frame"),
     (["bake", "--subframes", "100"], "bake", "--subframes 100 is out of range; accepted: whole numbers from 1 to 16 "
      "samples per frame"),
+    (["render", "--frames", "-20..10", "--fps", "-5"], "render",           # the frames parse, the fps does not
+     "--fps -5 is out of range; accepted: numbers from 1 to 240 frames per second"),
     (["render", "--frames", "10..-20"], "render", "--frames 10..-20 is empty: the end comes before the start"),
     (["render", "--frames", "-2000000..0"], "render", "--frames start -2000000 is out of range; accepted: whole "
      "numbers from -1048574 to 1048574"),
