@@ -124,6 +124,8 @@ def parser():
     mode.add_argument("--panel", choices=list(o.PANEL_NAMES), help="render only this panel's frames (a farm chunk)")
     mode.add_argument("--compose", action="store_true", help="only compose already rendered panels")
     mode.add_argument("--prepare", metavar="FILE.blend", help="save FILE with one scene per panel, for a farm")
+    r.add_argument("--job", metavar="FILE.yaml", help="with --prepare: also write FILE, an Open Job Description "
+                   "job that renders the prepared file's clip on a farm (openjd run FILE)")
     r.add_argument("--keep-panels", action="store_true", help="keep the panel images of a one-shot render "
                    "in OUTPUT_panels/ (refused if that would replace frames already there)")
     r.add_argument("--panels", type=_typed(o.parse_panels, "--panels"), metavar="LIST",
@@ -154,6 +156,8 @@ def check_command_line(args):
                                                ("--speed", args.speed)) if on]
         if farm and one_shot_only:
             raise CliError(f"{one_shot_only[0]} is for a one-shot render and cannot go with {farm}")
+        if args.job and not args.prepare:
+            raise CliError("--job needs --prepare FILE.blend: the job renders that prepared file")
 
 
 def main(argv=None):

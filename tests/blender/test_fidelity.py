@@ -132,6 +132,21 @@ def case_driver_on_quaternion(tmp):
                             "and move the key poses: remove or mute the driver first")
 
 
+def case_driven_delta(tmp):
+    obj = euler_keyed()
+    add_driver(obj, "delta_rotation_euler", 2, "frame * 0.01")
+    return Case(obj, refuse="a driver on delta_rotation_euler[2] of 'Obj' would override what the bake writes",
+                compare_warn=["the twins leave out the driver on delta_rotation_euler[2]"])
+
+
+def case_driver_over_location_keys(tmp):
+    obj = euler_keyed()
+    for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+        key(obj, "location", f, x, 0)
+    add_driver(obj, "location", 0, "frame * 0.1")                    # the driver wins, before and after
+    return Case(obj, warn=["the driver on location[0] overrides the baked location path"])
+
+
 def _to_nla(obj, path, values, index=-1):
     """Key ``path`` at KEYS into an action and push it into an NLA strip beneath."""
     for f, v in zip(KEYS, values):
@@ -164,6 +179,25 @@ def case_nla_rotation(tmp, blend="REPLACE"):
     return Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0]: the baked rotation replaces its "
                            "motion between key poses"],
                 compare_warn=["the twins replace the NLA rotation (rotation_euler[0])"])
+
+
+def case_nla_location_under_keys(tmp):
+    obj = case_nla_location(tmp).obj
+    for f, z in zip(KEYS, (0.0, 1.0, 3.0, 2.0)):
+        key(obj, "location", f, z, 2)
+    return Case(obj, relocated=True, warn=["the baked location path overrides location[0], location[1] "
+                                           "from NLA track 'Beneath'"])
+
+
+def case_nla_only(tmp):
+    obj = new_object("Obj")
+    _to_nla(obj, "rotation_euler", [[math.radians(a) for a in e] for e in EULERS])
+    strip = obj.animation_data.nla_tracks[0].strips[0]
+    strip.frame_start = 5.0                      # moved: its keys are at 5, 16, 29, 44 in the scene
+    obj.animation_data.nla_tracks[0].strips[0].scale = 1.0
+    case = Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0], rotation_euler[1], rotation_euler[2]"])
+    case.key_times = [5.0, 16.0, 29.0, 44.0]
+    return case
 
 
 def case_partial(tmp):
@@ -290,7 +324,9 @@ CASES = {**{f"euler_{o}": case_euler(o) for o in ("XYZ", "XZY", "YXZ", "YZX", "Z
          "axis_angle": case_axis_angle, "quaternion": case_quaternion, "euler_delta": case_euler_delta,
          "quaternion_delta": case_quaternion_delta, "driver": case_driver,
          "driver_on_quaternion": case_driver_on_quaternion, "nla_location": case_nla_location,
-         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"),
+         "nla_rotation": case_nla_rotation, "nla_rotation_blended": lambda tmp: case_nla_rotation(tmp, "ADD"), "nla_only": case_nla_only,
+         "nla_location_under_keys": case_nla_location_under_keys, "driven_delta": case_driven_delta,
+         "driver_over_location_keys": case_driver_over_location_keys,
          "partial_keys": case_partial, "static_channels": case_static, "parent": case_parent,
          "track_to": case_track("TRACK_TO"), "damped_track": case_track("DAMPED_TRACK"),
          "fractional_keys": case_fractional, "negative_keys": case_negative, "fps_29_97": case_fps_2997,
@@ -314,13 +350,22 @@ def world(obj, times):
     return out
 
 
+def angle_deg(p, q):
+    """Angle of the rotation between quaternions p and q (mathutils), in [0, 180]."""
+    a = math.degrees(p.rotation_difference(q).angle) % 360.0
+    return min(a, 360.0 - a)
+
+
 def rotation_error_deg(a, b):
-    return max(math.degrees(x.to_quaternion().rotation_difference(y.to_quaternion()).angle) % 360.0
-               for x, y in zip(a, b))
+    return max(angle_deg(x.to_quaternion(), y.to_quaternion()) for x, y in zip(a, b))
 
 
 def location_error(a, b):
     return max((x.translation - y.translation).length for x, y in zip(a, b))
+
+
+def scale_error(a, b):
+    return max((x.to_scale() - y.to_scale()).length for x, y in zip(a, b))
 
 
 def state(obj):
@@ -382,7 +427,10 @@ def test_fidelity(registered, name, tmp_path, capfd):
         return
 
     capfd.readouterr()
+    sc = bpy.context.scene
+    sc.frame_set(7, subframe=0.25)
     assert run("capture_keys", obj) == {"FINISHED"}
+    assert (sc.frame_current, sc.frame_subframe) == (7, 0.25)         # the frame is put back
     assert_said(capfd.readouterr().out, case.capture_warn)
     assert [p.frame for p in obj.qflight.keys] == pytest.approx(times, abs=0)
     before = state(obj)                          # capture wrote the key poses, nothing else
@@ -396,6 +444,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert obj.qflight.is_baked
         assert rotation_error_deg(world(obj, times), at_keys) < ROT_TOL_DEG
         assert location_error(world(obj, times), at_keys) < LOC_TOL
+        assert scale_error(world(obj, frames), at_frames) < 1e-6
         if not case.relocated:
             assert location_error(world(obj, frames), at_frames) < 1e-5
         for o in case.others:
@@ -413,9 +462,34 @@ def test_fidelity(registered, name, tmp_path, capfd):
         got = world(twin, times)
         assert rotation_error_deg(got, at_keys) < ROT_TOL_DEG, kind
         assert location_error(got, at_keys) < LOC_TOL, kind
+        assert scale_error(got, at_keys) < 1e-6, kind
         assert twin.hide_render and twin.data == obj.data
         assert len(twin.constraints) == len(obj.constraints) and twin.parent == obj.parent
     assert state(obj) == before                  # Compare changed nothing of the user's
     assert world(obj, frames) == at_frames
+    for o in case.others:
+        assert world(o, frames) == others[o.name], f"{o.name} moved"
     assert run("remove_comparison", obj) == {"FINISHED"}
     assert not compare.twins_of(obj.name) and state(obj) == before
+
+
+def test_key_poses_moved_by_hand_get_their_path_and_restore_puts_the_static_location_back(registered):
+    obj = euler_keyed()                          # location static at (1, -2, 3)
+    obj.delta_location = (0.0, 0.0, 1.0)
+    run("capture_keys", obj)
+    before, frames = state(obj), frames_around(KEYS)
+    at_frames = world(obj, frames)
+    moved = [(5.0, 0.0, 0.0), (0.0, 5.0, 0.0), (0.0, 0.0, 5.0), (5.0, 5.0, 5.0)]
+    for pose, loc in zip(obj.qflight.keys, moved):
+        pose.location = loc                      # the user asks for a location path
+    assert run("bake", obj) == {"FINISHED"}
+    assert location_error(world(obj, KEYS), [Matrix.Translation(v) for v in moved]) < LOC_TOL
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert state(obj) == before and world(obj, frames) == at_frames
+    assert run("bake", obj) == {"FINISHED"}
+    for pose in obj.qflight.keys:
+        pose.location = (1.0, -2.0, 4.0)         # back where the object stands: no path any more
+    assert run("bake", obj) == {"FINISHED"}
+    assert location_error(world(obj, frames), at_frames) < 1e-6
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert state(obj) == before and world(obj, frames) == at_frames

@@ -19,6 +19,11 @@ def draw(obj):
     return draw_panel(QFLIGHT_PT_flight, obj)
 
 
+def text(items):
+    """What the user reads in ``items`` (labels), wrapped lines joined again."""
+    return " ".join(i.text for i in items if i.kind == "label")
+
+
 def enabled(tab, idname):
     (item, *rest) = tab.operators()[idname]
     return item.enabled
@@ -42,8 +47,8 @@ def test_camera_without_keys(registered):
     assert "Key Poses (0)" in labels and "No key poses yet" in labels
     assert not enabled(tab, "qflight.bake") and not enabled(tab, "qflight.restore_keys")
     assert not enabled(tab, "qflight.remove_key") and not enabled(tab, "qflight.render_comparison")
+    assert not enabled(tab, "qflight.compare") and "Compare needs two or more key poses" in labels
     assert enabled(tab, "qflight.capture_keys") and enabled(tab, "qflight.add_key")
-    assert "Compare to see Blender's interpolation beside SLERP and SQUAD" in labels
     assert [i for i in tab.items if i.alert] == []
     # the settings a bake uses, under their names; Tolerance says it is in degrees
     props = tab.props()
@@ -66,6 +71,8 @@ def test_key_poses_listed_with_frames_and_locations(registered):
         bpy.context.scene.frame_set(int(f))
         assert i.text == "({:.2f}, {:.2f}, {:.2f})".format(*cam.matrix_world.translation)
     assert enabled(tab, "qflight.bake") and not enabled(tab, "qflight.restore_keys")
+    assert enabled(tab, "qflight.compare") and not enabled(tab, "qflight.render_comparison")
+    assert "Compare to see Blender's interpolation beside SLERP and SQUAD" in text(tab.items)
     assert "No key poses yet" not in tab.labels()
     assert tab.operators()["qflight.add_key"][1].props.values == {"source": "VIEW"}
     # Constant Speed shows its ease settings; a tolerance shows the location tolerance
@@ -108,22 +115,24 @@ def test_compared_table_and_verdicts_parsed_once(registered, monkeypatch):
         assert labels[i + 1] == f"{m['peak_speed_deg_per_frame']:.2f}"
         assert labels[i + 2] == f"{m['max_key_velocity_jump_deg_per_frame']:.2f}"
         assert labels[i + 3] == (str(m["gimbal_frame_count"]) if kind == "EULER" else "–")
-        assert m["verdict"] in labels
+        assert m["verdict"] in text(tab.items)
     assert enabled(tab, "qflight.render_comparison") and enabled(tab, "qflight.export_metrics")
+    (remove,) = tab.operators()["qflight.remove_comparison"]
+    assert remove.enabled and remove.props.values == {"only_active": True}
     # a new comparison is shown at once
     assert run("compare", cam, euler_order="ZYX") == {"FINISHED"}
     new = json.loads(cam.qflight.comparison)
     calls.clear()
-    labels = draw(cam).labels()
-    assert len(calls) == 1 and new["twins"]["EULER"]["verdict"] in labels
+    tab = draw(cam)
+    assert len(calls) == 1 and new["twins"]["EULER"]["verdict"] in text(tab.items)
 
 
 def test_unreadable_comparison_says_so(registered):
     cam = camera()
     cam.qflight.comparison = "{not json"
     tab = draw(cam)
-    (problem,) = [i for i in tab.items if i.alert]
-    assert problem.text.startswith("The stored comparison cannot be read") and "Compare again" in problem.text
+    problem = text(i for i in tab.items if i.alert)
+    assert problem.startswith("The stored comparison cannot be read") and problem.endswith("run Compare again")
 
 
 def middle_angles(cam):
@@ -142,9 +151,8 @@ def test_gimbal_warning_read_once_and_follows_the_keys(registered, monkeypatch):
     for _ in range(3):
         draw(cam)
     assert len(calls) == 1                              # F-curves read once, not per redraw
-    alerts = [i.text for i in tab.items if i.alert]
-    assert alerts == ["Euler XYZ: the Y angle reaches gimbal lock (±90°)",
-                      "Compare shows what it does to the camera"]
+    alerts = text(i for i in tab.items if i.alert)
+    assert alerts == "Euler XYZ: the Y angle reaches gimbal lock (±90°) Compare shows what it does to the camera"
     # re-key clear of the lock and capture again: the warning goes
     for fc in fcurves.object_fcurves(cam):
         if fc.data_path == "rotation_euler" and fc.array_index == 1:
@@ -166,9 +174,14 @@ def test_linked_object_is_refused_with_the_reason(registered, tmp_path):
     bpy.context.scene.collection.objects.link(linked)
     assert linked.library is not None
     tab = draw(linked)
-    assert tab.labels() == ["'LinkedCam' is linked from props.blend",
-                            "Make it local or add a library override to fly it"]
+    assert tab.labels() == ["'LinkedCam' is linked from props.blend", "Make it local to fly it"]
     assert not tab.operators() and not tab.props()
+    # a library override cannot be baked either (the bake refuses it): said the same way
+    override = linked.override_create()
+    assert override.override_library is not None and override.library is None
+    tab = draw(override)
+    assert tab.labels() == ["'LinkedCam' is a library override", "Make it local to fly it"]
+    assert not tab.operators()
 
 
 def test_armature_says_bones_are_not_supported(registered):
@@ -224,3 +237,24 @@ def test_every_setting_and_operator_has_a_description(registered):
             if p.type == "FLOAT" and p.subtype == "ANGLE" and p.identifier.endswith("_deg"):
                 missing.append(f"{cls.__name__}.{p.identifier} (ANGLE is radians, the name says degrees)")
     assert not missing, "\n".join(missing)
+
+
+def test_transform_stack_refusal_and_warnings(registered):
+    cam = keyed_camera(mode="XYZ")
+    assert run("capture_keys", cam) == {"FINISHED"}
+    c = cam.constraints.new("TRACK_TO")
+    tab = draw(cam)
+    info = [i for i in tab.items if i.layout.kind == "box" and i.icon == "INFO"]
+    assert "constraints override the baked rotation: " + c.name in text(tab.items) and info
+    assert enabled(tab, "qflight.bake") and enabled(tab, "qflight.compare")
+    # a driver on the Euler delta: the bake and Compare refuse, and the tab says why first
+    cam.driver_add("delta_rotation_euler", 0)
+    with pytest.raises(RuntimeError) as refused:
+        run("bake", cam)
+    said = str(refused.value).strip().removeprefix("Error: ")
+    assert "driver" in said
+    tab = draw(cam)
+    assert text(i for i in tab.items if i.alert).startswith(said)     # the operator's own sentence
+    assert not enabled(tab, "qflight.bake") and not enabled(tab, "qflight.compare")
+    cam.animation_data.drivers.remove(cam.animation_data.drivers[0])
+    assert enabled(draw(cam), "qflight.bake")

@@ -28,6 +28,7 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
 
     # Numeric limits are soft here: execute refuses a script's out-of-range value.
     method: bake_setting("method", operator=True)
+    clamp: bake_setting("clamp", operator=True)
     timing: bake_setting("timing", operator=True)
     tolerance_deg: bake_setting("tolerance_deg", operator=True)
     subframes: bake_setting("subframes", operator=True)
