@@ -58,4 +58,5 @@ def compose_prepared(output, frame_start=None, frame_end=None):
         raise ValueError(f"the frame range {first}-{last} is empty")
     title = f"{home.name if home else sc.name}: {source.name}"
     return clip.compose(bpy.path.abspath(output), list(scenes), clip_labels(source), first, last,
-                        sc.render.resolution_x, sc.render.resolution_y, sc.render.fps, title)
+                        sc.render.resolution_x, sc.render.resolution_y, sc.render.fps, title,
+                        fps_base=sc.render.fps_base)

@@ -99,8 +99,8 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
     compared = str(tmp_path / "compared.blend")
     bpy.ops.wm.save_as_mainfile(filepath=compared, copy=True)
     one = str(tmp_path / "one.mp4")
-    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH, use_key_range=False,
-               frame_start=FRAMES[0], frame_end=FRAMES[1], use_scene_fps=False, fps=24) == {"FINISHED"}
+    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH,
+               frame_start=FRAMES[0], frame_end=FRAMES[1], fps=24) == {"FINISHED"}
 
     shots = tmp_path / "shots"
     shots.mkdir()
