@@ -42,7 +42,10 @@ def _op(name, obj, **kw):
         try:
             return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
         except RuntimeError as exc:                  # an operator's ERROR report
-            raise CliError(str(exc).strip().splitlines()[0].removeprefix("Error: ")) from None
+            lines = str(exc).strip().splitlines() or [type(exc).__name__]
+            if "Traceback" in lines[0]:              # the operator itself failed: its last line says why
+                raise CliError(f"qflight.{name} failed: {lines[-1].strip()}") from None
+            raise CliError(lines[0].removeprefix("Error: ")) from None
 
 
 def check_blend(path, option="--blend"):
@@ -79,9 +82,11 @@ def _object(args):
     raise CliError("no object given and the scene has no camera: pass --object NAME")
 
 
-def save_blend(path, folders):
+def save_blend(path, folders=None):
     """Save the open file as ``path`` (checked), atomically; the open file keeps its own path."""
-    folders.make_parent(path)
+    path = _checked(files.check_output, path, "the .blend", (".blend",))
+    if folders is not None:
+        folders.make_parent(path)
     with files.atomic_path(path) as tmp:
         bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, check_existing=False)
     say(f"saved {path}")
@@ -149,9 +154,8 @@ def _render_request(args, obj, twins):
         frames = options.check_frame_range(int(keys[0]), int(keys[-1]))
     w, h = args.panel_size
     sc = bpy.context.scene
-    fps = args.fps if args.fps is not None else sc.render.fps / sc.render.fps_base
-    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, fps,
-                        f"{sc.name}: {obj.name}", None, False)
+    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, args.fps,
+                        f"{sc.name}: {obj.name}", None, False, sc)
 
 
 def cmd_render(args, folders):
@@ -203,7 +207,7 @@ def cmd_render(args, folders):
             say("composing")
             folders.make_parent(req.output)
             clip.compose(req.output, list(twins), clip_labels(obj), first, last, req.panel_width,
-                         req.panel_height, req.fps, req.title)
+                         req.panel_height, req.fps, req.title, fps_base=req.fps_base)
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None
@@ -287,6 +291,9 @@ def run(args):
         msg = str(exc).strip().splitlines()[0].removeprefix("Error: ") if str(exc).strip() else type(exc).__name__
     except OSError as exc:
         msg = f"{exc.strerror or exc}: {exc.filename}" if exc.filename else str(exc)
+    except KeyboardInterrupt:                           # Ctrl-C: temporaries and new folders are gone
+        print(f"qflight {args.command}: cancelled; no output was replaced", file=sys.stderr)
+        return 130
     finally:
         addon.unregister()
     print(f"qflight {args.command}: error: {msg}", file=sys.stderr)

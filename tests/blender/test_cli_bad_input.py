@@ -87,6 +87,8 @@ RANGES = [
      "samples per frame"),
     (["bake", "--subframes", "100"], "bake", "--subframes 100 is out of range; accepted: whole numbers from 1 to 16 "
      "samples per frame"),
+    (["render", "--frames", "-20..10", "--fps", "-5"], "render",           # the frames parse, the fps does not
+     "--fps -5 is out of range; accepted: numbers from 1 to 240 frames per second"),
     (["render", "--frames", "10..-20"], "render", "--frames 10..-20 is empty: the end comes before the start"),
     (["render", "--frames", "-2000000..0"], "render", "--frames start -2000000 is out of range; accepted: whole "
      "numbers from -1048574 to 1048574"),
@@ -109,6 +111,19 @@ RANGES = [
 @pytest.mark.parametrize("args, cmd, message", RANGES, ids=[" ".join(a) for a, _, _ in RANGES])
 def test_bad_command_lines_are_refused_before_anything_runs(scratch, args, cmd, message):
     refused(scratch, args, 2, f"qflight {cmd}: error: {message}")
+
+
+def test_help_documents_the_ranges_it_enforces(scratch):
+    """What --help says is accepted is what the parser accepts: the limit passes, one past it is refused."""
+    from addon import options
+    _, user = scratch
+    for cmd, option, r in (("bake", "--tolerance", options.TOLERANCE), ("bake", "--subframes", options.BAKE_SUBFRAMES),
+                           ("render", "--fps", options.FPS)):
+        assert r.accepted in " ".join(cli(cmd, "--help", user=user).stdout.split()), option
+        over = r.hi + 1
+        refused(scratch, [cmd, option, f"{over:g}"], 2,
+                f"qflight {cmd}: error: {option} {over:g} is out of range; accepted: {r.accepted}")
+    assert "-20..10" in " ".join(cli("render", "--help", user=user).stdout.split())
 
 
 # Need the file: refused with exit 1 before any long work, nothing written.
@@ -188,11 +203,12 @@ def test_render_keeps_what_it_did_not_make(scratch, tmp_path):
     (farm / "f_0001.png").write_bytes(b"a farm's frame")
     before = listing(str(tmp_path))
     r = cli("render", "--blend", str(d / COMPARED), "--frames", "1..2", "--panel-size", "32x18",
-            "--output", str(out), user=user)
+            "--fps", "29.97", "--output", str(out), user=user)
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip().splitlines()[-1] == str(out)
     assert listing(str(tmp_path)) == dict(before, **{os.path.join("shots", "clip.mp4"): out.stat().st_size})
-    assert bpy.data.movieclips.load(str(out)).frame_duration == 2
+    mc = bpy.data.movieclips.load(str(out))
+    assert mc.frame_duration == 2 and mc.fps == pytest.approx(29.97, abs=0.01)       # not clamped to 29
     refused(scratch, ["render", "--blend", "{d}/" + COMPARED, "--frames", "1..2", "--panel-size", "32x18",
                       "--output", str(out), "--keep-panels"], 1,
             f"qflight render: error: keeping the panels would replace the images in {farm}: move them away or "
@@ -215,3 +231,24 @@ def test_save_replaces_the_named_file_only_and_metrics_dir_gets_files_inside(scr
     # missing folders are made for the output (and only then)
     r = cli("bake", "--blend", str(d / ORBIT), "--save", str(tmp_path / "new" / "deep" / "b.blend"), user=user)
     assert r.returncode == 0 and os.listdir(tmp_path / "new" / "deep") == ["b.blend"]
+
+
+def test_ctrl_c_during_a_render_leaves_the_old_clip(scratch, tmp_path):
+    import signal
+    if bpy.app.binary_path:
+        pytest.skip("Blender's own binary handles Ctrl-C itself")
+    d, user = scratch
+    out = tmp_path / "c.mp4"
+    out.write_bytes(b"the previous clip")
+    env = dict(os.environ, BLENDER_USER_RESOURCES=user)
+    p = subprocess.Popen([sys.executable, "-m", "addon.cli", "render", "--blend", str(d / COMPARED), "--frames",
+                          "1..400", "--panel-size", "32x18", "--output", str(out)], cwd=ROOT, env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in p.stdout:                        # interrupt once the first chunk has been rendered
+        if "[2/" in line:
+            p.send_signal(signal.SIGINT)
+            break
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 1 and "Traceback" not in err
+    assert err.strip().splitlines()[-1] == "qflight render: error: Comparison render interrupted; no output was replaced"
+    assert os.listdir(tmp_path) == ["c.mp4"] and out.read_bytes() == b"the previous clip"
