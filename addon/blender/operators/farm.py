@@ -1,0 +1,35 @@
+"""qflight.compose_prepared: the clip of a prepared file whose panels a farm rendered."""
+
+import bpy
+
+from ... import options
+from .. import farm
+
+__all__ = ["QFLIGHT_OT_compose_prepared"]
+
+
+class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
+    """Compose the panel images a farm rendered from this prepared file's "QF Panel" scenes into the comparison MP4"""
+    bl_idname = "qflight.compose_prepared"
+    bl_label = "Compose Farm Clip"
+    bl_options = {"REGISTER"}
+
+    filepath: bpy.props.StringProperty(
+        name="Output", subtype="FILE_PATH", default="//comparison.mp4",
+        description="The clip to write; its panel images are read from <output>_panels beside it")
+    # Unless set, the frame range is the one the panels were prepared for.
+    frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="Start", default=1, description="First frame (unset: the prepared range's first)"))
+    frame_end: bpy.props.IntProperty(**options.FRAME.op_prop(
+        name="End", default=250, description="Last frame (unset: the prepared range's last)"))
+
+    def execute(self, context):
+        try:
+            given = self.properties.is_property_set
+            out = farm.compose_prepared(self.filepath, self.frame_start if given("frame_start") else None,
+                                        self.frame_end if given("frame_end") else None)
+        except (ValueError, RuntimeError, OSError) as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Wrote {out}")
+        return {"FINISHED"}
