@@ -30,7 +30,6 @@ assert {i[0] for i in LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location
 
 
 # The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
-# The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
 # Numeric limits come from addon.options (the ranges the CLI uses too): hard limits on
 # the Flight tab's fields, soft limits on the operator, whose execute refuses a
 # script's out-of-range value with a report instead of clamping it.
