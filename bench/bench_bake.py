@@ -132,6 +132,9 @@ def main():
                          len(fit_keys(curve, tol, keyed)[0]))
         t_bake = {m: median(lambda m=m: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
                                             location_interpolation=m)) for m in ("SMOOTH", "LINEAR")}
+        # the whole bake and its measuring part, timed alternately (their ratio is robust)
+        t_meas_p, t_bake_p, _ = paired(lambda: br.measure_error_deg(bare_obj, tc, qc),
+                                       lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
         keys = s.last_keys
 
         def restore():
@@ -174,6 +177,8 @@ def main():
               f"handles, write) {t_keying * 1e3:6.1f} ms: {r_keying:4.2f}x (median of paired ratios; target <= 1.5x)")
         print(f"  measuring Blender's evaluation at {len(tc):,} check times x 4 channels {t_measure * 1e3:6.1f} ms "
               f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms)")
+        print(f"  timed alternately: the whole dense qflight.bake {t_bake_p * 1e3:6.1f} ms, of which measuring "
+              f"{t_meas_p * 1e3:6.1f} ms")
         for tol, (secs, nk) in fits.items():
             print(f"  sparse selection of the 10,000 frames at {tol} deg: {secs * 1e3:6.1f} ms, {nk} keys "
                   f"(target < 150 ms)")
