@@ -139,6 +139,10 @@ def main():
     for name, span, k, tol, ours, dec, lin in rows:
         print(f"| {name} | {span} | {k} | {tol}° | {ours[0]} ({ours[1]:.4f}°) | {dec[0]} ({dec[1]:.4f}°) "
               f"| {lin[0]} ({lin[1]:.4f}°) | {ours[0] / dec[0]:.2f} | {ours[0] / lin[0]:.3f} |")
+    print("\n| flight | tolerance | ours: whole sparse bake | Decimate: one call | LINEAR: the selection |")
+    print("|---|---|---|---|---|")
+    for name, span, k, tol, ours, dec, lin in rows:
+        print(f"| {name} | {tol}° | {ours[3] * 1e3:.0f} ms | {dec[2] * 1e3:.0f} ms | {lin[2] * 1e3:.0f} ms |")
     addon.unregister()
 
 

@@ -18,9 +18,7 @@ written curves with Blender's own ``fcurve.evaluate`` in the end.
 
 import numpy as np
 
-from .rotation import angle_between
-
-__all__ = ["BezierKeys", "bezier_keys", "evaluate", "segment_values", "span_error_deg"]
+__all__ = ["BezierKeys", "bezier_keys", "evaluate", "segment_values"]
 
 
 def _f32(a):
@@ -115,11 +113,3 @@ def evaluate(keys, t):
     j = np.clip(np.searchsorted(x, t, side="right") - 1, 0, len(x) - 2)
     return segment_values((x[j], keys.rx[j], keys.lx[j + 1], x[j + 1]),
                           (keys.y[j], keys.ry[j], keys.ly[j + 1], keys.y[j + 1]), t)
-
-
-def span_error_deg(values, exact):
-    """Largest rotation angle (degrees) between held values (m, 4), normalized as Blender
-    does, and the exact unit quaternions (m, 4); 0 for no samples."""
-    if len(exact) == 0:
-        return 0.0
-    return float(np.degrees(angle_between(values, exact).max()))
