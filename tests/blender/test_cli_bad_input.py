@@ -149,6 +149,8 @@ FILES = [
      "qflight report: error: --output {d}/notes.txt: is a file, not a folder", None),
     ("missing clip", ["report", "--blend", "{d}/" + COMPARED, "--output", "{d}/rep", "--clip", "{d}/none.mp4"],
      "qflight report: error: --clip {d}/none.mp4: no such file", None),
+    ("text as clip", ["report", "--blend", "{d}/" + COMPARED, "--output", "{d}/rep", "--clip", "{d}/notes.txt"],
+     "qflight report: error: --clip {d}/notes.txt: must be the comparison clip, an .mp4", None),
     ("no such object", ["compare", "--blend", "{d}/" + ORBIT, "--object", "Nope"], None, None),
     ("render before compare", ["render", "--blend", "{d}/" + ORBIT, "--frames=-20..10", "--output", "{d}/new/c.mp4"],
      "qflight render: error: 'Camera' has no comparison twins: run `compare` first", None),
