@@ -105,12 +105,17 @@ RANGES = [
     (["samples", "list", "orbit"], "samples", "samples list takes no NAME and no --output (use samples build NAME "
      "--output F.blend)"),
     (["bake", "--method", "LERP"], "bake", "argument --method: invalid choice: 'LERP' (choose from 'SLERP', 'SQUAD')"),
+    (["bake", "--tolerance"], "bake", "argument --tolerance: expected one argument"),
+    (["bake", "--foo"], None, "unrecognized arguments: --foo"),
+    (["fly"], None, "argument command: invalid choice: 'fly' (choose from 'samples', 'bake', 'compare', 'render', "
+     "'report', 'demo')"),
+    ([], None, "the following arguments are required: command"),
 ]
 
 
-@pytest.mark.parametrize("args, cmd, message", RANGES, ids=[" ".join(a) for a, _, _ in RANGES])
+@pytest.mark.parametrize("args, cmd, message", RANGES, ids=[" ".join(a) or "nothing" for a, _, _ in RANGES])
 def test_bad_command_lines_are_refused_before_anything_runs(scratch, args, cmd, message):
-    refused(scratch, args, 2, f"qflight {cmd}: error: {message}")
+    refused(scratch, args, 2, f"qflight{' ' + cmd if cmd else ''}: error: {message}")
 
 
 def test_help_documents_the_ranges_it_enforces(scratch):
