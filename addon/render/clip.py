@@ -4,7 +4,13 @@ Farm-friendly by construction: :func:`prepare_panels` adds one scene per twin ("
 Panel Euler", ...) whose camera, resolution, engine and output path are set, so any
 chunk of any panel renders with plain ``blender -b file.blend -S "QF Panel Euler"
 -s 1 -e 50 -a`` on a machine without Quaternion Flight; :func:`compose` then
-lays the sequences out in a grid with labels and a title and encodes the MP4.
+lays the sequences out in a grid (:mod:`.layout`) with a caption band under each
+picture, the frame number and timecode, and optionally each twin's live speed and a
+speed trace with a moving cursor, all as sequencer strips (text, image and a keyed
+cursor), and encodes the MP4 at the scene's frame rate (``fps / fps_base``).
+
+Any frame range works, frame 0 and negative frames included: Blender clamps a scene's
+``frame_start`` at 0, so frames below 0 are rendered one still at a time.
 
 Work is a generator of steps (:func:`render_steps`), so the headless operator runs
 it to the end while the UI one runs a step per timer tick and stops on Esc; either
@@ -15,26 +21,27 @@ import os
 
 import bpy
 
-from .vse import add_text, eevee_id, set_mp4, set_png, strips_of
+from .layout import Layout, grid
+from .vse import add_image, add_text, eevee_id, set_mp4, set_png, strips_of
 
-__all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "prepare_panels", "remove_panels",
-           "compose", "render_steps", "Session", "grid"]
+__all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
+           "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
 
 PANEL_PREFIX = "QF Panel "
 COMPOSE_SCENE = "QF Compose"
-TITLE_H = 40
 
 
 class ClipRequest:
     def __init__(self, output, frame_start, frame_end, engine="BLENDER_WORKBENCH", panel_width=480,
-                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25, speeds=None):
+                 panel_height=270, fps=24, title="", panels=None, keep_panels=False, chunk=25, speeds=None,
+                 fps_base=1.0):
         self.output = os.path.abspath(output)
         self.frame_start, self.frame_end = int(frame_start), int(frame_end)
         self.engine = eevee_id() if engine in ("BLENDER_EEVEE", "BLENDER_EEVEE_NEXT", "EEVEE") else engine
         self.panel_width, self.panel_height = int(panel_width), int(panel_height)
-        self.fps, self.title, self.panels = int(fps), title, panels
+        self.fps, self.fps_base, self.title, self.panels = int(fps), float(fps_base), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
-        self.speeds = speeds          # kind -> {frame: °/frame} to print on each panel, or None
+        self.speeds = speeds          # (frames (n,), kind -> (n,) °/frame) to show per panel, or None
 
     def validate(self, twins):
         if not twins:
@@ -44,6 +51,9 @@ class ClipRequest:
             if unknown or not 2 <= len(self.panels) <= 4:
                 raise ValueError(f"panels must be 2 to 4 of {', '.join(k.lower() for k in twins)}, "
                                  f"got {', '.join(p.lower() for p in self.panels) or 'none'}")
+        if not (1 <= self.fps <= 1000 and self.fps_base > 0):
+            raise ValueError(f"frame rate {self.fps}/{self.fps_base:g} is not a frame rate: fps 1 to 1000, "
+                             "fps_base above 0")
         if self.frame_end < self.frame_start:
             raise ValueError(f"the frame range {self.frame_start}-{self.frame_end} is empty")
         if self.panel_width % 2 or self.panel_height % 2 or self.panel_width < 16 or self.panel_height < 16:
@@ -67,9 +77,18 @@ def panel_dir(output, kind):
     return os.path.join(base + "_panels", kind.lower())
 
 
-def grid(n):
-    """(columns, rows) for n panels: 2 side by side, 3-4 as 2×2."""
-    return (n, 1) if n <= 2 else (2, 2)
+def frame_file(frame):
+    """File name of one panel image, as Blender names animation frames (``f_-0003.png``)."""
+    return f"f_{frame:04d}.png" if frame >= 0 else f"f_-{-frame:04d}.png"
+
+
+def panel_file(output, kind, frame):
+    return os.path.join(panel_dir(output, kind), frame_file(frame))
+
+
+def timecode(frame, fps, fps_base=1.0):
+    """Blender's own SMPTE timecode of a scene frame (what its timeline shows)."""
+    return bpy.utils.smpte_from_frame(frame, fps=fps, fps_base=fps_base)
 
 
 def prepare_panels(source, twins, req):
@@ -90,8 +109,8 @@ def prepare_panels(source, twins, req):
         sc.render.engine = req.engine
         sc.render.resolution_x, sc.render.resolution_y = req.panel_width, req.panel_height
         sc.render.resolution_percentage = 100
-        sc.render.fps, sc.render.fps_base = req.fps, 1.0
-        sc.frame_start, sc.frame_end = req.frame_start, req.frame_end
+        sc.render.fps, sc.render.fps_base = req.fps, req.fps_base
+        sc.frame_start, sc.frame_end = max(req.frame_start, 0), max(req.frame_end, 0)
         sc.view_settings.view_transform = "Standard"
         sh, src = sc.display.shading, source.display.shading
         sh.light, sh.color_type = src.light, src.color_type
@@ -113,67 +132,126 @@ def remove_panels():
 
 
 def render_chunk(scene, first, last):
-    """Render frames first..last of one panel scene (as a farm worker's ``-a`` would)."""
-    keep = scene.frame_start, scene.frame_end
-    scene.frame_start, scene.frame_end = first, last
-    try:
-        bpy.ops.render.render(animation=True, scene=scene.name)
-    finally:
-        scene.frame_start, scene.frame_end = keep
+    """Render frames first..last of one panel scene (as a farm worker's ``-a`` would).
 
-
-def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title=""):
-    """Lay the panel sequences out in a grid, label them, encode ``output`` (MP4).
-
-    The clip is written under a temporary name and renamed at the end, so a failed
-    encode never leaves a half-written file under the final name.
+    Frames below 0 (which a scene's range cannot hold) are rendered as stills, one at
+    a time, with the panel scene made the window's scene for the call (a still of a
+    scene that is not the window's ignores its current frame).
     """
-    n = frame_end - frame_start + 1
+    keep = scene.frame_start, scene.frame_end, scene.render.filepath, scene.frame_current
+    folder = os.path.dirname(bpy.path.abspath(keep[2]))
+    try:
+        if first < 0:
+            window = bpy.context.window
+            if window is None:
+                raise ValueError(f"frames below 0 ({first}) need a window to render in")
+            shown = window.scene
+            window.scene = scene
+            try:
+                for f in range(first, min(last, -1) + 1):
+                    scene.frame_set(f)
+                    scene.render.filepath = os.path.join(folder, os.path.splitext(frame_file(f))[0])
+                    bpy.ops.render.render(write_still=True, scene=scene.name)
+            finally:
+                window.scene = shown
+            scene.render.filepath = keep[2]
+        if last >= 0:
+            scene.frame_start, scene.frame_end = max(first, 0), last
+            bpy.ops.render.render(animation=True, scene=scene.name)
+    finally:
+        scene.frame_start, scene.frame_end, scene.render.filepath = keep[:3]
+        scene.frame_set(keep[3])
+
+
+def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
+            fps_base=1.0, speeds=None):
+    """Lay the panel sequences out (:class:`~.layout.Layout`), caption them, encode ``output`` (MP4).
+
+    ``speeds``: ``(frames, dict kind -> (n,) °/frame)``, shown as a readout and a trace
+    with a cursor under each panel, or None. The clip is written under a temporary name
+    and renamed at the end, so a failed encode never leaves a half-written file under
+    the final name.
+    """
+    frames = list(range(frame_start, frame_end + 1))
+    n = len(frames)
     for kind in kinds:
-        missing = [f for f in range(frame_start, frame_end + 1)
-                   if not os.path.isfile(os.path.join(panel_dir(output, kind), f"f_{f:04d}.png"))]
+        missing = [f for f in frames if not os.path.isfile(panel_file(output, kind, f))]
         if missing:
             raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
                              f"({len(missing)} of {n}): render them first")
-    cols, rows = grid(len(kinds))
-    width, height = cols * panel_width, rows * panel_height + TITLE_H
+    lay = Layout(len(kinds), panel_width, panel_height, show_speed=speeds is not None)
     old = bpy.data.scenes.get(COMPOSE_SCENE)
     if old is not None:
         bpy.data.scenes.remove(old)
     sc = bpy.data.scenes.new(COMPOSE_SCENE)
     tmp = os.path.join(os.path.dirname(output), "." + os.path.basename(output) + ".partial.mp4")
+    work = os.path.splitext(output)[0] + "_panels"
     try:
-        sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = width, height, 100
-        sc.render.fps, sc.render.fps_base = fps, 1.0
+        sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = lay.width, lay.height, 100
+        sc.render.fps, sc.render.fps_base = fps, fps_base
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
-        strips = strips_of(sc)
-        for i, kind in enumerate(kinds):
-            col, row = i % cols, i // cols
-            d = panel_dir(output, kind)
-            s = strips.new_image(name=kind, filepath=os.path.join(d, f"f_{frame_start:04d}.png"),
-                                 channel=1 + i, frame_start=1, fit_method="ORIGINAL")
-            for f in range(frame_start + 1, frame_end + 1):
-                s.elements.append(f"f_{f:04d}.png")
-            s.transform.offset_x = (col + 0.5) * panel_width - width / 2
-            s.transform.offset_y = height / 2 - TITLE_H - (row + 0.5) * panel_height
-            s.blend_type = "ALPHA_OVER"
-            size = max(8, min(20, panel_height // 13))
-            text = labels[kind]
-            if len(text) * 0.6 * size > 0.9 * panel_width:          # too wide: the short name
-                text = text.split(" (")[0]
-            add_text(sc, "label_" + kind, text, 10 + i, 1, n, (col + 0.5) * panel_width / width,
-                     1 - (TITLE_H + (row + 1) * panel_height - size) / height, size)
-        title_size = max(8, min(24, int(width / max(len(title), 1) / 0.6)))
-        add_text(sc, "title", title, 20, 1, n, 0.5, 1 - TITLE_H / 2 / height, title_size, box=None)
+        _compose_strips(sc, lay, output, work, kinds, labels, frames, title, speeds)
         set_mp4(sc, tmp)
         bpy.ops.render.render(animation=True, scene=sc.name)
         os.replace(tmp, output)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+        action = sc.animation_data.action if sc.animation_data else None
         bpy.data.scenes.remove(sc)
+        if action is not None and action.users == 0:
+            bpy.data.actions.remove(action)
     return output
+
+
+def _compose_strips(sc, lay, output, work, kinds, labels, frames, title, speeds):
+    from ..blender import fcurves
+    from .images import save_png
+    from .raster import Canvas
+
+    n, size = len(frames), lay.font
+    sp_frames, sp = (None, None) if speeds is None else (list(speeds[0]), speeds[1])
+    if sp_frames is not None and sp_frames[:1] + sp_frames[-1:] != frames[:1] + frames[-1:]:
+        raise ValueError(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}")
+    bg, ends = lay.background(kinds, sp, sp_frames)
+    os.makedirs(work, exist_ok=True)
+    add_image(sc, "background", save_png(bg, os.path.join(work, "background.png")), 1, 1,
+              lay.width / 2, lay.height / 2).frame_final_duration = n
+    for i, kind in enumerate(kinds):
+        x0, y0, x1, y1 = lay.picture(i)
+        d = panel_dir(output, kind)
+        add_image(sc, kind, os.path.join(d, frame_file(frames[0])), 2 + i, 1, (x0 + x1) / 2, (y0 + y1) / 2,
+                  [frame_file(f) for f in frames[1:]])
+        lx0, ly0, lx1, ly1 = lay.label_line(i)
+        text = labels[kind]
+        if len(text) * 0.6 * size > lx1 - lx0 - 1.5 * lay.line:          # too wide: the short name
+            text = text.split(" (")[0]
+        add_text(sc, "label_" + kind, text, 10 + i, 1, n, *lay.norm(lx0 + lay.line, (ly0 + ly1) / 2),
+                 size, box=None, anchor="LEFT")
+        if sp is None:
+            continue
+        sx0, sy0, sx1, sy1 = lay.speed_line(i)
+        for j, v in enumerate(sp[kind]):
+            add_text(sc, f"speed_{kind}_{j}", f"{v:.2f}°/frame", 20 + i, 1 + j, 1,
+                     *lay.norm(sx1 - lay.line // 2, (sy0 + sy1) / 2), size, box=None, anchor="RIGHT")
+        tx0, ty0, tx1, ty1 = lay.trace(i)
+        cursor = Canvas(2, ty1 - ty0 + 2, (1.0, 0.9, 0.2, 1.0))
+        c = add_image(sc, "cursor_" + kind, save_png(cursor, os.path.join(work, "cursor.png")), 30 + i, 1,
+                      ends[kind][0], (ty0 + ty1) / 2)
+        c.frame_final_duration = n
+        x_first, x_last = (e - lay.width / 2 for e in ends[kind])
+        keys = [1, n] if n > 1 else [1]
+        fcurves.ensure_action(sc, "QF Compose Cursors")
+        fcurves.write_channels(sc, c.transform.path_from_id("offset_x"), keys,
+                               [[x_first], [x_last]][:len(keys)], group="Cursor")
+    tcx, tcy = lay.norm(lay.width - lay.line // 2, lay.title_h / 2)
+    for j, f in enumerate(frames):
+        add_text(sc, f"frame_{j}", f"Frame {f}   {timecode(f, sc.render.fps, sc.render.fps_base)}", 40, 1 + j, 1,
+                 tcx, tcy, size, box=None, anchor="RIGHT")
+    budget = lay.width * 0.55 / max(len(title), 1) / 0.55
+    add_text(sc, "title", title, 41, 1, n, *lay.norm(lay.line // 2, lay.title_h / 2),
+             max(8, min(size, int(budget))), box=None, anchor="LEFT")
 
 
 class Session:
@@ -194,18 +272,6 @@ class Session:
             shutil.rmtree(os.path.splitext(req.output)[0] + "_panels", ignore_errors=True)
 
 
-def annotate_speed(path, text, scale=2):
-    """Print ``text`` (the live angular speed) into the top-left corner of a panel PNG."""
-    from .images import load_canvas, save_png
-
-    canvas = load_canvas(path)
-    scale = max(1, min(scale, canvas.height // 60))
-    tw, th = canvas.text_size(text, scale)
-    canvas.rect(4, 4, 10 + tw, 10 + th, (0.0, 0.0, 0.0, 1.0))
-    canvas.text(7, 7, text, (1.0, 1.0, 1.0, 1.0), scale)
-    save_png(canvas, path)
-
-
 def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
@@ -217,11 +283,7 @@ def render_steps(source, twins, labels, req):
     for i, (kind, first, last) in enumerate(chunks):
         yield i, total, f"rendering {labels[kind]} frames {first}-{last}"
         render_chunk(scenes[kind], first, last)
-        if req.speeds is not None:
-            for f in range(first, last + 1):
-                annotate_speed(os.path.join(panel_dir(req.output, kind), f"f_{f:04d}.png"),
-                               f"{req.speeds[kind][f]:5.2f} DEG/FRAME")
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title)
+            req.fps, req.title, req.fps_base, req.speeds)
     yield total, total, f"wrote {req.output}"

@@ -6,7 +6,7 @@
 
 import bpy
 
-__all__ = ["V5", "eevee_id", "strips_of", "add_text", "set_png", "set_mp4"]
+__all__ = ["V5", "eevee_id", "strips_of", "add_text", "add_image", "set_png", "set_mp4"]
 
 V5 = bpy.app.version >= (5, 0, 0)
 
@@ -21,8 +21,12 @@ def strips_of(scene):
 
 
 def add_text(scene, name, text, channel, frame_start, length, x, y, size, color=(1, 1, 1, 1),
-             box=(0, 0, 0, 0.6)):
-    """A text strip at normalized (x, y), centred, on [frame_start, frame_start + length)."""
+             box=(0, 0, 0, 0.6), anchor="CENTER"):
+    """A text strip on [frame_start, frame_start + length) in Blender's own font.
+
+    (x, y) is the normalized position (0..1, y up) of the text's ``anchor`` point:
+    'LEFT', 'CENTER' or 'RIGHT' end of the line, vertically centred.
+    """
     strips = strips_of(scene)
     if V5:
         t = strips.new_effect(name=name, type="TEXT", channel=channel, frame_start=frame_start, length=length)
@@ -35,11 +39,26 @@ def add_text(scene, name, text, channel, frame_start, length, x, y, size, color=
         t.box_color = box
     t.location = (x, y)
     if hasattr(t, "anchor_x"):
-        t.anchor_x, t.anchor_y = "CENTER", "CENTER"
+        t.anchor_x, t.anchor_y, t.alignment_x = anchor, "CENTER", anchor
     else:
-        t.align_x, t.align_y = "CENTER", "CENTER"
+        t.align_x, t.align_y = anchor, "CENTER"
     t.blend_type = "ALPHA_OVER"
     return t
+
+
+def add_image(scene, name, filepath, channel, frame_start, center_x, center_y, files=()):
+    """An image strip shown at its own size with its centre at pixel (center_x, center_y)
+    of the output, y counted from the top; ``files``: further frames in the same folder."""
+    strips = strips_of(scene)
+    s = strips.new_image(name=name, filepath=filepath, channel=channel, frame_start=frame_start,
+                         fit_method="ORIGINAL")
+    for f in files:
+        s.elements.append(f)
+    r = scene.render
+    s.transform.offset_x = center_x - r.resolution_x / 2
+    s.transform.offset_y = r.resolution_y / 2 - center_y
+    s.blend_type = "ALPHA_OVER"
+    return s
 
 
 def set_png(scene, prefix):

@@ -92,7 +92,9 @@ def test_build_compare_render_farm_and_report(tmp_path):
     dom = headless("--dump-dom", (rep / "index.html").as_uri()).stdout
     duration = float(re.search(r'id="duration">([0-9.]+)<', dom).group(1))
     assert duration == pytest.approx(4 / 24, abs=0.01)
-    assert re.search(r'id="size">128×112<', dom)                     # 2×64 by 2×36 + the title strip
+    from addon.render.layout import Layout
+    lay = Layout(4, 64, 36)                                           # 2×2 panels of 64×36, bands, separators
+    assert re.search(rf'id="size">{lay.width}×{lay.height}<', dom)
     shot = tmp_path / "shot.png"
     headless(f"--screenshot={shot}", "--window-size=1100,1400", (rep / "index.html").as_uri())
     img = bpy.data.images.load(str(shot))

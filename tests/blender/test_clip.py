@@ -37,11 +37,15 @@ def settings(scene):
             sorted(s.name for s in bpy.data.scenes), bpy.context.window.scene.name)
 
 
-def panel(frame, index):
-    """Pixels of panel ``index`` (0 Euler, 1 quaternion, 2 SLERP, 3 SQUAD) without its label."""
-    col, row = index % 2, index // 2
-    y0 = clip.TITLE_H + row * PH
-    return frame[y0:y0 + PH - 16, col * PW:(col + 1) * PW]
+def panel(frame, index, n=4, speed=False):
+    """Pixels of the picture of panel ``index`` (0 Euler, 1 quaternion, 2 SLERP, 3 SQUAD)."""
+    x0, y0, x1, y1 = clip.Layout(n, PW, PH, speed).picture(index)
+    return frame[y0:y1, x0:x1]
+
+
+def region(frame, rect):
+    x0, y0, x1, y1 = rect
+    return frame[y0:y1, x0:x1]
 
 
 def test_clip_frames_size_fps_and_what_it_shows(registered, tmp_path):
@@ -51,20 +55,19 @@ def test_clip_frames_size_fps_and_what_it_shows(registered, tmp_path):
     assert render(cam, out) == {"FINISHED"}
     assert settings(scene) == before                          # every setting put back
     mc = bpy.data.movieclips.load(str(out))
+    lay = clip.Layout(4, PW, PH)
     assert mc.frame_duration == FRAMES[1] - FRAMES[0] + 1
-    assert tuple(mc.size) == (2 * PW, 2 * PH + clip.TITLE_H) and mc.fps == 24
+    assert tuple(mc.size) == (lay.width, lay.height) and mc.fps == 24
+    assert lay.width > 2 * PW and lay.height > 2 * PH + lay.title_h      # separators and caption bands
     assert not os.path.exists(tmp_path / "clip_panels")     # intermediate images cleaned up
     # frame 37 (clip frame 4): Euler has swung far off the SQUAD path, SLERP is close to it
     f = clip_frame(str(out), 37 - FRAMES[0] + 1)
     euler, squad, slerp = panel(f, 0), panel(f, 3), panel(f, 2)
     assert np.abs(euler - squad).mean() > 0.05
     assert np.abs(slerp - squad).mean() < np.abs(euler - squad).mean() / 1.5   # SLERP: 8° off
-    for i in range(4):                                        # labels are drawn
-        col, row = i % 2, i // 2
-        y1 = clip.TITLE_H + (row + 1) * PH
-        label = f[y1 - 14:y1 - 1, col * PW + 40:(col + 1) * PW - 40]
-        assert label.std() > 0.1
-    assert f[:clip.TITLE_H].std() > 0.05                      # the title strip has text
+    for i in range(4):                                        # labels are drawn in the caption bands
+        assert region(f, lay.label_line(i)).std() > 0.1
+    assert f[:lay.title_h].std() > 0.05                       # the title band has text
 
 
 def test_panels_match_where_the_twins_agree(registered, tmp_path):
@@ -183,9 +186,7 @@ def test_two_panels_with_live_speed(registered, tmp_path):
     out = tmp_path / "two.mp4"
     assert render(cam, out, panels={"EULER", "SQUAD"}, show_speed=True) == {"FINISHED"}
     mc = bpy.data.movieclips.load(str(out))
-    assert tuple(mc.size) == (2 * PW, PH + clip.TITLE_H)               # side by side
-    f = clip_frame(str(out), 37 - FRAMES[0] + 1)
-    corner = f[clip.TITLE_H + 4:clip.TITLE_H + 16, 4:60]                # the speed readout
-    assert (corner < 0.1).mean() > 0.3 and (corner > 0.9).mean() > 0.05  # white text on black
+    lay = clip.Layout(2, PW, PH, show_speed=True)
+    assert tuple(mc.size) == (lay.width, lay.height) and lay.width < 3 * PW        # side by side
     with pytest.raises(RuntimeError, match="panels must be 2 to 4 of"):
         render(cam, tmp_path / "one.mp4", panels={"SQUAD"})

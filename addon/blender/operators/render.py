@@ -6,6 +6,7 @@ import bpy
 
 from ...render import clip
 from .. import compare
+from ..report import frame_speeds
 
 __all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "source_of", "frame_speeds"]
 
@@ -18,22 +19,6 @@ def source_of(obj):
     """The flight's own object for ``obj`` (itself, or the source of a twin)."""
     name = obj.get("qflight_twin_of") if obj is not None else None
     return bpy.data.objects.get(name) if name else obj
-
-
-def frame_speeds(twins, first, last):
-    """kind -> {frame: angular speed in °/frame}, from what Blender evaluates half a frame
-    either side of each frame."""
-    import numpy as np
-
-    from ...core.metrics import angular_velocity
-    frames = np.arange(first, last + 1)
-    t = np.arange(first - 0.5, last + 1.0)                 # interval i is centred on frames[i]
-    out = {}
-    for kind, twin in twins.items():
-        q, _, _ = compare.evaluate_twin(twin, t)
-        speed = np.degrees(np.linalg.norm(angular_velocity(q, t), axis=1))
-        out[kind] = dict(zip(frames.tolist(), speed.tolist()))
-    return out
 
 
 def clip_labels(source):
@@ -54,16 +39,23 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH")
     panel_width: bpy.props.IntProperty(name="Panel Width", default=480, min=16, max=4096, step=2)
     panel_height: bpy.props.IntProperty(name="Panel Height", default=270, min=16, max=4096, step=2)
-    fps: bpy.props.IntProperty(name="FPS", default=24, min=1, max=240)
-    frame_start: bpy.props.IntProperty(name="Start", default=0, description="0: the first key pose")
-    frame_end: bpy.props.IntProperty(name="End", default=0, description="0: the last key pose")
+    fps: bpy.props.IntProperty(name="FPS", default=0, min=0, max=240,
+                               description="Frames per second of the clip; 0: the scene's frame rate "
+                                           "(fps / fps_base, e.g. 29.97)")
+    frame_start: bpy.props.IntProperty(name="Start", default=0,
+                                       description="First frame (any, 0 and negative included); "
+                                                   "when not set: the first key pose")
+    frame_end: bpy.props.IntProperty(name="End", default=0,
+                                     description="Last frame (any, 0 and negative included); "
+                                                 "when not set: the last key pose")
     keep_panels: bpy.props.BoolProperty(name="Keep Panel Images", default=False)
     panels: bpy.props.EnumProperty(
         name="Panels", options={"ENUM_FLAG"}, default={"EULER", "QUATERNION", "SLERP", "SQUAD"},
         items=[(k, v, f"Show the {v} twin") for k, v in compare.TWINS.items()],
         description="Which twins to show (2 to 4)")
     show_speed: bpy.props.BoolProperty(name="Live Angular Speed", default=False,
-                                       description="Print each twin's angular speed on its panel, frame by frame")
+                                       description="Show each twin's angular speed under its panel, frame by frame, "
+                                                   "with a speed trace and a moving cursor")
 
     _steps = None
     _timer = None
@@ -82,12 +74,15 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
             raise ValueError("No active object: select the flight's camera")
         twins = compare.twins_of(src.name)
         frames = sorted(p.frame for p in src.qflight.keys)
-        first = self.frame_start or (int(frames[0]) if frames else 1)
-        last = self.frame_end or (int(frames[-1]) if frames else 0)
+        given = self.properties.is_property_set
+        first = self.frame_start if given("frame_start") else (int(frames[0]) if frames else 1)
+        last = self.frame_end if given("frame_end") else (int(frames[-1]) if frames else 0)
         panels = [k for k in compare.TWINS if k in self.panels]
+        r = context.scene.render
+        fps, fps_base = (self.fps, 1.0) if self.fps else (r.fps, r.fps_base)
         req = clip.ClipRequest(bpy.path.abspath(self.filepath), first, last, self.engine, self.panel_width,
-                               self.panel_height, self.fps, f"{context.scene.name}: {src.name}",
-                               panels=panels, keep_panels=self.keep_panels)
+                               self.panel_height, fps, f"{context.scene.name}: {src.name}",
+                               panels=panels, keep_panels=self.keep_panels, fps_base=fps_base)
         req.validate(twins)
         if self.show_speed:
             req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)
