@@ -180,8 +180,10 @@ def _print_verdicts(obj):
         print(m["verdict"])
 
 
-def write_report(obj, folder, clip_path=None):
-    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there."""
+def write_report(obj, folder, clip_path=None, clip_frames=None):
+    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
+
+    ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
     import json
 
     from addon.render.report_html import write_report as write_html
@@ -194,9 +196,10 @@ def write_report(obj, folder, clip_path=None):
     _op("export_metrics", obj, filepath=base)
     with open(base) as f:
         doc = json.load(f)
-    plots = [os.path.join(folder, f"metrics_{n}.png") for n in ("speed", "trace")]
-    poses = [(p.frame, tuple(p.location), tuple(p.rotation)) for p in sorted(obj.qflight.keys, key=lambda p: p.frame)]
-    return write_html(folder, doc, clip_path, plots, poses, f"Quaternion Flight: {bpy.context.scene.name}")
+    from addon.blender import report
+    plots = [os.path.join(folder, f"metrics_{n}.png") for n in report.PLOTS]
+    extras = report.report_inputs(obj, compare_lib.twins_of(obj.name), *(clip_frames or ()))
+    return write_html(folder, doc, clip_path, plots, title=f"Quaternion Flight: {bpy.context.scene.name}", **extras)
 
 
 def cmd_report(args):

@@ -14,7 +14,8 @@ from ..render.plots import horizon_tilt_deg, roll_chart, speed_chart, trace_char
 from .compare import TWINS
 from ..render.images import save_png
 
-__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS", "PLOTS", "frame_speeds", "world_quaternions"]
+__all__ = ["comparison_document", "write_metrics", "CSV_FIELDS", "PLOTS", "frame_speeds", "world_quaternions",
+           "clip_labels", "key_pose_rows", "report_inputs"]
 
 PLOTS = ("speed", "roll", "trace")       # <base>_<name>.png, in the order the report shows them
 
@@ -105,3 +106,70 @@ def frame_speeds(twins, first, last):
     t = np.arange(int(first) - 0.5, int(last) + 1.0)
     q = world_quaternions(twins, t)
     return frames, {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q[k], t), axis=1)) for k in twins}
+
+
+def clip_labels(source):
+    """kind -> the name each twin goes by in the clip and the report."""
+    order = "XYZ"
+    if source.qflight.comparison:
+        order = json.loads(source.qflight.comparison).get("euler_order", order)
+    return {"EULER": f"Euler {order} (Blender)", "QUATERNION": "Quaternion W/X/Y/Z (Blender)",
+            "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
+
+
+def key_pose_rows(obj):
+    """``obj``'s key poses in its own rotation mode and units, for the report.
+
+    Where the user keyed the rotation channel of that mode (before any bake), the values
+    are those curves at each key time, exactly as keyed (an Euler 370° stays 370°);
+    otherwise the key orientations converted: Euler degrees in the mode's order, each
+    triple the one closest to the key before (as Blender keys them), the quaternion
+    (w, x, y, z), or axis-angle with the angle in degrees.
+
+    Returns ``{"mode": mode, "rows": [(frame, (x, y, z), values), ...]}``.
+    """
+    from . import fcurves, flight
+
+    s = obj.qflight
+    mode = (s.original_rotation_mode or obj.rotation_mode) if s.is_baked else obj.rotation_mode
+    frames, locs, quats, _ = flight.key_poses(obj)
+    path, length = fcurves.rotation_path(mode)
+    curves = (fcurves.action_fcurves(s.original_action, s.original_slot or None)
+              if s.is_baked and s.original_action else fcurves.object_fcurves(obj))
+    if len(frames) and any(fc.data_path == path for fc in curves):
+        values = np.asarray(fcurves.evaluate_channel(obj, path, length, frames, curves), dtype=np.float64)
+    elif path == "rotation_euler":
+        values = np.empty((len(frames), 3))
+        prev = None
+        for i, q in enumerate(quats):
+            values[i] = prev = core.to_euler(q, mode, prev)
+    elif path == "rotation_axis_angle":
+        axis, angle = core.to_axis_angle(quats)
+        values = np.concatenate([np.asarray(angle)[:, None], axis], axis=1) if len(frames) else np.zeros((0, 4))
+    else:
+        values = core.make_continuous(quats) if len(frames) else np.zeros((0, 4))
+    if path == "rotation_euler":
+        values = np.degrees(values)
+    elif path == "rotation_axis_angle":
+        values = np.concatenate([np.degrees(values[:, :1]), values[:, 1:]], axis=1)
+    return {"mode": mode, "rows": [(float(f), tuple(map(float, loc)), tuple(map(float, v)))
+                                   for f, loc, v in zip(frames, locs, values)]}
+
+
+def report_inputs(obj, twins, clip_first=None, clip_last=None, fps=None):
+    """Everything the HTML report shows beyond the metrics document.
+
+    Per-frame world speeds of each twin over the key range (the same numbers the clip
+    prints), the key poses in the user's own units, the twins' names and which scene
+    frames the clip shows at what rate (default: first to last key pose, the scene's
+    ``fps / fps_base``). Returns keyword arguments of ``render.report_html.write_report``.
+    """
+    rows = key_pose_rows(obj)
+    first, last = int(np.floor(rows["rows"][0][0])), int(np.ceil(rows["rows"][-1][0]))
+    r = bpy.context.scene.render
+    a = first if clip_first is None else int(clip_first)
+    b = last if clip_last is None else int(clip_last)
+    labels = clip_labels(obj)
+    return {"key_poses": rows, "speeds": frame_speeds(twins, first, last) if twins else None,
+            "clip": {"first": a, "frames": b - a + 1, "fps": fps or r.fps / r.fps_base},
+            "labels": {k: labels[k] for k in twins}}

@@ -1,12 +1,10 @@
 """qflight.render_comparison: the side-by-side clip of the comparison twins."""
 
-import json
-
 import bpy
 
 from ...render import clip
 from .. import compare
-from ..report import frame_speeds
+from ..report import clip_labels, frame_speeds  # noqa: F401  (re-exported)
 
 __all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "source_of", "frame_speeds"]
 
@@ -19,14 +17,6 @@ def source_of(obj):
     """The flight's own object for ``obj`` (itself, or the source of a twin)."""
     name = obj.get("qflight_twin_of") if obj is not None else None
     return bpy.data.objects.get(name) if name else obj
-
-
-def clip_labels(source):
-    order = "XYZ"
-    if source.qflight.comparison:
-        order = json.loads(source.qflight.comparison).get("euler_order", order)
-    return {"EULER": f"Euler {order} (Blender)", "QUATERNION": "Quaternion W/X/Y/Z (Blender)",
-            "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
 
 
 class QFLIGHT_OT_render_comparison(bpy.types.Operator):
