@@ -98,7 +98,7 @@ def _fallback(key, c):
 def _claims(c):
     """The seed paper's claims as plain sentences (each claim's ``plain`` text)."""
     e = html.escape
-    names = {"composition": "Composing rotations", "linmat": "Blending rotation matrices",
+    names = {"composition": "Composing rotations", "linmat": "Blending rotation matrices (LinMat)",
              "gimbal_lock": "Gimbal lock", "compactness": "Compactness"}
     out = ["<h2>What the seed paper claims, measured here</h2><ul id=claims>"]
     for key in ("composition", "linmat", "gimbal_lock", "compactness"):
