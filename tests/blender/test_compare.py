@@ -163,7 +163,8 @@ def test_export_json_csv_and_plots(registered, tmp_path):
     assert data["seed_claims"]["linmat"]["max_orthonormality_error"] > 0.1      # LinMat leaves SO(3)
     rows = list(csv.DictReader(open(tmp_path / "out" / "flight.csv")))
     assert [r["twin"] for r in rows] == list(twins) and "peak_speed_deg_per_frame" in rows[0]
-    for name, size in (("flight_speed.png", (960, 480)), ("flight_trace.png", (640, 640))):
+    for name, size in (("flight_speed.png", (960, 480)), ("flight_roll.png", (960, 480)),
+                       ("flight_trace.png", (640, 700))):
         img = bpy.data.images.load(str(tmp_path / "out" / name))
         assert tuple(img.size) == size
         px = np.empty(size[0] * size[1] * 4, dtype=np.float32)
