@@ -1,10 +1,10 @@
-"""Numpy canvases to and from PNG through Blender's image API (no other dependency)."""
+"""Numpy canvases to PNG through Blender's image API (no other dependency)."""
 
 import os
 
 import bpy
 
-__all__ = ["save_png", "load_canvas"]
+__all__ = ["save_png"]
 
 
 def save_png(canvas, path):
@@ -22,18 +22,3 @@ def save_png(canvas, path):
     finally:
         bpy.data.images.remove(img)
     return path
-
-
-def load_canvas(path):
-    """A :class:`~addon.render.raster.Canvas` holding the pixels of the image at ``path``."""
-    import numpy as np
-
-    from .raster import Canvas
-    img = bpy.data.images.load(path)
-    try:
-        w, h = img.size
-        px = np.empty(w * h * 4, dtype=np.float32)
-        img.pixels.foreach_get(px)
-    finally:
-        bpy.data.images.remove(img)
-    return Canvas.from_pixels(px.reshape(h, w, 4)[::-1].copy())
