@@ -9,14 +9,15 @@ import bpy
 import numpy as np
 
 from .. import core
-from ..core.metrics import flight_metrics
-from . import fcurves, flight
+from ..core.metrics import flight_metrics, key_probe_times
+from . import fcurves, flight, stack, world
 from .native import euler_keys
+from .twins import COLLECTION, comparison_notes, copy_object, remove_comparison, render_only, set_delta, twins_in
 
 __all__ = ["COLLECTION", "TWINS", "CompareRequest", "build_twins", "twins_of", "evaluate_twin",
-           "measure_twins", "remove_comparison"]
+           "evaluate_twins", "measure_twins", "remove_comparison", "render_only", "comparison_notes",
+           "twins_in"]
 
-COLLECTION = "Flight Comparison"
 # kind -> label; the order is the order of panels and rows everywhere.
 TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD": "SQUAD"}
 
@@ -43,23 +44,10 @@ def twins_of(source_name):
     return {k: found[k] for k in TWINS if k in found}
 
 
-def remove_comparison():
-    """Remove the comparison collection, its twins and their actions."""
-    coll = bpy.data.collections.get(COLLECTION)
-    if coll is None:
-        return
-    for o in list(coll.objects):
-        actions = {o.animation_data.action} if o.animation_data and o.animation_data.action else set()
-        actions.add(o.qflight.flight_action)
-        bpy.data.objects.remove(o)
-        for a in actions:
-            if a is not None and a.users == 0:
-                bpy.data.actions.remove(a)
-    bpy.data.collections.remove(coll)
-
-
 def _user_rotation_curves(obj, mode_wanted):
-    """The user's own rotation curves when they are keyed in rotation ``mode_wanted``, else None."""
+    """True when the user's own rotation curves, in rotation ``mode_wanted``, are the whole
+    rotation (no driver or NLA beneath on a rotation or delta rotation channel): a twin
+    then keeps them."""
     s = obj.qflight
     if s.is_baked:
         curves, mode = fcurves.action_fcurves(s.original_action, s.original_slot or None), s.original_rotation_mode
@@ -67,7 +55,9 @@ def _user_rotation_curves(obj, mode_wanted):
         curves, mode = fcurves.object_fcurves(obj), obj.rotation_mode
     path = "rotation_quaternion" if mode_wanted == "QUATERNION" else "rotation_euler"
     own = [fc for fc in curves if fc.data_path == path]
-    return own if mode == mode_wanted and own else None
+    others = [c for c in stack.drivers(obj) + list(stack.nla_channels(obj))
+              if c[0] in stack.ROTATION_PATHS + stack.DELTA_ROTATION_PATHS]
+    return mode == mode_wanted and bool(own) and not others
 
 
 def euler_filter(obj):
@@ -105,44 +95,42 @@ def euler_filter(obj):
 
 
 def _new_twin(obj, kind, coll):
-    twin = bpy.data.objects.new(f"{obj.name} {TWINS[kind]}", obj.data)
-    coll.objects.link(twin)
-    twin["qflight_twin_of"] = obj.name
-    twin["qflight_twin"] = kind
-    twin.parent = obj.parent
-    twin.matrix_parent_inverse = obj.matrix_parent_inverse.copy()
-    twin.scale = obj.scale
-    for pose in obj.qflight.keys:
-        p = twin.qflight.keys.add()
-        p.frame, p.location, p.rotation = pose.frame, pose.location, pose.rotation
-    return twin
+    """A true copy of ``obj`` in the comparison collection (see :mod:`.twins`)."""
+    return copy_object(obj, kind, TWINS[kind], coll)
 
 
 def build_twins(obj, request):
-    """(Re)build the comparison collection for ``obj``. Returns dict kind -> twin.
+    """(Re)build the comparison twins of ``obj``. Returns dict kind -> twin.
 
-    Raises ``ValueError`` before changing anything when ``obj`` has no key poses or
-    cannot be read.
+    Every twin is a copy of the user's object (parent, constraints, deltas, static
+    channels, NLA, drivers not on rotation) that differs only in how the rotation is
+    interpolated between the key poses; at every key time each twin's world transform
+    is the user's object's. Raises ``ValueError`` before changing anything when
+    ``obj`` has fewer than two key poses or cannot be edited.
     """
-    problem = flight.editable_problem(obj)
+    problem = stack.editable_problem(obj)
     if problem:
         raise ValueError(problem)
     frames, locs, quats, _ = flight.key_poses(obj)
     if len(frames) < 2:
         raise ValueError(f"'{obj.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
                          "Compare needs two or more (capture or add them first)")
-    # The user's own curves where they are in the twin's mode: then the twin is exactly
-    # the user's animation (hemisphere flips and hand-edited handles included).
-    user_euler = _user_rotation_curves(obj, request.euler_order)
-    user_quat = _user_rotation_curves(obj, "QUATERNION")
-    remove_comparison()
-    coll = bpy.data.collections.new(COLLECTION)
-    bpy.context.scene.collection.children.link(coll)
+    # The user's own curves where they are in the twin's mode and are the whole rotation:
+    # then the twin is exactly the user's animation (hemisphere flips, hand-edited handles).
+    keep_euler = _user_rotation_curves(obj, request.euler_order)
+    keep_quat = _user_rotation_curves(obj, "QUATERNION")
+    plan = stack.plan_bake(obj, locs)
+    remove_comparison(obj.name)
+    coll = bpy.data.collections.get(COLLECTION)
+    if coll is None:
+        coll = bpy.data.collections.new(COLLECTION)
+        bpy.context.scene.collection.children.link(coll)
     # Bake at the measuring resolution, so that the baked twins are measured on their
-    # exact curve, not on the kinks between per-frame linear keys. The location path is
-    # written once, the same way, for every twin.
+    # exact curve, not on the kinks between per-frame linear keys. The location path
+    # (when the bake writes one) is written once, the same way, for every twin.
     sub = request.subframes
-    path = flight.key_poses_path(frames, locs, request.location_interpolation)
+    path = flight.key_poses_path(frames, locs - np.array(obj.delta_location), request.location_interpolation)
+    rotations = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))   # without the delta
     twins = {}
     for kind in TWINS:
         twin = _new_twin(obj, kind, coll)
@@ -151,50 +139,69 @@ def build_twins(obj, request):
                                                  subframes=sub))
         else:
             fcurves.ensure_action(twin, f"{twin.name} Action")
-            if kind == "EULER":
-                twin.rotation_mode = request.euler_order
-                if user_euler is not None:
-                    fcurves.copy_curves(user_euler, twin, "rotation_euler")
+            mode = request.euler_order if kind == "EULER" else "QUATERNION"
+            if not (keep_euler if kind == "EULER" else keep_quat):
+                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS)
+                stack.set_rotation_mode(twin, mode)
+                set_delta(twin, plan.delta, mode)
+                if kind == "EULER":
+                    fcurves.key_property(twin, "rotation_euler", frames, euler_keys(rotations, mode))
                 else:
-                    fcurves.key_property(twin, "rotation_euler", frames, euler_keys(quats, request.euler_order))
-                if request.euler_filter:
-                    euler_filter(twin)
-            else:
-                twin.rotation_mode = "QUATERNION"
-                if user_quat is not None:
-                    fcurves.copy_curves(user_quat, twin, "rotation_quaternion")
-                else:
-                    fcurves.key_property(twin, "rotation_quaternion", frames, core.make_continuous(quats))
-            flight.write_key_pose_path(twin, path)
+                    fcurves.key_property(twin, "rotation_quaternion", frames, rotations)
+            if kind == "EULER" and request.euler_filter:
+                euler_filter(twin)
+            if plan.write_location:
+                flight.write_key_pose_path(twin, path)
         twins[kind] = twin
     return twins
 
 
 def evaluate_twin(twin, times):
-    """What Blender evaluates for a twin's rotation at ``times``.
+    """What the depsgraph evaluates for a twin's rotation at ``times``.
 
-    Returns ``(quats (n, 4), euler (n, 3) or None, raw_norms (n,) or None)``: Euler
-    twins give their channel values, quaternion-mode twins the length of the
-    per-channel interpolated quaternion before Blender normalizes it.
+    Returns ``(quats (n, 4), euler (n, 3) or None, raw_norms (n,) or None)``: the
+    twin's world orientation (after parents and constraints); for an Euler twin its
+    own channel values, for a quaternion-mode twin the length of the per-channel
+    interpolated quaternion before Blender normalizes it.
     """
-    path, length = fcurves.rotation_channel(twin)
-    values = fcurves.evaluate_channel(twin, path, length, times)
-    if path == "rotation_euler":
-        return core.make_continuous(core.from_euler(values, twin.rotation_mode)), values, None
-    norms = np.linalg.norm(values, axis=1)
-    return core.make_continuous(values / norms[:, None]), None, norms
+    return evaluate_twins({"twin": twin}, times)["twin"]
+
+
+def evaluate_twins(twins, times):
+    """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``."""
+    out = {}
+    for kind, (q, channel, path) in zip(twins, world.evaluated_rotations(list(twins.values()), times)):
+        euler = channel if path == "rotation_euler" else None
+        norms = np.linalg.norm(channel, axis=1) if path == "rotation_quaternion" else None
+        out[kind] = (q, euler, norms)
+    return out
 
 
 def measure_twins(twins, key_frames, request):
-    """Metrics of every twin (dict kind -> dict), evaluated at frames and subframes."""
+    """Figures of every twin from what the depsgraph evaluates.
+
+    Sampled on ``core.sample_grid(key_frames, request.subframes)``, plus the one-sided
+    samples around each interior key that the velocity jumps are measured from.
+
+    Returns
+    -------
+    metrics : dict kind -> figures (``core.metrics.flight_metrics``)
+    times : ndarray (n,), the grid
+    evaluated : dict kind -> ``(quats, euler, raw_norms)`` on the grid
+    """
     kf = np.asarray(key_frames, dtype=np.float64)
-    t = kf[0] + np.arange(int(round((kf[-1] - kf[0]) * request.subframes)) + 1) / request.subframes
-    evaluated = {kind: evaluate_twin(tw, t) for kind, tw in twins.items()}
+    t = core.sample_grid(kf, request.subframes)
+    probes = key_probe_times(kf)
+    both = evaluate_twins(twins, np.concatenate([t, probes.ravel()]))
+    n = len(t)
+    evaluated = {k: (q[:n], None if e is None else e[:n], None if r is None else r[:n])
+                 for k, (q, e, r) in both.items()}
     reference = evaluated["SQUAD"][0] if "SQUAD" in evaluated else None
     out = {}
     for kind, (q, euler, norms) in evaluated.items():
         m = flight_metrics(q, t, kf, reference, request.euler_order, request.margin_deg, euler,
-                           norms if kind == "QUATERNION" else None)
+                           norms if kind == "QUATERNION" else None,
+                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
         m["name"] = twins[kind].name
         out[kind] = m
     return out, t, evaluated

@@ -4,7 +4,10 @@ Operators are thin adapters over these functions (as Blender's ``NLA_OT_bake`` o
 ``bpy_extras.anim_utils``). Non-destructive: the bake goes into its own action, a
 copy of the user's (so channels other than rotation and location keep animating);
 the user's action is kept with a fake user and remembered, and :func:`restore`
-puts it back exactly.
+puts it back exactly. What the rest of the transform stack needs (deltas, drivers,
+NLA, constraints, linked data) is decided by :func:`.stack.plan_bake`: the bake
+writes ``rotation_quaternion`` (the delta carried over as ``delta_rotation_quaternion``)
+and a location path only where the user's action keys location or the key poses move.
 """
 
 import time
@@ -14,9 +17,12 @@ import numpy as np
 
 from .. import core
 from ..core.paths import LOCATION_INTERPOLATIONS, interpolate_locations, key_velocities
-from ..core.sparse import location_span_errors, reduce_keys, rotation_span_errors
+from ..core.sparse import location_span_errors, reduce_keys
 from ..core.timing import TIMINGS, constant_speed_times
-from . import fcurves
+from . import fcurves, stack, twins
+from .bake_rotation import bake_rotation
+from .keys import turn_warnings
+from .stack import editable_problem, rotation_constraints
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
            "rotation_constraints", "bake", "restore", "key_poses_path", "write_key_pose_path"]
@@ -24,10 +30,6 @@ __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_
 # Above this many samples a bake is refused (a million frames would need ~0.6 GB of
 # keyframes and many seconds); the limit is the reason given to the user.
 MAX_SAMPLES = 1_000_000
-# Constraints that decide or change the rotation after the F-curves.
-_ROTATION_CONSTRAINTS = {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_ROTATION",
-                         "COPY_TRANSFORMS", "CHILD_OF", "LIMIT_ROTATION", "TRANSFORM",
-                         "FOLLOW_PATH", "ACTION", "PIVOT", "ARMATURE", "TRANSFORM_CACHE"}
 
 
 class BakeRequest:
@@ -35,8 +37,8 @@ class BakeRequest:
 
     def __init__(self, method="SQUAD", timing="KEYED", tolerance_deg=0.0, subframes=1,
                  location_interpolation="SMOOTH", ease_in=0.0, ease_out=0.0,
-                 location_tolerance=0.001):
-        self.method, self.timing = method, timing
+                 location_tolerance=0.001, clamp=False):
+        self.method, self.timing, self.clamp = method, timing, bool(clamp)
         self.tolerance_deg, self.location_tolerance = float(tolerance_deg), float(location_tolerance)
         self.subframes = int(subframes)
         self.location_interpolation = location_interpolation
@@ -46,7 +48,8 @@ class BakeRequest:
     def from_settings(cls, s, **overrides):
         kw = dict(method=s.method, timing=s.timing, tolerance_deg=s.tolerance_deg,
                   subframes=s.subframes, location_interpolation=s.location_interpolation,
-                  ease_in=s.ease_in, ease_out=s.ease_out, location_tolerance=s.location_tolerance)
+                  ease_in=s.ease_in, ease_out=s.ease_out, location_tolerance=s.location_tolerance,
+                  clamp=s.clamp)
         kw.update(overrides)
         return cls(**kw)
 
@@ -61,31 +64,12 @@ class BakeResult:
         self.warnings = []
 
 
-def editable_problem(obj):
-    """Why ``obj`` cannot be baked (a sentence), or None."""
-    if obj.library is not None or obj.override_library is not None:
-        kind = "linked from a library" if obj.library else "a library override"
-        return f"'{obj.name}' is {kind} and cannot be edited: make it local first"
-    ad = obj.animation_data
-    if ad is not None:
-        if ad.use_tweak_mode:
-            return f"'{obj.name}' is in NLA tweak mode: leave tweak mode first"
-        if ad.action is not None and ad.action.library is not None:
-            return f"the action '{ad.action.name}' of '{obj.name}' is linked from a library: make it local first"
-    return None
-
-
-def rotation_constraints(obj):
-    """Names of enabled constraints that will override or change the baked rotation."""
-    return [c.name for c in obj.constraints if c.type in _ROTATION_CONSTRAINTS and not c.mute
-            and c.influence > 0]
-
-
 def key_poses(obj):
     """Key poses of ``obj`` sorted by frame, with poses on one frame merged.
 
     Returns ``(frames (K,), locations (K, 3), quats (K, 4), notes)``; the later pose
-    in the list wins on a shared frame, and ``notes`` says which frames were merged.
+    in the list wins on a shared frame, and ``notes`` says which frames were merged and
+    between which poses the source animation turned more than 180°.
     Raises ``ValueError`` naming the pose for a NaN or zero rotation.
     """
     poses = obj.qflight.keys
@@ -96,6 +80,8 @@ def key_poses(obj):
     poses.foreach_get("frame", frames)
     poses.foreach_get("location", locs)
     poses.foreach_get("rotation", quats)
+    turns = np.empty(k, np.float32)
+    poses.foreach_get("turn_deg", turns)
     frames, locs, quats = frames.astype(float), locs.reshape(k, 3).astype(float), quats.reshape(k, 4).astype(float)
     nan = ~(np.isfinite(quats).all(axis=1) & np.isfinite(locs).all(axis=1) & np.isfinite(frames))
     if nan.any():
@@ -106,14 +92,17 @@ def key_poses(obj):
         i = int(np.argmax(zero))
         raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a zero rotation quaternion")
     order = np.argsort(frames, kind="stable")
-    frames, locs, quats = frames[order], locs[order], quats[order]
+    frames, locs, quats, turns = frames[order], locs[order], quats[order], turns[order]
     last_of_frame = np.append(frames[1:] != frames[:-1], True)
     notes = []
     merged = np.unique(frames[~last_of_frame])
     if len(merged):
         notes.append("merged key poses sharing frame " + ", ".join(f"{f:g}" for f in merged)
                      + " (the later one in the list is used)")
-    return frames[last_of_frame], locs[last_of_frame], core.normalize(quats[last_of_frame]), notes
+    keep = last_of_frame
+    frames, locs, quats, turns = frames[keep], locs[keep], core.normalize(quats[keep]), turns[keep]
+    notes += turn_warnings(frames, turns, quats)
+    return frames, locs, quats, notes
 
 
 def key_poses_path(frames, locs, mode):
@@ -131,21 +120,14 @@ def write_key_pose_path(obj, path):
         fcurves.write_channels(obj, "location", frames, locs)
 
 
-def _max_angle_deg(held, exact):
-    """Largest rotation angle between held (not normalized, as Blender normalizes) and exact."""
-    d = np.abs(np.einsum("ij,ij->i", held, exact)) / np.linalg.norm(held, axis=1)
-    return float(np.degrees(2.0 * np.arccos(np.minimum(d.min(), 1.0))))
-
-
-def _sample_times(first, last, subframes):
-    n = int(round((last - first) * subframes)) + 1
-    return first + np.arange(n) / subframes
-
-
-def _ensure_flight_action(obj):
-    """Assign the object's flight action (created from its current action if needed)."""
+def _ensure_flight_action(obj, delta):
+    """Assign the object's flight action (created from its current action if needed) in
+    quaternion mode, with the delta rotation carried over as the quaternion ``delta``."""
     s = obj.qflight
     if not s.is_baked:
+        s.original_delta_quaternion = tuple(obj.delta_rotation_quaternion)
+        s.original_rotation_quaternion = tuple(obj.rotation_quaternion)
+        s.original_location = tuple(obj.location)
         ad = obj.animation_data
         original = ad.action if ad else None
         s.original_action = original
@@ -164,6 +146,8 @@ def _ensure_flight_action(obj):
     # rotation_quaternion and location curves are rewritten in place; the user's other
     # rotation channels would only confuse whoever opens the flight action.
     fcurves.remove_fcurves(obj, ("rotation_euler", "rotation_axis_angle"))
+    obj.delta_rotation_quaternion = tuple(delta)
+    stack.set_rotation_mode(obj, "QUATERNION")
 
 
 def bake(obj, request, progress=None):
@@ -198,57 +182,57 @@ def bake(obj, request, progress=None):
                          f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
-    constrained = rotation_constraints(obj)
-    if constrained:
-        result.warnings.append("constraints override the baked rotation: " + ", ".join(constrained))
+    plan = stack.plan_bake(obj, locs)
+    if plan.refusal:
+        raise ValueError(plan.refusal)
+    result.warnings += plan.warnings
+    # Key poses are local transforms, deltas included: the channels get them without the
+    # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
+    quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
+    locs = locs - np.array(obj.delta_location)
 
+    t = core.sample_grid(frames, request.subframes)      # every key time is a sample
+    n = len(t)
     say(f"sampling {n} times with {request.method}")
-    t = _sample_times(frames[0], frames[-1], request.subframes)
     curve_t = t
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out)
-    q = np.ascontiguousarray(core.sample(quats, frames, curve_t, request.method))
+        curve_t = constant_speed_times(quats, frames, t, request.method, request.ease_in, request.ease_out,
+                                       request.clamp)
     loc_keys = p = None
-    if request.timing == "KEYED" and len(frames) > 1:
+    if not plan.write_location:
+        pass                                 # location is the user's stack's, left alone
+    elif request.timing == "KEYED" and len(frames) > 1:
         # On the keys' own timing the location path needs keys at the key poses only:
         # LINEAR keys for straight segments, Bezier keys with handles a third of the way
         # along the spline's velocity for SMOOTH (exactly its cubic), at any frame or subframe.
         loc_keys = key_poses_path(frames, locs, request.location_interpolation)
     else:
         p = interpolate_locations(locs, frames, curve_t, request.location_interpolation)
-    rot_idx = loc_idx = np.arange(n)
-    if request.tolerance_deg > 0 and n > 2:
-        say("choosing sparse keys")
+    loc_idx = np.arange(n)
+    if request.tolerance_deg > 0 and n > 2 and p is not None:
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else ()
-        rot_idx = reduce_keys(n, rotation_span_errors(t, q), 0.98 * request.tolerance_deg - 1e-5, keyed)
-        if p is not None:
-            loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
+        loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
-    n_loc = len(frames) if loc_keys is not None else len(loc_idx)
-    say(f"writing {len(rot_idx)} rotation and {n_loc} location keys")
-    _ensure_flight_action(obj)
-    fcurves.write_channels(obj, "rotation_quaternion", t[rot_idx], q[rot_idx])
+    n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
+    say("choosing and writing the rotation keys")
+    _ensure_flight_action(obj, plan.delta)
+    rotation, result.max_error_deg = bake_rotation(obj, quats, frames, t, request)
     if loc_keys is not None:
         write_key_pose_path(obj, loc_keys)
-    else:
+    elif p is not None:
         fcurves.write_channels(obj, "location", t[loc_idx], p[loc_idx])
-    obj.rotation_mode = "QUATERNION"
-
-    if len(rot_idx) == n:
-        # Every sample is a key and a curve evaluated at a key returns it: what Blender
-        # holds is the float32 value written, so the error is that rounding.
-        held = q.astype(np.float32).astype(np.float64)
-    else:
-        say("measuring the written curves")
-        held = fcurves.evaluate_channel(obj, "rotation_quaternion", 4, t)
-    result.max_error_deg = _max_angle_deg(held, q)
+    else:                                    # the user's action keys no location: none of ours either
+        fcurves.remove_fcurves(obj, ("location",))
+        obj.location = tuple(obj.qflight.original_location)
+    rot_idx = rotation.keys.x
     result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), n_loc
     result.seconds = time.perf_counter() - t_start
     return result
 
 
 def restore(obj):
-    """Put back the animation, rotation mode and fake-user state the first bake replaced."""
+    """Put back the animation, rotation mode, static rotation values, quaternion delta and
+    fake-user state the first bake replaced; the object's comparison twins are removed."""
     s = obj.qflight
     if not s.is_baked:
         raise ValueError(f"'{obj.name}' has no bake to restore")
@@ -261,9 +245,13 @@ def restore(obj):
         obj.animation_data.action = None
     if original is not None:
         original.use_fake_user = s.original_fake_user
-    obj.rotation_mode = s.original_rotation_mode or obj.rotation_mode
+    stack.set_rotation_mode(obj, s.original_rotation_mode or obj.rotation_mode)
+    obj.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+    obj.rotation_quaternion = tuple(s.original_rotation_quaternion)
+    obj.location = tuple(s.original_location)
     s.is_baked = False
     s.flight_action = None
     s.original_action = None
     if flight is not None and flight.users == 0:
         bpy.data.actions.remove(flight)
+    twins.remove_comparison(obj.name)

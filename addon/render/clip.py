@@ -18,9 +18,12 @@ way :class:`Session` puts every changed scene and setting back.
 """
 
 import os
+import shutil
+import tempfile
 
 import bpy
 
+from .. import files
 from .layout import Layout, grid
 from .vse import add_image, add_text, eevee_id, set_mp4, set_png, strips_of
 
@@ -42,6 +45,13 @@ class ClipRequest:
         self.fps, self.fps_base, self.title, self.panels = int(fps), float(fps_base), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
         self.speeds = speeds          # (frames (n,), kind -> (n,) °/frame) to show per panel, or None
+        # Where the panel sequences go: beside the clip (farm, --keep-panels), or a private
+        # temporary folder for a one-shot render (set by render_steps, removed by Session).
+        self.panel_root = os.path.splitext(self.output)[0] + "_panels"
+        self.temporary_root = False
+
+    def panel_dir(self, kind):
+        return panel_dir(self.output, kind, self.panel_root)
 
     def validate(self, twins):
         if not twins:
@@ -61,20 +71,20 @@ class ClipRequest:
                              "least 16 (H.264 needs even sizes)")
         if self.engine not in ("BLENDER_WORKBENCH", "CYCLES", eevee_id()):
             raise ValueError(f"unknown engine {self.engine!r}: use BLENDER_WORKBENCH, EEVEE or CYCLES")
-        folder = os.path.dirname(self.output)
-        probe = folder
-        while not os.path.exists(probe):
-            probe = os.path.dirname(probe)
-        if not os.path.isdir(probe):
-            raise ValueError(f"the output folder {folder} cannot be made: {probe} is a file")
-        if not os.access(probe, os.W_OK):
-            raise ValueError(f"the output folder {folder} is not writable")
+        files.check_output(self.output, "output", (".mp4",))
+        if self.keep_panels:
+            kinds = self.panels if self.panels is not None else list(twins)
+            for kind in kinds:
+                d = self.panel_dir(kind)
+                files.check_output(d, "panel folder", folder=True)
+                if os.path.isdir(d) and os.listdir(d):
+                    raise ValueError(f"keeping the panels would replace the images in {d}: "
+                                     "move them away or choose another output")
 
 
-def panel_dir(output, kind):
-    """Folder of one twin's image sequence, beside the clip."""
-    base = os.path.splitext(output)[0]
-    return os.path.join(base + "_panels", kind.lower())
+def panel_dir(output, kind, root=None):
+    """Folder of one twin's image sequence: ``root`` (default ``<output>_panels``, beside the clip)."""
+    return os.path.join(root or os.path.splitext(output)[0] + "_panels", kind.lower())
 
 
 def frame_file(frame):
@@ -82,8 +92,8 @@ def frame_file(frame):
     return f"f_{frame:04d}.png" if frame >= 0 else f"f_-{-frame:04d}.png"
 
 
-def panel_file(output, kind, frame):
-    return os.path.join(panel_dir(output, kind), frame_file(frame))
+def panel_file(output, kind, frame, root=None):
+    return os.path.join(panel_dir(output, kind, root), frame_file(frame))
 
 
 def timecode(frame, fps, fps_base=1.0):
@@ -119,8 +129,7 @@ def prepare_panels(source, twins, req):
             sc.cycles.samples = 16
         elif req.engine == eevee_id():
             sc.eevee.taa_render_samples = 8
-        os.makedirs(panel_dir(req.output, kind), exist_ok=True)
-        set_png(sc, os.path.join(panel_dir(req.output, kind), "f_"))
+        set_png(sc, os.path.join(req.panel_dir(kind), "f_"))     # Blender makes the folder when rendering
         sc["qflight_panel"] = kind
         scenes[kind] = sc
     return scenes
@@ -164,18 +173,21 @@ def render_chunk(scene, first, last):
 
 
 def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
-            fps_base=1.0, speeds=None):
-    """Lay the panel sequences out (:class:`~.layout.Layout`), caption them, encode ``output`` (MP4).
+            fps_base=1.0, root=None, speeds=None):
+    """Lay the panel sequences (in ``root``, default ``<output>_panels``) out
+    (:class:`~.layout.Layout`), caption them, encode ``output`` (MP4).
 
     ``speeds``: ``(frames, dict kind -> (n,) °/frame)``, shown as a readout and a trace
     with a cursor under each panel, or None. The clip is written under a temporary name
-    and renamed at the end, so a failed encode never leaves a half-written file under
-    the final name.
+    and renamed at the end (:func:`addon.files.atomic_path`), so a failed encode never
+    leaves a half-written file under the final name, and an old clip stays until the new
+    one is complete.
     """
+    files.check_output(output, "output", (".mp4",))
     frames = list(range(frame_start, frame_end + 1))
     n = len(frames)
     for kind in kinds:
-        missing = [f for f in frames if not os.path.isfile(panel_file(output, kind, f))]
+        missing = [f for f in frames if not os.path.isfile(panel_file(output, kind, f, root))]
         if missing:
             raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
                              f"({len(missing)} of {n}): render them first")
@@ -184,20 +196,18 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
     if old is not None:
         bpy.data.scenes.remove(old)
     sc = bpy.data.scenes.new(COMPOSE_SCENE)
-    tmp = os.path.join(os.path.dirname(output), "." + os.path.basename(output) + ".partial.mp4")
-    work = os.path.splitext(output)[0] + "_panels"
+    work = tempfile.mkdtemp(prefix="qflight_compose_")        # the background and cursor images
     try:
         sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = lay.width, lay.height, 100
         sc.render.fps, sc.render.fps_base = fps, fps_base
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
-        _compose_strips(sc, lay, output, work, kinds, labels, frames, title, speeds)
-        set_mp4(sc, tmp)
-        bpy.ops.render.render(animation=True, scene=sc.name)
-        os.replace(tmp, output)
+        _compose_strips(sc, lay, output, root, work, kinds, labels, frames, title, speeds)
+        with files.atomic_path(output) as tmp:
+            set_mp4(sc, tmp)
+            bpy.ops.render.render(animation=True, scene=sc.name)
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        shutil.rmtree(work, ignore_errors=True)
         action = sc.animation_data.action if sc.animation_data else None
         bpy.data.scenes.remove(sc)
         if action is not None and action.users == 0:
@@ -205,7 +215,7 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
     return output
 
 
-def _compose_strips(sc, lay, output, work, kinds, labels, frames, title, speeds):
+def _compose_strips(sc, lay, output, root, work, kinds, labels, frames, title, speeds):
     from ..blender import fcurves
     from .images import save_png
     from .raster import Canvas
@@ -215,12 +225,11 @@ def _compose_strips(sc, lay, output, work, kinds, labels, frames, title, speeds)
     if sp_frames is not None and sp_frames[:1] + sp_frames[-1:] != frames[:1] + frames[-1:]:
         raise ValueError(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}")
     bg, ends = lay.background(kinds, sp, sp_frames)
-    os.makedirs(work, exist_ok=True)
     add_image(sc, "background", save_png(bg, os.path.join(work, "background.png")), 1, 1,
               lay.width / 2, lay.height / 2).frame_final_duration = n
     for i, kind in enumerate(kinds):
         x0, y0, x1, y1 = lay.picture(i)
-        d = panel_dir(output, kind)
+        d = panel_dir(output, kind, root)
         add_image(sc, kind, os.path.join(d, frame_file(frames[0])), 2 + i, 1, (x0 + x1) / 2, (y0 + y1) / 2,
                   [frame_file(f) for f in frames[1:]])
         lx0, ly0, lx1, ly1 = lay.label_line(i)
@@ -267,15 +276,25 @@ class Session:
         if self.window is not None and self.window.scene != self.scene:
             self.window.scene = self.scene
         self.scene.frame_set(self.frame[0], subframe=self.frame[1])
-        if not req.keep_panels:
-            import shutil
-            shutil.rmtree(os.path.splitext(req.output)[0] + "_panels", ignore_errors=True)
+        # Delete only what this render made: its private panel folder, or, when keeping
+        # the panels failed half-way, the panel folders it filled (they were empty before).
+        if req.temporary_root:
+            shutil.rmtree(req.panel_root, ignore_errors=True)
+        elif not success:
+            for d in reversed(getattr(req, "made_dirs", [])):
+                shutil.rmtree(d, ignore_errors=True)
 
 
 def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
     kinds = [k for k in twins if req.panels is None or k in req.panels]
+    if req.keep_panels:
+        req.made_dirs = [d for d in [req.panel_root] + [req.panel_dir(k) for k in kinds] if not os.path.exists(d)]
+        for d in req.made_dirs:
+            os.makedirs(d, exist_ok=True)
+    else:
+        req.panel_root, req.temporary_root = tempfile.mkdtemp(prefix="qflight_panels_"), True
     scenes = prepare_panels(source, {k: twins[k] for k in kinds}, req)
     chunks = [(k, f, min(f + req.chunk - 1, req.frame_end))
               for k in kinds for f in range(req.frame_start, req.frame_end + 1, req.chunk)]
@@ -285,5 +304,5 @@ def render_steps(source, twins, labels, req):
         render_chunk(scenes[kind], first, last)
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title, req.fps_base, req.speeds)
+            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root, speeds=req.speeds)
     yield total, total, f"wrote {req.output}"

@@ -7,7 +7,8 @@ saying how to read each, and the seed paper's claims as plain sentences.
 
 import html
 import os
-import shutil
+
+from .. import files
 
 __all__ = ["write_report"]
 
@@ -48,10 +49,10 @@ _DEFAULT_LABELS = {"EULER": "Euler (Blender)", "QUATERNION": "Quaternion (Blende
                    "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
 
 
-def _copy_in(folder, path):
+def _copy_in(folder, path, what):
     name = os.path.basename(path)
     if os.path.abspath(os.path.dirname(path)) != os.path.abspath(folder):
-        shutil.copyfile(path, os.path.join(folder, name))
+        files.copy_file(path, files.check_output(os.path.join(folder, name), what))
     return name
 
 
@@ -127,11 +128,11 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, tit
     clip : dict ``first``, ``frames``, ``fps``: which scene frames the clip shows, at what rate
     labels : dict kind -> name (default: the method names)
 
-    Returns the path of ``index.html``.
+    Returns the path of ``index.html``. Every file is written atomically.
     """
     from .report_plot import SYNC_SCRIPT, speed_svg
 
-    os.makedirs(folder, exist_ok=True)
+    os.makedirs(files.check_output(folder, "the report folder", folder=True), exist_ok=True)
     e = html.escape
     labels = labels or {k: _DEFAULT_LABELS.get(k, k.title()) for k in doc["twins"]}
     parts = [f"<!doctype html><html lang=en><head><meta charset=utf-8><title>{e(title)}</title>"
@@ -141,7 +142,7 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, tit
              f"{doc['key_frames'][-1]:g}, compared four ways: Blender's own Euler and quaternion "
              "interpolation, and Quaternion Flight's SLERP and SQUAD.</p>"]
     if clip_path:
-        name = _copy_in(folder, clip_path)
+        name = _copy_in(folder, clip_path, "the report's clip")
         parts.append(f"<h2>Comparison clip</h2><video id=clip src='{e(name)}' controls muted playsinline "
                      "preload=auto width=960></video><p class=muted>Duration: <span id=duration>…</span> s "
                      "(<span id=size>…</span>)</p><script>var v=document.getElementById('clip');"
@@ -170,16 +171,11 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, tit
     if plot_paths:
         parts.append("<h2>Pictures</h2>")
         for p in plot_paths:
-            name = _copy_in(folder, p)
+            name = _copy_in(folder, p, "the report's plot")
             kind = os.path.splitext(name)[0].rsplit("_", 1)[-1]
             cap = _PLOT_CAPTIONS.get(kind, "")
             parts.append(f"<figure><img src='{e(name)}' alt='{e(cap or name)}'><figcaption>{e(cap)}"
                          "</figcaption></figure>")
     parts += _claims(doc["seed_claims"])
     parts.append("</body></html>")
-    path = os.path.join(folder, "index.html")
-    tmp = path + ".partial"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write("\n".join(parts))
-    os.replace(tmp, path)
-    return path
+    return files.write_text(files.check_output(os.path.join(folder, "index.html"), "the report"), "\n".join(parts))

@@ -36,7 +36,7 @@ def angles_deg(a, b):
 
 @pytest.fixture
 def report(registered, tmp_path):
-    from addon.cli import write_report
+    from addon.commands import write_report
     scene, cam = build_sample("gimbal_dive", bpy.context.scene)
     assert run("compare", cam) == {"FINISHED"}
     clip = tmp_path / "clip.mp4"

@@ -1,0 +1,86 @@
+"""Comparison twins never change the user's render or file: hidden, removable, undoable."""
+
+
+import bpy
+from mathutils import Quaternion
+
+from addon.blender import compare
+from flight_scene import run
+from fidelity_oracle import angle_deg, refused, world
+from fidelity_scenes import euler_keyed
+
+
+def compared(obj, **kw):
+    run("capture_keys", obj)
+    assert run("compare", obj, **kw) == {"FINISHED"}
+    return compare.twins_of(obj.name)
+
+
+def test_only_the_rendered_twin_renders(registered):
+    obj = euler_keyed(kind="MESH")
+    twins = compared(obj)
+    assert all(t.hide_render for t in twins.values()) and not obj.hide_render
+    with compare.render_only(twins["SQUAD"]):
+        assert [k for k, t in twins.items() if not t.hide_render] == ["SQUAD"]
+    assert all(t.hide_render for t in twins.values())
+
+
+def test_restore_removes_the_twins(registered):
+    obj = euler_keyed()
+    compared(obj)
+    assert run("bake", obj) == {"FINISHED"}
+    assert run("restore_keys", obj) == {"FINISHED"}
+    assert compare.twins_of(obj.name) == {}
+    assert bpy.data.collections.get(compare.COLLECTION) is None
+    assert not [a for a in bpy.data.actions if a.get("qflight_twin_action")]
+
+
+def test_remove_comparison_keeps_other_objects_twins_and_is_undoable(registered):
+    a, b = euler_keyed("A"), euler_keyed("B", kind="LIGHT")
+    compared(a)
+    compared(b)
+    bpy.ops.ed.undo_push(message="compared")
+    with bpy.context.temp_override(active_object=a, object=a):
+        assert bpy.ops.qflight.remove_comparison("EXEC_DEFAULT", only_active=True) == {"FINISHED"}
+    assert compare.twins_of("A") == {} and len(compare.twins_of("B")) == 4
+    bpy.ops.ed.undo_push(message="removed")
+    bpy.ops.ed.undo()
+    assert len(compare.twins_of("A")) == 4
+    assert run("remove_comparison", bpy.data.objects["B"]) == {"FINISHED"}
+    assert not compare.twins_in() and "A" in bpy.data.objects and "B" in bpy.data.objects
+
+
+def test_compare_a_baked_object_copies_its_original(registered):
+    # Twins of a baked object are copies of the user's original (Euler delta and mode).
+    obj = euler_keyed(mode="ZYX")
+    obj.delta_rotation_euler = (0.3, -0.2, 0.5)
+    times = [1.0, 12.0, 25.0, 40.0]
+    before = world(obj, times)
+    before_q = [m.to_quaternion() for m in before]
+    run("capture_keys", obj)
+    pose = obj.qflight.keys[1]
+    pose.rotation = (0.0, 1.0, 0.0, 0.0)          # an edited pose: the bake differs at frame 12
+    assert run("bake", obj) == {"FINISHED"}
+    twins = compared(obj, euler_order="ZYX")      # capture reads the original, not the bake
+    poses = [Quaternion(tuple(p.rotation)) for p in obj.qflight.keys]
+    assert max(angle_deg(p, b) for p, b in zip(poses, before_q)) < 1e-3
+    for kind, twin in twins.items():
+        got = world(twin, times)
+        assert max(angle_deg(x.to_quaternion(), y.to_quaternion()) for x, y in zip(got, before)) < 0.01, kind
+    assert obj.qflight.is_baked and obj.rotation_mode == "QUATERNION"
+
+
+def test_library_override_is_refused(registered, tmp_path):
+    src = euler_keyed("Lib")
+    path = str(tmp_path / "lib.blend")
+    bpy.data.libraries.write(path, {src, src.animation_data.action})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(path, link=True) as (_, dst):
+        dst.objects = ["Lib"]
+    linked = bpy.data.objects["Lib"]
+    bpy.context.scene.collection.objects.link(linked)
+    override = linked.override_create(remap_local_usages=True)
+    assert override.override_library is not None
+    for op in ("capture_keys", "bake", "compare"):
+        refused(override, op, "'Lib' is a library override and cannot be edited: make it local first")
+    assert len(override.qflight.keys) == 0
