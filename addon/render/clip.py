@@ -24,8 +24,9 @@ import tempfile
 import bpy
 
 from .. import files
+from .captions import compose_strips, frame_file, timecode
 from .layout import Layout, grid
-from .vse import add_image, add_text, eevee_id, set_mp4, set_png, strips_of
+from .vse import eevee_id, set_mp4, set_png, strips_of
 
 __all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
            "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
@@ -87,18 +88,8 @@ def panel_dir(output, kind, root=None):
     return os.path.join(root or os.path.splitext(output)[0] + "_panels", kind.lower())
 
 
-def frame_file(frame):
-    """File name of one panel image, as Blender names animation frames (``f_-0003.png``)."""
-    return f"f_{frame:04d}.png" if frame >= 0 else f"f_-{-frame:04d}.png"
-
-
 def panel_file(output, kind, frame, root=None):
     return os.path.join(panel_dir(output, kind, root), frame_file(frame))
-
-
-def timecode(frame, fps, fps_base=1.0):
-    """Blender's own SMPTE timecode of a scene frame (what its timeline shows)."""
-    return bpy.utils.smpte_from_frame(frame, fps=fps, fps_base=fps_base)
 
 
 def prepare_panels(source, twins, req):
@@ -145,8 +136,16 @@ def render_chunk(scene, first, last):
 
     Frames below 0 (which a scene's range cannot hold) are rendered as stills, one at
     a time, with the panel scene made the window's scene for the call (a still of a
-    scene that is not the window's ignores its current frame).
+    scene that is not the window's ignores its current frame). Only the panel's own twin
+    renders (``compare.render_only``).
     """
+    from ..blender.compare import render_only
+
+    with render_only(scene.camera):
+        _render_frames(scene, first, last)
+
+
+def _render_frames(scene, first, last):
     keep = scene.frame_start, scene.frame_end, scene.render.filepath, scene.frame_current
     folder = os.path.dirname(bpy.path.abspath(keep[2]))
     try:
@@ -202,7 +201,8 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
         sc.render.fps, sc.render.fps_base = fps, fps_base
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
-        _compose_strips(sc, lay, output, root, work, kinds, labels, frames, title, speeds)
+        compose_strips(sc, lay, [panel_dir(output, k, root) for k in kinds], work, kinds, labels, frames,
+                       title, speeds)
         with files.atomic_path(output) as tmp:
             set_mp4(sc, tmp)
             bpy.ops.render.render(animation=True, scene=sc.name)
@@ -213,54 +213,6 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
         if action is not None and action.users == 0:
             bpy.data.actions.remove(action)
     return output
-
-
-def _compose_strips(sc, lay, output, root, work, kinds, labels, frames, title, speeds):
-    from ..blender import fcurves
-    from .images import save_png
-    from .raster import Canvas
-
-    n, size = len(frames), lay.font
-    sp_frames, sp = (None, None) if speeds is None else (list(speeds[0]), speeds[1])
-    if sp_frames is not None and sp_frames[:1] + sp_frames[-1:] != frames[:1] + frames[-1:]:
-        raise ValueError(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}")
-    bg, ends = lay.background(kinds, sp, sp_frames)
-    add_image(sc, "background", save_png(bg, os.path.join(work, "background.png")), 1, 1,
-              lay.width / 2, lay.height / 2).frame_final_duration = n
-    for i, kind in enumerate(kinds):
-        x0, y0, x1, y1 = lay.picture(i)
-        d = panel_dir(output, kind, root)
-        add_image(sc, kind, os.path.join(d, frame_file(frames[0])), 2 + i, 1, (x0 + x1) / 2, (y0 + y1) / 2,
-                  [frame_file(f) for f in frames[1:]])
-        lx0, ly0, lx1, ly1 = lay.label_line(i)
-        text = labels[kind]
-        if len(text) * 0.6 * size > lx1 - lx0 - 1.5 * lay.line:          # too wide: the short name
-            text = text.split(" (")[0]
-        add_text(sc, "label_" + kind, text, 10 + i, 1, n, *lay.norm(lx0 + lay.line, (ly0 + ly1) / 2),
-                 size, box=None, anchor="LEFT")
-        if sp is None:
-            continue
-        sx0, sy0, sx1, sy1 = lay.speed_line(i)
-        for j, v in enumerate(sp[kind]):
-            add_text(sc, f"speed_{kind}_{j}", f"{v:.2f}°/frame", 20 + i, 1 + j, 1,
-                     *lay.norm(sx1 - lay.line // 2, (sy0 + sy1) / 2), size, box=None, anchor="RIGHT")
-        tx0, ty0, tx1, ty1 = lay.trace(i)
-        cursor = Canvas(2, ty1 - ty0 + 2, (1.0, 0.9, 0.2, 1.0))
-        c = add_image(sc, "cursor_" + kind, save_png(cursor, os.path.join(work, "cursor.png")), 30 + i, 1,
-                      ends[kind][0], (ty0 + ty1) / 2)
-        c.frame_final_duration = n
-        x_first, x_last = (e - lay.width / 2 for e in ends[kind])
-        keys = [1, n] if n > 1 else [1]
-        fcurves.ensure_action(sc, "QF Compose Cursors")
-        fcurves.write_channels(sc, c.transform.path_from_id("offset_x"), keys,
-                               [[x_first], [x_last]][:len(keys)], group="Cursor")
-    tcx, tcy = lay.norm(lay.width - lay.line // 2, lay.title_h / 2)
-    for j, f in enumerate(frames):
-        add_text(sc, f"frame_{j}", f"Frame {f}   {timecode(f, sc.render.fps, sc.render.fps_base)}", 40, 1 + j, 1,
-                 tcx, tcy, size, box=None, anchor="RIGHT")
-    budget = lay.width * 0.55 / max(len(title), 1) / 0.55
-    add_text(sc, "title", title, 41, 1, n, *lay.norm(lay.line // 2, lay.title_h / 2),
-             max(8, min(size, int(budget))), box=None, anchor="LEFT")
 
 
 class Session:

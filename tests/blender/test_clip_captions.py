@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from addon.blender import compare
-from addon.render import clip, layout
+from addon.render import captions, clip, layout
 from addon.render.vse import V5, add_text, set_png, strips_of
 from addon.samples.scenes import build_sample
 from clip_frames import clip_frame
@@ -162,12 +162,12 @@ def own_speed(obj, frame):
 
 def test_live_speed_readout_numbers_and_cursor(registered, tmp_path, monkeypatch):
     scene, cam = sample_with_twins()
-    texts, real = {}, clip.add_text
+    texts, real = {}, captions.add_text
 
     def spy(sc, name, text, *a, **k):                            # what each text strip says
         texts[name] = text
         return real(sc, name, text, *a, **k)
-    monkeypatch.setattr(clip, "add_text", spy)
+    monkeypatch.setattr(captions, "add_text", spy)
     out = tmp_path / "speed.mp4"
     first, last = 34, 40
     assert render(cam, out, first, last, fps=24, show_speed=True, panels={"EULER", "SQUAD"}) == {"FINISHED"}
