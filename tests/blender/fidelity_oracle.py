@@ -6,6 +6,7 @@ import re
 
 import bpy
 import pytest
+from mathutils import Euler, Quaternion
 
 from addon.blender import fcurves
 from flight_scene import curve_snapshot, run
@@ -29,6 +30,17 @@ def angle_deg(p, q):
     """Angle of the rotation between quaternions p and q (mathutils), in [0, 180]."""
     a = math.degrees(p.rotation_difference(q).angle) % 360.0
     return min(a, 360.0 - a)
+
+
+def delta_rotation(obj):
+    """The delta rotation Blender applies in ``obj``'s rotation mode (mathutils Quaternion):
+    the Euler delta in the object's Euler order, the quaternion delta, or none in axis-angle
+    mode (Blender keeps no editable axis-angle delta)."""
+    if obj.rotation_mode == "QUATERNION":
+        return Quaternion(obj.delta_rotation_quaternion).normalized()
+    if obj.rotation_mode == "AXIS_ANGLE":
+        return Quaternion()
+    return Euler(obj.delta_rotation_euler, obj.rotation_mode).to_quaternion()
 
 
 def rotation_error_deg(a, b):

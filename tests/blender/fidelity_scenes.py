@@ -212,7 +212,10 @@ def case_parent(tmp):
     parent.location, parent.rotation_euler = (2, 0, 1), (0.3, 0, 0.5)
     obj = euler_keyed()
     obj.parent = parent
+    bpy.context.view_layer.update()              # else matrix_world is still the identity
     obj.matrix_parent_inverse = parent.matrix_world.inverted()
+    assert (obj.matrix_parent_inverse.translation.length > 1 and
+            obj.matrix_parent_inverse.to_quaternion().angle > 0.5)     # a parent inverse that matters
     for f, (loc, rz) in zip((1, 20, 40), (((2, 0, 1), 0.5), ((4, 3, 1), 1.5), ((0, 6, 3), 2.5))):
         key(parent, "location", f, loc)
         key(parent, "rotation_euler", f, (0.3, 0.2 * f / 40, rz))

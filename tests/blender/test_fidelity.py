@@ -13,11 +13,11 @@ import math
 
 import bpy
 import pytest
-from mathutils import Matrix
+from mathutils import Matrix, Quaternion
 
 from addon.blender import compare
-from fidelity_oracle import (assert_said, frames_around, location_error, refused, rotation_error_deg,
-                             scale_error, state, world)
+from fidelity_oracle import (angle_deg, assert_said, delta_rotation, frames_around, location_error, refused,
+                             rotation_error_deg, scale_error, state, world)
 from fidelity_scenes import CASES, KEYS, SLOTTED, euler_keyed, new_object
 from flight_scene import run
 
@@ -33,6 +33,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
     times, frames = case.key_times, frames_around(case.key_times)
     at_keys, at_frames = world(obj, times), world(obj, frames)
     others = {o.name: world(o, frames) for o in case.others}
+    delta = delta_rotation(obj)
     before = state(obj)
 
     if case.capture_refuse:                      # linked data: nothing is written, key poses included
@@ -60,6 +61,9 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert run("bake", obj) == {"FINISHED"}
         assert_said(capfd.readouterr().out, case.warn)
         assert obj.qflight.is_baked
+        # the delta stays a delta: carried over as the equivalent quaternion delta (README)
+        assert obj.rotation_mode == "QUATERNION"
+        assert angle_deg(Quaternion(obj.delta_rotation_quaternion), delta) < 1e-4
         assert rotation_error_deg(world(obj, times), at_keys) < ROT_TOL_DEG
         assert location_error(world(obj, times), at_keys) < LOC_TOL
         assert scale_error(world(obj, frames), at_frames) < 1e-6
