@@ -59,12 +59,24 @@ def compared(make, **kw):
     return cam, order, json.loads(cam.qflight.comparison), compare.twins_of(cam.name)
 
 
+# What the README promises: "within the margin (default 5°) of ±90°", "Verdicts mention
+# jumps above 0.05°/frame". The test's own values, not the product's constants.
+DEFAULT_MARGIN_DEG, JUMP_MENTIONED = 5.0, 0.05
+
+
+# The frames each flight was keyed at (the sample's definition; own_flight's list above)
+KEY_TIMES = {"gimbal_sample": [1.0, 25.0, 49.0, 73.0, 97.0], "own_flight": [-6.0, 3.5, 11.0, 30.0, 37.0]}
+
+
 @pytest.fixture(params=list(FLIGHTS))
 def comparison(request, registered):
     cam, order, doc, twins = compared(FLIGHTS[request.param])
-    sub = doc["samples_per_frame"]
-    ref = figures(twins["SQUAD"], doc["key_frames"], sub, order=order)["matrices"]
-    own = {k: figures(tw, doc["key_frames"], sub, ref, order, doc["gimbal_margin_deg"], norms=(k == "QUATERNION"))
+    kf = KEY_TIMES[request.param]
+    assert doc["key_frames"] == pytest.approx(kf, abs=1e-6)
+    assert doc["gimbal_margin_deg"] == DEFAULT_MARGIN_DEG and doc["samples_per_frame"] == 4   # the defaults
+    sub = 4
+    ref = figures(twins["SQUAD"], kf, sub, order=order)["matrices"]
+    own = {k: figures(tw, kf, sub, ref, order, DEFAULT_MARGIN_DEG, norms=(k == "QUATERNION"))
            for k, tw in twins.items()}
     return request.param, doc, own
 
@@ -105,7 +117,7 @@ def test_the_figures_tell_the_twins_apart(comparison):
     assert own["EULER"]["rms_acceleration_deg_per_frame2"] > own["SQUAD"]["rms_acceleration_deg_per_frame2"]
     assert own["EULER"]["gimbal_frames"] and own["EULER"]["max_euler_channel_step_deg"] > 0.5
     assert own["QUATERNION"]["min_quaternion_norm"] < 0.99
-    assert own["SQUAD"]["max_deviation_from_squad_deg"] == 0
+    assert doc["twins"]["SQUAD"]["max_deviation_from_squad_deg"] < 1e-6        # the reference itself
     assert own["SLERP"]["mean_deviation_from_squad_deg"] > 0.5
     # mean and peak differ, so a column showing one for the other is caught
     for o in own.values():
@@ -119,13 +131,29 @@ def test_verdicts_follow_the_figures(comparison):
         assert v.startswith({"EULER": "Euler", "QUATERNION": "Quaternion"}.get(kind, kind) + ":")
         assert f"peak speed {o['peak_speed_deg_per_frame']:.1f}°/frame" in v
         jump = max(o["key_velocity_jumps_deg_per_frame"])
-        if jump > verdicts.KEY_JUMP_DEG_PER_FRAME + 0.003:
+        if jump > JUMP_MENTIONED + 0.003:
             assert f"speed jumps by up to {m['max_key_velocity_jump_deg_per_frame']:.2f}°/frame at keys" in v
-        elif jump < verdicts.KEY_JUMP_DEG_PER_FRAME - 0.003:
-            assert "no speed jumps at keys" in v, (kind, jump, v)
+        elif jump < JUMP_MENTIONED - 0.003:
+            assert "no speed jumps at keys" in v and "speed jumps by" not in v, (kind, jump, v)
+        # the thresholds are the product's; where the figure is clearly on one side, the
+        # sentence must say so whatever they are
         assert ("farther than needed" in v) == (o["travel_ratio"] > verdicts.DETOUR_RATIO), (kind, v)
+        if o["travel_ratio"] > 1.1:
+            assert f"turns {100 * (m['travel_ratio'] - 1):.0f}% farther than needed" in v, (kind, v)
+        elif o["travel_ratio"] < 1.001:
+            assert "farther" not in v, (kind, v)
         assert ("near gimbal lock" in v) == (kind == "EULER" and bool(o["gimbal_frames"])), (kind, v)
-        assert ("|q| shrinks" in v) == (o.get("min_quaternion_norm", 1.0) < verdicts.SHRUNK_NORM), (kind, v)
+        if kind == "EULER" and o["gimbal_frames"]:
+            assert v.startswith(f"Euler: {len(o['gimbal_frames'])} frames near gimbal lock"), v
+        norm = o.get("min_quaternion_norm", 1.0)
+        assert ("|q| shrinks" in v) == (norm < verdicts.SHRUNK_NORM), (kind, v)
+        if norm < 0.98:
+            assert f"|q| shrinks to {m['min_quaternion_norm']:.2f} between keys" in v, (kind, v)
+        dev = o["max_deviation_from_squad_deg"]
+        if dev > 0.5:
+            assert f"up to {m['max_deviation_from_squad_deg']:.1f}° off the SQUAD path" in v, (kind, v)
+        elif dev < 1e-6:
+            assert "off the SQUAD path" not in v, (kind, v)
     g = doc["seed_claims"]["gimbal_lock"]
     assert g["peak_speed_ratio_euler_to_squad"] == pytest.approx(
         own["EULER"]["peak_speed_deg_per_frame"] / own["SQUAD"]["peak_speed_deg_per_frame"], rel=1e-3)
