@@ -2,6 +2,7 @@
 local ``openjd run`` of it whose clip equals the one-shot render's."""
 
 import os
+import re
 import shutil
 import stat
 import subprocess
@@ -111,7 +112,7 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
                           (["--prepare", prepared, "--job", str(shots)], "is a folder")):
         out = cli("render", *common, *extra, tmp=tmp_path)
         assert out.returncode != 0 and needle in out.stderr, out.stderr
-        assert out.stderr.strip().count("\n") == 0 or "Traceback" not in out.stderr
+        assert out.stderr.strip().count("\n") == 0 and "Traceback" not in out.stderr, out.stderr
     assert os.listdir(shots) == [] and not os.path.exists(prepared) and not os.path.exists(job_path)
     out = cli("render", "--blend", compared, "--frames", f"{FRAMES[0]}-{FRAMES[1]}", "--panel-size", f"{PW}x{PH}",
               "--output", clip_path, "--prepare", prepared, "--job", job_path, tmp=tmp_path)
@@ -138,6 +139,10 @@ def test_openjd_run_renders_the_one_shot_clip(registered, tmp_path):
         assert sorted(os.listdir(panels / kind)) == [f"f_{f:04d}.png" for f in range(FRAMES[0], FRAMES[1] + 1)]
     starts = [res.stdout.count(f"ChunkStart(INT) = {f}") for f in range(FRAMES[0], FRAMES[1] + 1)]
     assert starts == [4, 0, 4] and res.stdout.count("Running step 'Compose'") == 1
+    # each task renders its own chunk only: every panel frame is rendered exactly once
+    saved = sorted(os.path.relpath(p, panels) for p in re.findall(r"Saved: '([^']+\.png)'", res.stdout))
+    assert saved == sorted(os.path.join(k, f"f_{f:04d}.png") for k in ("euler", "quaternion", "slerp", "squad")
+                           for f in range(FRAMES[0], FRAMES[1] + 1)), saved
     assert not os.path.exists(tmp_path / "shots" / "clip_panels")    # not where the file was prepared for
     mc = bpy.data.movieclips.load(clip_path)
     assert mc.frame_duration == FRAMES[1] - FRAMES[0] + 1

@@ -245,6 +245,7 @@ def test_every_setting_and_operator_has_a_description(registered):
 def test_transform_stack_refusal_and_warnings(registered):
     cam = keyed_camera(mode="XYZ")
     assert run("capture_keys", cam) == {"FINISHED"}
+    assert "constraints override" not in text(draw(cam).items)          # drawn once before: cached
     c = cam.constraints.new("TRACK_TO")
     tab = draw(cam)
     info = [i for i in tab.items if i.layout.kind == "box" and i.icon == "INFO"]
