@@ -237,7 +237,7 @@ def write_report(obj, folder, clip_path=None):
     _op("export_metrics", obj, filepath=base)
     with open(base) as f:
         doc = json.load(f)
-    plots = [os.path.join(folder, f"metrics_{n}.png") for n in ("speed", "trace")]
+    plots = [os.path.join(folder, f"metrics_{n}.png") for n in files.METRICS_PLOTS]
     poses = [(p.frame, tuple(p.location), tuple(p.rotation)) for p in sorted(obj.qflight.keys, key=lambda p: p.frame)]
     return write_html(folder, doc, clip_path, plots, poses, f"Quaternion Flight: {bpy.context.scene.name}")
 

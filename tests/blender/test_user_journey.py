@@ -1,0 +1,38 @@
+"""What a new user meets following the README: the report shows what the export wrote."""
+
+import math
+import os
+import re
+
+import bpy
+
+from flight_scene import run
+
+
+def _camera_keyed_in_euler():
+    """A camera keyed by hand with keyframe_insert at four Euler poses, as an animator keys it."""
+    sc = bpy.context.scene
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    sc.collection.objects.link(cam)
+    sc.camera = cam
+    cam.rotation_mode = "XYZ"
+    for f, loc, rot in [(1, (0, 0, 0), (80, 0, 0)), (9, (2, 0, 1), (60, 30, 45)),
+                        (17, (4, 2, 1), (30, 60, 120)), (25, (4, 5, 2), (90, 10, 200))]:
+        cam.location, cam.rotation_euler = loc, [math.radians(a) for a in rot]
+        cam.keyframe_insert("location", frame=f)
+        cam.keyframe_insert("rotation_euler", frame=f)
+    return cam
+
+
+def test_report_page_shows_every_plot_the_export_wrote(registered, tmp_path):
+    from addon import commands
+    cam = _camera_keyed_in_euler()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("compare", cam) == {"FINISHED"}
+    folder = tmp_path / "report"
+    folder.mkdir()
+    page = open(commands.write_report(cam, str(folder))).read()
+    written = {n for n in os.listdir(folder) if n.endswith(".png")}
+    shown = set(re.findall(r"<img src='([^']+)'", page))
+    assert written                                   # the export wrote its plots
+    assert shown == written                          # ... and the page shows each of them
