@@ -105,8 +105,9 @@ def parser():
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
     c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
     c.add_argument("--metrics", metavar="FILE.json|DIR",
-                   help="also write the metrics: FILE.json, FILE.csv and FILE_speed.png, FILE_trace.png "
-                        "beside it; an existing folder (or a path ending in /) gets metrics.json etc. inside")
+                   help="also write the metrics: FILE.json, FILE.csv and FILE_speed.png, FILE_roll.png, "
+                        "FILE_trace.png beside it; an existing folder (or a path ending in /) gets metrics.json "
+                        "etc. inside")
     c.add_argument("--save", metavar="FILE.blend", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
     common(r)

@@ -5,6 +5,7 @@ import os
 import re
 
 import bpy
+import pytest
 
 from flight_scene import run
 
@@ -36,3 +37,17 @@ def test_report_page_shows_every_plot_the_export_wrote(registered, tmp_path):
     shown = set(re.findall(r"<img src='([^']+)'", page))
     assert written                                   # the export wrote its plots
     assert shown == written                          # ... and the page shows each of them
+
+
+def test_compare_help_names_every_file_the_export_writes(registered, tmp_path, capsys):
+    from addon import cli
+    cam = _camera_keyed_in_euler()
+    run("capture_keys", cam)
+    run("compare", cam)
+    assert run("export_metrics", cam, filepath=str(tmp_path / "FILE.json")) == {"FINISHED"}
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        cli.parser().parse_args(["compare", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for name in sorted(os.listdir(tmp_path)):
+        assert name in text, f"compare --help does not name {name}"
