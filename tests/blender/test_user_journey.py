@@ -51,3 +51,21 @@ def test_compare_help_names_every_file_the_export_writes(registered, tmp_path, c
     text = " ".join(capsys.readouterr().out.split())
     for name in sorted(os.listdir(tmp_path)):
         assert name in text, f"compare --help does not name {name}"
+
+
+def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
+    """README, Command line: "progress goes to stderr"; stdout keeps the results a script reads."""
+    from test_cli import cli
+    blend, compared, clip_path = (str(tmp_path / n) for n in ("o.blend", "c.blend", "c.mp4"))
+    assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
+    baked = cli("bake", "--blend", blend, "--tolerance", "0.1", tmp=tmp_path)
+    assert baked.returncode == 0, baked.stderr
+    assert "qflight.bake: " in baked.stderr                      # the bake's progress is shown ...
+    assert "qflight.bake: " not in baked.stdout                  # ... on stderr only
+    assert cli("compare", "--blend", blend, "--save", compared, tmp=tmp_path).returncode == 0
+    out = cli("render", "--blend", compared, "--frames", "1..2", "--panel-size", "32x18",
+              "--panels", "euler,squad", "--output", clip_path, tmp=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert re.search(r"qflight\.render_comparison: \[1/\d+\]", out.stderr)
+    assert "qflight.render_comparison: [" not in out.stdout
+    assert out.stdout.strip().splitlines()[-1] == clip_path

@@ -1,5 +1,7 @@
 """qflight.bake and qflight.restore_keys."""
 
+import sys
+
 import bpy
 
 from ... import options
@@ -65,7 +67,7 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
         def progress(message):
             wm.progress_update(next(steps, 4))
             if bpy.app.background:           # the progress bar is a no-op headless
-                print(f"qflight.bake: {message}")
+                print(f"qflight.bake: {message}", file=sys.stderr, flush=True)
         try:
             result = flight.bake(obj, request, progress)
         except ValueError as exc:

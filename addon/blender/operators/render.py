@@ -1,6 +1,7 @@
 """qflight.render_comparison: the side-by-side clip of the comparison twins."""
 
 import json
+import sys
 
 import bpy
 
@@ -144,7 +145,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                     wm.progress_begin(0, total)
                 wm.progress_update(done)
                 if bpy.app.background:
-                    print(f"qflight.render_comparison: [{done}/{total}] {message}", flush=True)
+                    print(f"qflight.render_comparison: [{done}/{total}] {message}", file=sys.stderr, flush=True)
             ok = True
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, f"Rendering failed: {exc}")
