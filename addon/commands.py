@@ -245,6 +245,8 @@ def write_report(obj, folder, clip_path=None):
 def cmd_report(args, folders):
     folder = _out(args.output, "--output", folder=True)
     clip_path = _checked(files.check_input, args.clip, "--clip") if args.clip else None
+    if clip_path and not clip_path.lower().endswith(".mp4"):
+        raise CliError(f"--clip {clip_path}: must end in .mp4")
     _open(args)
     obj = _object(args)
     if not obj.qflight.comparison:

@@ -69,3 +69,15 @@ def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
     assert re.search(r"qflight\.render_comparison: \[1/\d+\]", out.stderr)
     assert "qflight.render_comparison: [" not in out.stdout
     assert out.stdout.strip().splitlines()[-1] == clip_path
+
+
+def test_report_refuses_a_clip_that_is_not_an_mp4(tmp_path):
+    """`report --clip F.mp4`: a .blend given by mistake is refused, and no report folder appears."""
+    from test_cli import cli
+    wrong = tmp_path / "flight.blend"
+    wrong.write_bytes(b"BLENDER-v500")
+    rep = tmp_path / "rep"
+    out = cli("report", "--clip", str(wrong), "--output", str(rep), tmp=tmp_path)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1] == f"qflight report: error: --clip {wrong}: must end in .mp4"
+    assert not rep.exists()
