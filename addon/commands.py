@@ -70,7 +70,7 @@ def _open(args):
 
 def _object(args):
     name = getattr(args, "object", None)
-    if name:
+    if name is not None:
         obj = bpy.data.objects.get(name)
         if obj is None:
             raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")

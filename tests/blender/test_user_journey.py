@@ -81,3 +81,14 @@ def test_report_refuses_a_clip_that_is_not_an_mp4(tmp_path):
     assert out.returncode == 1
     assert out.stderr.strip().splitlines()[-1] == f"qflight report: error: --clip {wrong}: must end in .mp4"
     assert not rep.exists()
+
+
+def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
+    """`--object ""` (an unset shell variable) names no object: refused, nothing baked or saved."""
+    from test_cli import cli
+    blend, saved = str(tmp_path / "o.blend"), tmp_path / "baked.blend"
+    assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
+    out = cli("bake", "--blend", blend, "--object", "", "--save", str(saved), tmp=tmp_path)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1].startswith("qflight bake: error: --object '': no such object")
+    assert not saved.exists()
