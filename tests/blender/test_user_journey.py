@@ -1,0 +1,94 @@
+"""What a new user meets following the README: the report shows what the export wrote."""
+
+import math
+import os
+import re
+
+import bpy
+import pytest
+
+from flight_scene import run
+
+
+def _camera_keyed_in_euler():
+    """A camera keyed by hand with keyframe_insert at four Euler poses, as an animator keys it."""
+    sc = bpy.context.scene
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    sc.collection.objects.link(cam)
+    sc.camera = cam
+    cam.rotation_mode = "XYZ"
+    for f, loc, rot in [(1, (0, 0, 0), (80, 0, 0)), (9, (2, 0, 1), (60, 30, 45)),
+                        (17, (4, 2, 1), (30, 60, 120)), (25, (4, 5, 2), (90, 10, 200))]:
+        cam.location, cam.rotation_euler = loc, [math.radians(a) for a in rot]
+        cam.keyframe_insert("location", frame=f)
+        cam.keyframe_insert("rotation_euler", frame=f)
+    return cam
+
+
+def test_report_page_shows_every_plot_the_export_wrote(registered, tmp_path):
+    from addon import commands
+    cam = _camera_keyed_in_euler()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("compare", cam) == {"FINISHED"}
+    folder = tmp_path / "report"
+    folder.mkdir()
+    page = open(commands.write_report(cam, str(folder))).read()
+    written = {n for n in os.listdir(folder) if n.endswith(".png")}
+    shown = set(re.findall(r"<img src='([^']+)'", page))
+    assert written                                   # the export wrote its plots
+    assert shown == written                          # ... and the page shows each of them
+
+
+def test_compare_help_names_every_file_the_export_writes(registered, tmp_path, capsys):
+    from addon import cli
+    cam = _camera_keyed_in_euler()
+    run("capture_keys", cam)
+    run("compare", cam)
+    assert run("export_metrics", cam, filepath=str(tmp_path / "FILE.json")) == {"FINISHED"}
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        cli.parser().parse_args(["compare", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for name in sorted(os.listdir(tmp_path)):
+        assert name in text, f"compare --help does not name {name}"
+
+
+def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
+    """README, Command line: "progress goes to stderr"; stdout keeps the results a script reads."""
+    from test_cli import cli
+    blend, compared, clip_path = (str(tmp_path / n) for n in ("o.blend", "c.blend", "c.mp4"))
+    assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
+    baked = cli("bake", "--blend", blend, "--tolerance", "0.1", tmp=tmp_path)
+    assert baked.returncode == 0, baked.stderr
+    assert "qflight.bake: " in baked.stderr                      # the bake's progress is shown ...
+    assert "qflight.bake: " not in baked.stdout                  # ... on stderr only
+    assert cli("compare", "--blend", blend, "--save", compared, tmp=tmp_path).returncode == 0
+    out = cli("render", "--blend", compared, "--frames", "1..2", "--panel-size", "32x18",
+              "--panels", "euler,squad", "--output", clip_path, tmp=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert re.search(r"qflight\.render_comparison: \[1/\d+\]", out.stderr)
+    assert "qflight.render_comparison: [" not in out.stdout
+    assert out.stdout.strip().splitlines()[-1] == clip_path
+
+
+def test_report_refuses_a_clip_that_is_not_an_mp4(tmp_path):
+    """`report --clip F.mp4`: a .blend given by mistake is refused, and no report folder appears."""
+    from test_cli import cli
+    wrong = tmp_path / "flight.blend"
+    wrong.write_bytes(b"BLENDER-v500")
+    rep = tmp_path / "rep"
+    out = cli("report", "--clip", str(wrong), "--output", str(rep), tmp=tmp_path)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1] == f"qflight report: error: --clip {wrong}: must be the comparison clip, an .mp4"
+    assert not rep.exists()
+
+
+def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
+    """`--object ""` (an unset shell variable) names no object: refused, nothing baked or saved."""
+    from test_cli import cli
+    blend, saved = str(tmp_path / "o.blend"), tmp_path / "baked.blend"
+    assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
+    out = cli("bake", "--blend", blend, "--object", "", "--save", str(saved), tmp=tmp_path)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1].startswith("qflight bake: error: --object '': no such object")
+    assert not saved.exists()
