@@ -250,12 +250,16 @@ def test_ctrl_c_during_a_render_leaves_the_old_clip(scratch, tmp_path):
     env = dict(os.environ, BLENDER_USER_RESOURCES=user)
     p = subprocess.Popen([sys.executable, "-m", "addon.cli", "render", "--blend", str(d / COMPARED), "--frames",
                           "1..400", "--panel-size", "32x18", "--output", str(out)], cwd=ROOT, env=env,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for line in p.stdout:                        # interrupt once the first chunk has been rendered
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in p.stderr:                        # progress goes to stderr: interrupt after the first chunk
+        seen.append(line)
         if "[2/" in line:
             p.send_signal(signal.SIGINT)
             break
-    _, err = p.communicate(timeout=300)
+    _, rest = p.communicate(timeout=300)
+    err = "".join(seen) + rest
+    assert any("[2/" in line for line in seen), "the render printed no progress"
     assert p.returncode == 1 and "Traceback" not in err
     assert err.strip().splitlines()[-1] == "qflight render: error: Comparison render interrupted; no output was replaced"
     assert os.listdir(tmp_path) == ["c.mp4"] and out.read_bytes() == b"the previous clip"

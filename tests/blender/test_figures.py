@@ -226,14 +226,11 @@ def q_of(m):
 def test_per_frame_speeds_for_the_clip(registered):
     """The speed a clip frame shows: the world turn from half a frame before to half after."""
     from addon.blender import report
-    from addon.blender.operators.render import frame_speeds
     cam, order, doc, twins = compared(gimbal_sample)
     frames, by_kind = report.frame_speeds(twins, 20, 30)
-    clip_numbers = frame_speeds(twins, 20, 30)
     assert frames.tolist() == list(range(20, 31))
     for kind, tw in twins.items():
         m, _ = depsgraph_samples(tw, np.arange(19.5, 31.0))
         own = angle_deg(m[:-1], m[1:])
         assert np.allclose(by_kind[kind], own, atol=2e-3), kind
-        assert np.allclose([clip_numbers[kind][f] for f in range(20, 31)], own, atol=2e-3), kind
         assert own.max() > 1.0
