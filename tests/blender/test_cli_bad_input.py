@@ -251,11 +251,14 @@ def test_ctrl_c_during_a_render_leaves_the_old_clip(scratch, tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "addon.cli", "render", "--blend", str(d / COMPARED), "--frames",
                           "1..400", "--panel-size", "32x18", "--output", str(out)], cwd=ROOT, env=env,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for line in p.stdout:                        # interrupt once the first chunk has been rendered
+    seen = []
+    for line in p.stderr:                        # interrupt once the first chunk has been rendered
+        seen.append(line)
         if "[2/" in line:
             p.send_signal(signal.SIGINT)
             break
     _, err = p.communicate(timeout=300)
+    err = "".join(seen) + err
     assert p.returncode == 1 and "Traceback" not in err
     assert err.strip().splitlines()[-1] == "qflight render: error: Comparison render interrupted; no output was replaced"
     assert os.listdir(tmp_path) == ["c.mp4"] and out.read_bytes() == b"the previous clip"
