@@ -209,8 +209,8 @@ def test_render_keeps_what_it_did_not_make(scratch, tmp_path):
     farm.mkdir(parents=True)
     (farm / "f_0001.png").write_bytes(b"a farm's frame")
     before = listing(str(tmp_path))
-    r = cli("render", "--blend", str(d / COMPARED), "--frames", "1..2", "--panel-size", "32x18",
-            "--fps", "29.97", "--output", str(out), user=user)
+    r = cli("render", "--blend", str(d / COMPARED), "--frames", "-1..0", "--panel-size", "32x18",
+            "--fps", "29.97", "--output", str(out), user=user)                  # frames -1 and 0 as any others
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip().splitlines()[-1] == str(out)
     assert listing(str(tmp_path)) == dict(before, **{os.path.join("shots", "clip.mp4"): out.stat().st_size})
