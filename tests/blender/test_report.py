@@ -2,6 +2,8 @@
 poses as keyed, and, in headless Chromium, the speed plot synchronized with the clip."""
 
 import html
+import json
+import os
 import re
 
 import bpy
@@ -64,11 +66,25 @@ def test_figures_and_key_poses_match_own_measurements(report):
     labels = {"EULER": "Euler XYZ (Blender)", "QUATERNION": "Quaternion W/X/Y/Z (Blender)",
               "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
     by_name = {r[0]: r for r in rows}
+    at_keys = {k: v[np.searchsorted(t, keys)] for k, v in mats.items()}
     for kind, m in mats.items():
         speed = angles_deg(m[1:], m[:-1]) / 0.25
         row = by_name[labels[kind]]
         assert float(row[col["Mean speed (°/frame)"]]) == pytest.approx(speed.mean(), abs=0.01, rel=0.01), kind
         assert float(row[col["Peak speed (°/frame)"]]) == pytest.approx(speed.max(), abs=0.01, rel=0.01), kind
+        geodesic = angles_deg(at_keys[kind][1:], at_keys[kind][:-1]).sum()
+        assert float(row[col["Travel / geodesic"]]) == pytest.approx(speed.sum() * 0.25 / geodesic, abs=0.005), kind
+        off = angles_deg(m, mats["SQUAD"]).max()
+        assert float(row[col["Max off SQUAD (°)"]]) == pytest.approx(off, abs=0.05, rel=0.01), kind
+    # every other column shows the exported figure it is named after
+    doc = json.load(open(os.path.join(os.path.dirname(path), "metrics.json")))
+    for kind, name in labels.items():
+        m, row = doc["twins"][kind], by_name[name]
+        assert float(row[col["at frame"]]) == pytest.approx(m["peak_speed_frame"])
+        assert float(row[col["RMS accel. (°/frame²)"]]) == pytest.approx(m["rms_acceleration_deg_per_frame2"], abs=6e-4)
+        assert float(row[col["Max jump at keys (°/frame)"]]) == pytest.approx(
+            m["max_key_velocity_jump_deg_per_frame"], abs=6e-3)
+        assert row[col["Gimbal frames"]] == (str(m["gimbal_frame_count"]) if kind == "EULER" else "–")
     # key poses, as keyed: the camera's own Euler curves at each key frame (Blender's evaluation)
     head, rows = table(page, "keyposes")
     assert head[-3:] == ["X (°)", "Y (°)", "Z (°)"] and "Euler XYZ" in page
