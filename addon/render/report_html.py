@@ -56,6 +56,12 @@ def _copy_in(folder, path, what):
     return name
 
 
+def _num(fmt, v):
+    """``fmt.format(v)`` without a minus sign on a value that prints as zero."""
+    text = fmt.format(v)
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text
+
+
 def _key_pose_table(key_poses):
     """Rows in the user's own rotation mode: Euler degrees in its order, quaternion, axis-angle."""
     e = html.escape
@@ -70,8 +76,8 @@ def _key_pose_table(key_poses):
            "<table id=keyposes><tr><th>Key</th><th>Frame</th><th>Location X</th><th>Y</th><th>Z</th>"
            + "".join(f"<th>{e(h)}</th>" for h in heads) + "</tr>"]
     for i, (f, loc, values) in enumerate(key_poses["rows"]):
-        out.append(f"<tr><td>{i + 1}</td><td>{f:g}</td>" + "".join(f"<td>{v:.3f}</td>" for v in loc)
-                   + "".join(f"<td>{fm.format(v)}</td>" for fm, v in zip(fmts, values)) + "</tr>")
+        out.append(f"<tr><td>{i + 1}</td><td>{f:g}</td>" + "".join(f"<td>{_num('{:.3f}', v)}</td>" for v in loc)
+                   + "".join(f"<td>{_num(fm, v)}</td>" for fm, v in zip(fmts, values)) + "</tr>")
     out.append("</table>")
     return out
 

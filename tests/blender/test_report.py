@@ -153,3 +153,33 @@ def test_plot_follows_the_video_and_seeks_it(report, tmp_path):
     assert px.std() > 0.05                                            # not a blank page
     video = px[int(top) - 300:int(top) - 60, 20:300]                  # the clip above the plot has pictures
     assert video.std() > 0.05
+
+
+@pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE", "ZXY"])
+@pytest.mark.parametrize("baked", [False, True])
+def test_key_poses_in_the_users_own_mode_and_units(registered, tmp_path, mode, baked):
+    from addon.blender import fcurves, report
+    from addon.render.report_html import write_report
+    from flight_scene import keyed_camera
+    cam = keyed_camera(mode=mode)
+    path = fcurves.rotation_path(mode)[0]
+    curves = {fc.array_index: fc for fc in fcurves.object_fcurves(cam) if fc.data_path == path}
+    keys = sorted({kp.co[0] for fc in curves.values() for kp in fc.keyframe_points})
+    keyed = [[curves[i].evaluate(f) for i in range(len(curves))] for f in keys]     # Blender's own values
+    assert run("capture_keys", cam) == {"FINISHED"}
+    if baked:
+        assert run("bake", cam) == {"FINISHED"} and cam.rotation_mode == "QUATERNION"
+    assert run("compare", cam) == {"FINISHED"}
+    page = open(write_report(str(tmp_path / "r"), json.loads(cam.qflight.comparison),
+                             key_poses=report.key_pose_rows(cam))).read()
+    head, rows = table(page, "keyposes")
+    want = {"QUATERNION": ["W", "X", "Y", "Z"], "AXIS_ANGLE": ["Angle (°)", "Axis X", "Axis Y", "Axis Z"],
+            "ZXY": ["X (°)", "Y (°)", "Z (°)"]}[mode]
+    assert head[-len(want):] == want and len(rows) == len(keys)
+    for row, f, v in zip(rows, keys, keyed):
+        own = np.degrees(v) if mode == "ZXY" else [np.degrees(v[0])] + v[1:] if mode == "AXIS_ANGLE" else v
+        shown = [float(x) for x in row[-len(want):]]
+        tol = {"ZXY": [0.006] * 3, "AXIS_ANGLE": [0.006] + [6e-5] * 3, "QUATERNION": [6e-5] * 4}[mode]
+        assert float(row[1]) == f
+        for a, b, t in zip(shown, own, tol):                      # as printed: 2 decimals for degrees, 4 else
+            assert a == pytest.approx(b, abs=t), (f, shown, own)
