@@ -254,11 +254,16 @@ def trace_chart(directions, labels, times=None, key_frames=(),
             c.disc(x, y, 2 * scale, _WHITE)
             c.text(int(x) + 6 * scale, int(y) - 10 * scale, str(n + 1), _INK, scale, halo=_WHITE)
     (sx, sy), (ex, ey) = px(d0[0]), px(d0[-1])
+    n_keys = max(len(key_frames), 2)
+
+    def tag(x, y, text):                       # beside the mark, on the side towards the middle
+        right = x > cx
+        c.text(int(x) + (-9 if right else 9) * scale, int(y) + 5 * scale, text, _INK, scale,
+               "right" if right else "left", halo=_WHITE)
     c.disc(sx, sy, 6 * scale, _INK)
-    c.text(int(sx) - 8 * scale, int(sy) + 6 * scale, "Start (key 1)", _INK, scale, "right", halo=_WHITE)
+    tag(sx, sy, "Start (key 1)")
     c.rect(ex - 5 * scale, ey - 5 * scale, ex + 5 * scale, ey + 5 * scale, _INK)
-    c.text(int(ex) + 8 * scale, int(ey) + 6 * scale, f"End (key {max(len(key_frames), 2)})" if len(key_frames)
-           else "End", _INK, scale, halo=_WHITE)
+    tag(ex, ey, f"End (key {n_keys})" if len(key_frames) else "End")
     c.text(14 * scale, 8 * scale, title, _INK, scale)
     c.text(14 * scale, 19 * scale, "numbers: key poses; arrows: direction of travel", _KEY, scale)
     c.text(14 * scale, 30 * scale, "seen from front right, above; faint: far side", _KEY, scale)
