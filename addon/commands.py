@@ -70,7 +70,7 @@ def _open(args):
 
 def _object(args):
     name = getattr(args, "object", None)
-    if name:
+    if name is not None:
         obj = bpy.data.objects.get(name)
         if obj is None:
             raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")
@@ -248,6 +248,8 @@ def write_report(obj, folder, clip_path=None, clip_frames=None):
 def cmd_report(args, folders):
     folder = _out(args.output, "--output", folder=True)
     clip_path = _checked(files.check_input, args.clip, "--clip") if args.clip else None
+    if clip_path and not clip_path.lower().endswith(".mp4"):
+        raise CliError(f"--clip {clip_path}: must be the comparison clip, an .mp4")
     _open(args)
     obj = _object(args)
     if not obj.qflight.comparison:
