@@ -5,14 +5,16 @@ import re
 import bpy
 import numpy as np
 import pytest
-from mathutils import Euler
+from mathutils import Euler, Quaternion
 
 from addon import core
 from addon.blender.fcurves import keyed_rotations, object_fcurves
 from figures_oracle import angle_deg, depsgraph_samples, own_grid
 
 KEY_FRAMES = [1, 13, 30, 42]
-POSES = core.from_euler(np.radians([(80, 5, 0), (70, 30, 45), (60, 80, 100), (85, 20, 160)]), "XYZ")
+# the key poses built and converted with mathutils (the oracle), never with the add-on's math
+POSES = np.array([tuple(Euler(np.radians(e), "XYZ").to_quaternion())
+                  for e in ((80, 5, 0), (70, 30, 45), (60, 80, 100), (85, 20, 160))])
 MODES = list(core.ORDERS) + ["QUATERNION", "AXIS_ANGLE"]
 
 
@@ -25,11 +27,11 @@ def keyed_object(mode, poses=POSES, frames=KEY_FRAMES, name="Cam"):
             obj.rotation_quaternion = tuple(q)
             obj.keyframe_insert("rotation_quaternion", frame=f)
         elif mode == "AXIS_ANGLE":
-            axis, angle = core.to_axis_angle(q)
+            axis, angle = Quaternion(tuple(q)).to_axis_angle()
             obj.rotation_axis_angle = (angle, *axis)
             obj.keyframe_insert("rotation_axis_angle", frame=f)
         else:
-            obj.rotation_euler = tuple(core.to_euler(q, mode))
+            obj.rotation_euler = Quaternion(tuple(q)).to_euler(mode)
             obj.keyframe_insert("rotation_euler", frame=f)
     return obj
 
@@ -44,7 +46,9 @@ def test_keyed_rotations_in_every_mode(mode):
     obj = keyed_object(mode)
     frames, quats = keyed_rotations(obj)
     assert np.array_equal(frames, KEY_FRAMES)
-    assert np.all(core.angle_between(quats, POSES) < 1e-5)          # float32 keys
+    # mathutils: the angle between what was read and what was keyed (float32 keys)
+    angles = [Quaternion(tuple(a)).rotation_difference(Quaternion(tuple(b))).angle for a, b in zip(quats, POSES)]
+    assert max(min(a, 2 * np.pi - a) for a in angles) < 1e-5
 
 
 def reported(obj):
