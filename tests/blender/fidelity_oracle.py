@@ -85,8 +85,13 @@ def refused(obj, op, message, **kw):
 
 
 def assert_said(out, messages):
+    """Each of ``messages`` was reported, and no other warning: a warning the case does
+    not expect is as wrong as a missing one (the user reads both)."""
     for m in messages:
         assert m in out, f"expected the message {m!r} in:\n{out}"
+    warnings = [line for line in out.splitlines() if line.startswith("Warning: ")]
+    unexpected = [w for w in warnings if not any(m in w for m in messages)]
+    assert not unexpected, f"unexpected warnings {unexpected} (expected only {list(messages)})"
 
 
 def frames_around(times):

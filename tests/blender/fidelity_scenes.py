@@ -120,7 +120,8 @@ def case_driver_on_quaternion(tmp):
     obj = case_quaternion(tmp).obj
     add_driver(obj, "rotation_quaternion", 1, "0.2 + frame * 0.001")
     return Case(obj, refuse="a driver on rotation_quaternion[1] of 'Obj' would override what the bake writes "
-                            "and move the key poses: remove or mute the driver first")
+                            "and move the key poses: remove or mute the driver first",
+                compare_warn=["the twins leave out the driver on rotation_quaternion[1]"])
 
 
 def case_driven_delta(tmp):
@@ -166,7 +167,8 @@ def case_nla_rotation(tmp, blend="REPLACE"):
     obj.animation_data.action_blend_type = blend
     if blend != "REPLACE":
         return Case(obj, refuse="the action of 'Obj' blends (Add, influence 1) with rotation_euler[0] from NLA "
-                                "track 'Beneath': a baked rotation would be blended too and miss the key poses")
+                                "track 'Beneath': a baked rotation would be blended too and miss the key poses",
+                    compare_warn=["the twins replace the NLA rotation (rotation_euler[0])"])
     return Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0]: the baked rotation replaces its "
                            "motion between key poses"],
                 compare_warn=["the twins replace the NLA rotation (rotation_euler[0])"])
@@ -186,7 +188,9 @@ def case_nla_only(tmp):
     strip = obj.animation_data.nla_tracks[0].strips[0]
     strip.frame_start = 5.0                      # moved: its keys are at 5, 16, 29, 44 in the scene
     obj.animation_data.nla_tracks[0].strips[0].scale = 1.0
-    case = Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0], rotation_euler[1], rotation_euler[2]"])
+    case = Case(obj, warn=["NLA track 'Beneath' animates rotation_euler[0], rotation_euler[1], rotation_euler[2]"],
+                compare_warn=["the twins replace the NLA rotation (rotation_euler[0], rotation_euler[1], "
+                              "rotation_euler[2])"])
     case.key_times = [5.0, 16.0, 29.0, 44.0]
     return case
 
