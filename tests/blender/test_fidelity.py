@@ -79,7 +79,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
     assert run("compare", obj, euler_order=case.euler_order) == {"FINISHED"}
     assert_said(capfd.readouterr().out, case.compare_warn)
     twins = compare.twins_of(obj.name)
-    assert list(twins) == list(compare.TWINS)
+    assert list(twins) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]       # the four twins, never none
     for kind, twin in twins.items():
         got = world(twin, times)
         assert rotation_error_deg(got, at_keys) < ROT_TOL_DEG, kind

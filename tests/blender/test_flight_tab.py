@@ -8,6 +8,7 @@ import pytest
 
 from addon.blender import fcurves, ui_state
 from addon.blender.ui import QFLIGHT_PT_flight
+from addon.samples.flights import gimbal_dive
 from addon.samples.scenes import build_sample
 from flight_scene import keyed_camera, run
 from layout_recorder import draw_panel
@@ -60,14 +61,16 @@ def test_camera_without_keys(registered):
 def test_key_poses_listed_with_frames_and_locations(registered):
     cam = keyed_camera(mode="QUATERNION")
     assert run("capture_keys", cam) == {"FINISHED"}
-    # the oracle: the frames that hold keys on the camera's own F-curves
-    frames = sorted({kp.co[0] for fc in fcurves.object_fcurves(cam) for kp in fc.keyframe_points})
+    # the oracle: the frames the camera was keyed at (the gimbal dive's definition)
+    frames = [float(f) for f in gimbal_dive().frames]
     tab = draw(cam)
     assert f"Key Poses ({len(frames)})" in tab.labels()
     rows = [i for i in tab.items if any(lay.kind == "list_item" for lay in i.layout.chain())]
     shown_frames = [i.value for i in rows if i.kind == "prop"]
     assert shown_frames == pytest.approx(frames)
-    for i, f in zip([i for i in rows if i.kind == "label"], frames):
+    shown_locations = [i for i in rows if i.kind == "label"]
+    assert len(shown_locations) == len(frames) > 1
+    for i, f in zip(shown_locations, frames):
         bpy.context.scene.frame_set(int(f))
         assert i.text == "({:.2f}, {:.2f}, {:.2f})".format(*cam.matrix_world.translation)
     assert enabled(tab, "qflight.bake") and not enabled(tab, "qflight.restore_keys")
@@ -109,6 +112,7 @@ def test_compared_table_and_verdicts_parsed_once(registered, monkeypatch):
         draw(cam)
     assert len(calls) <= 1                               # not parsed per redraw
     labels = tab.labels()
+    assert list(doc["twins"]) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]
     for kind, m in doc["twins"].items():
         name = kind if kind in ("SLERP", "SQUAD") else kind.title()
         i = labels.index(name)
