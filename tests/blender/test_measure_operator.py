@@ -87,8 +87,27 @@ def test_slerp_figures_against_mathutils(registered):
     assert jump > 0.5
 
 
-def test_squad_figures_against_blenders_evaluation_of_its_bake(registered):
-    # The SQUAD bake of the same keys, evaluated by the depsgraph and measured here.
+def own_squad(q, key_times, times):
+    """Shoemake's SQUAD with the C1-in-time tangents of addon/core/squad.py's docstring
+    (ω_i = (L_{i-1} + L_i) / (h_{i-1} + h_i), ω = L/h at the ends), written here with
+    mathutils (exponential maps and slerp): the test's own curve, none of the add-on's math."""
+    kt = np.asarray(key_times, dtype=np.float64)
+    h = np.diff(kt)
+    L = [np.array((a.inverted() @ b).to_exponential_map()) for a, b in zip(q[:-1], q[1:])]
+    w = [L[0] / h[0]] + [(L[i - 1] + L[i]) / (h[i - 1] + h[i]) for i in range(1, len(L))] + [L[-1] / h[-1]]
+    a = [q[i] @ Quaternion((w[i] * h[i] - L[i]) / 2) for i in range(len(L))]
+    b = [q[i + 1] @ Quaternion((L[i] - w[i + 1] * h[i]) / 2) for i in range(len(L))]
+    out = []
+    for t in times:
+        i = min(int(np.searchsorted(kt, t, side="right")) - 1, len(L) - 1)
+        u = (t - kt[i]) / h[i]
+        out.append(q[i].slerp(q[i + 1], u).slerp(a[i].slerp(b[i], u), 2 * u * (1 - u)))
+    return out
+
+
+def test_squad_figures_against_the_tests_own_squad_and_blenders_evaluation_of_its_bake(registered):
+    # The test's own SQUAD of the keys, and the SQUAD bake of the same keys evaluated by
+    # the depsgraph, both measured here.
     obj = keyed_object("XYZ")
     assert run_measure(obj, method="SQUAD", samples_per_frame=4) == {"FINISHED"}
     copy = keyed_object("XYZ", name="Baked")
@@ -102,6 +121,14 @@ def test_squad_figures_against_blenders_evaluation_of_its_bake(registered):
     assert peak == pytest.approx(speed.max(), abs=0.01)
     assert mean == pytest.approx(speed.mean(), abs=0.01)
     assert jump <= 0.003                                    # SQUAD is C1 at its keys
+    q = keyed_quaternions(obj)
+    for i in range(1, len(q)):
+        q[i].make_compatible(q[i - 1])
+    ours = own_squad(q, KEY_FRAMES, t)
+    own_speed = np.degrees([x.rotation_difference(y).angle for x, y in zip(ours[:-1], ours[1:])]) / np.diff(t)
+    assert peak == pytest.approx(own_speed.max(), abs=0.006)
+    assert mean == pytest.approx(own_speed.mean(), abs=0.006)
+    assert np.allclose(speed, own_speed, atol=0.01)         # the bake is that curve too
 
 
 def test_defaults_to_the_objects_method(registered):
