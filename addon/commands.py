@@ -70,7 +70,7 @@ def _open(args):
 
 def _object(args):
     name = getattr(args, "object", None)
-    if name:
+    if name is not None:
         obj = bpy.data.objects.get(name)
         if obj is None:
             raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")
@@ -227,8 +227,11 @@ def _print_verdicts(obj):
         print(m["verdict"])
 
 
-def write_report(obj, folder, clip_path=None):
-    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there."""
+def write_report(obj, folder, clip_path=None, clip_frames=None):
+    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
+
+    ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
+    from addon.blender import report
     from addon.render.report_html import write_report as write_html
     if not obj.qflight.comparison:
         raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
@@ -237,14 +240,16 @@ def write_report(obj, folder, clip_path=None):
     _op("export_metrics", obj, filepath=base)
     with open(base) as f:
         doc = json.load(f)
-    plots = [os.path.join(folder, f"metrics_{n}.png") for n in ("speed", "trace")]
-    poses = [(p.frame, tuple(p.location), tuple(p.rotation)) for p in sorted(obj.qflight.keys, key=lambda p: p.frame)]
-    return write_html(folder, doc, clip_path, plots, poses, f"Quaternion Flight: {bpy.context.scene.name}")
+    plots = [os.path.join(folder, f"metrics_{n}.png") for n in report.PLOTS]
+    extras = report.report_inputs(obj, compare_lib.twins_of(obj.name), *(clip_frames or ()))
+    return write_html(folder, doc, clip_path, plots, title=f"Quaternion Flight: {bpy.context.scene.name}", **extras)
 
 
 def cmd_report(args, folders):
     folder = _out(args.output, "--output", folder=True)
     clip_path = _checked(files.check_input, args.clip, "--clip") if args.clip else None
+    if clip_path and not clip_path.lower().endswith(".mp4"):
+        raise CliError(f"--clip {clip_path}: must be the comparison clip, an .mp4")
     _open(args)
     obj = _object(args)
     if not obj.qflight.comparison:

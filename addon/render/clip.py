@@ -4,7 +4,13 @@ Farm-friendly by construction: :func:`prepare_panels` adds one scene per twin ("
 Panel Euler", ...) whose camera, resolution, engine and output path are set, so any
 chunk of any panel renders with plain ``blender -b file.blend -S "QF Panel Euler"
 -s 1 -e 50 -a`` on a machine without Quaternion Flight; :func:`compose` then
-lays the sequences out in a grid with labels and a title and encodes the MP4.
+lays the sequences out in a grid (:mod:`.layout`) with a caption band under each
+picture, the frame number and timecode, and optionally each twin's live speed and a
+speed trace with a moving cursor, all as sequencer strips (text, image and a keyed
+cursor), and encodes the MP4 at the scene's frame rate (``fps / fps_base``).
+
+Any frame range works, frame 0 and negative frames included: Blender clamps a scene's
+``frame_start`` at 0, so frames below 0 are rendered one still at a time.
 
 Work is a generator of steps (:func:`render_steps`), so the headless operator runs
 it to the end while the UI one runs a step per timer tick and stops on Esc; either
@@ -18,14 +24,15 @@ import tempfile
 import bpy
 
 from .. import files
-from .vse import add_text, eevee_id, set_mp4, set_png, strips_of
+from .captions import compose_strips, frame_file, timecode
+from .layout import Layout, grid
+from .vse import eevee_id, set_mp4, set_png, strips_of
 
-__all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "prepare_panels", "remove_panels",
-           "compose", "render_steps", "Session", "grid"]
+__all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
+           "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
 
 PANEL_PREFIX = "QF Panel "
 COMPOSE_SCENE = "QF Compose"
-TITLE_H = 40
 
 
 class ClipRequest:
@@ -38,7 +45,7 @@ class ClipRequest:
         self.panel_width, self.panel_height = int(panel_width), int(panel_height)
         self.fps, self.fps_base, self.title, self.panels = int(fps), float(fps_base), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
-        self.speeds = speeds          # kind -> {frame: °/frame} to print on each panel, or None
+        self.speeds = speeds          # (frames (n,), kind -> (n,) °/frame) to show per panel, or None
         # Where the panel sequences go: beside the clip (farm, --keep-panels), or a private
         # temporary folder for a one-shot render (set by render_steps, removed by Session).
         self.panel_root = os.path.splitext(self.output)[0] + "_panels"
@@ -55,6 +62,9 @@ class ClipRequest:
             if unknown or not 2 <= len(self.panels) <= 4:
                 raise ValueError(f"panels must be 2 to 4 of {', '.join(k.lower() for k in twins)}, "
                                  f"got {', '.join(p.lower() for p in self.panels) or 'none'}")
+        if not (1 <= self.fps <= 1000 and self.fps_base > 0):
+            raise ValueError(f"frame rate {self.fps}/{self.fps_base:g} is not a frame rate: fps 1 to 1000, "
+                             "fps_base above 0")
         if self.frame_end < self.frame_start:
             raise ValueError(f"the frame range {self.frame_start}-{self.frame_end} is empty")
         if self.panel_width % 2 or self.panel_height % 2 or self.panel_width < 16 or self.panel_height < 16:
@@ -78,9 +88,8 @@ def panel_dir(output, kind, root=None):
     return os.path.join(root or os.path.splitext(output)[0] + "_panels", kind.lower())
 
 
-def grid(n):
-    """(columns, rows) for n panels: 2 side by side, 3-4 as 2×2."""
-    return (n, 1) if n <= 2 else (2, 2)
+def panel_file(output, kind, frame, root=None):
+    return os.path.join(panel_dir(output, kind, root), frame_file(frame))
 
 
 def prepare_panels(source, twins, req):
@@ -102,7 +111,7 @@ def prepare_panels(source, twins, req):
         sc.render.resolution_x, sc.render.resolution_y = req.panel_width, req.panel_height
         sc.render.resolution_percentage = 100
         sc.render.fps, sc.render.fps_base = req.fps, req.fps_base
-        sc.frame_start, sc.frame_end = req.frame_start, req.frame_end
+        sc.frame_start, sc.frame_end = max(req.frame_start, 0), max(req.frame_end, 0)
         sc.view_settings.view_transform = "Standard"
         sh, src = sc.display.shading, source.display.shading
         sh.light, sh.color_type = src.light, src.color_type
@@ -123,67 +132,86 @@ def remove_panels():
 
 
 def render_chunk(scene, first, last):
-    """Render frames first..last of one panel scene (as a farm worker's ``-a`` would)."""
-    keep = scene.frame_start, scene.frame_end
-    scene.frame_start, scene.frame_end = first, last
+    """Render frames first..last of one panel scene (as a farm worker's ``-a`` would).
+
+    Frames below 0 (which a scene's range cannot hold) are rendered as stills, one at
+    a time, with the panel scene made the window's scene for the call (a still of a
+    scene that is not the window's ignores its current frame). Only the panel's own twin
+    renders (``compare.render_only``).
+    """
+    from ..blender.compare import render_only
+
+    with render_only(scene.camera):
+        _render_frames(scene, first, last)
+
+
+def _render_frames(scene, first, last):
+    keep = scene.frame_start, scene.frame_end, scene.render.filepath, scene.frame_current
+    folder = os.path.dirname(bpy.path.abspath(keep[2]))
     try:
-        bpy.ops.render.render(animation=True, scene=scene.name)
+        if first < 0:
+            window = bpy.context.window
+            if window is None:
+                raise ValueError(f"frames below 0 ({first}) need a window to render in")
+            shown = window.scene
+            window.scene = scene
+            try:
+                for f in range(first, min(last, -1) + 1):
+                    scene.frame_set(f)
+                    scene.render.filepath = os.path.join(folder, os.path.splitext(frame_file(f))[0])
+                    bpy.ops.render.render(write_still=True, scene=scene.name)
+            finally:
+                window.scene = shown
+            scene.render.filepath = keep[2]
+        if last >= 0:
+            scene.frame_start, scene.frame_end = max(first, 0), last
+            bpy.ops.render.render(animation=True, scene=scene.name)
     finally:
-        scene.frame_start, scene.frame_end = keep
+        scene.frame_start, scene.frame_end, scene.render.filepath = keep[:3]
+        scene.frame_set(keep[3])
 
 
 def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
-            fps_base=1.0, root=None):
-    """Lay the panel sequences (in ``root``, default ``<output>_panels``) out in a grid,
-    label them, encode ``output`` (MP4).
+            fps_base=1.0, root=None, speeds=None):
+    """Lay the panel sequences (in ``root``, default ``<output>_panels``) out
+    (:class:`~.layout.Layout`), caption them, encode ``output`` (MP4).
 
-    The clip is written under a temporary name and renamed at the end
-    (:func:`addon.files.atomic_path`), so a failed encode never leaves a half-written
-    file under the final name, and an old clip stays until the new one is complete.
+    ``speeds``: ``(frames, dict kind -> (n,) °/frame)``, shown as a readout and a trace
+    with a cursor under each panel, or None. The clip is written under a temporary name
+    and renamed at the end (:func:`addon.files.atomic_path`), so a failed encode never
+    leaves a half-written file under the final name, and an old clip stays until the new
+    one is complete.
     """
     files.check_output(output, "output", (".mp4",))
-    n = frame_end - frame_start + 1
+    frames = list(range(frame_start, frame_end + 1))
+    n = len(frames)
     for kind in kinds:
-        missing = [f for f in range(frame_start, frame_end + 1)
-                   if not os.path.isfile(os.path.join(panel_dir(output, kind, root), f"f_{f:04d}.png"))]
+        missing = [f for f in frames if not os.path.isfile(panel_file(output, kind, f, root))]
         if missing:
             raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
                              f"({len(missing)} of {n}): render them first")
-    cols, rows = grid(len(kinds))
-    width, height = cols * panel_width, rows * panel_height + TITLE_H
+    lay = Layout(len(kinds), panel_width, panel_height, show_speed=speeds is not None)
     old = bpy.data.scenes.get(COMPOSE_SCENE)
     if old is not None:
         bpy.data.scenes.remove(old)
     sc = bpy.data.scenes.new(COMPOSE_SCENE)
+    work = tempfile.mkdtemp(prefix="qflight_compose_")        # the background and cursor images
     try:
-        sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = width, height, 100
+        sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = lay.width, lay.height, 100
         sc.render.fps, sc.render.fps_base = fps, fps_base
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
-        strips = strips_of(sc)
-        for i, kind in enumerate(kinds):
-            col, row = i % cols, i // cols
-            d = panel_dir(output, kind, root)
-            s = strips.new_image(name=kind, filepath=os.path.join(d, f"f_{frame_start:04d}.png"),
-                                 channel=1 + i, frame_start=1, fit_method="ORIGINAL")
-            for f in range(frame_start + 1, frame_end + 1):
-                s.elements.append(f"f_{f:04d}.png")
-            s.transform.offset_x = (col + 0.5) * panel_width - width / 2
-            s.transform.offset_y = height / 2 - TITLE_H - (row + 0.5) * panel_height
-            s.blend_type = "ALPHA_OVER"
-            size = max(8, min(20, panel_height // 13))
-            text = labels[kind]
-            if len(text) * 0.6 * size > 0.9 * panel_width:          # too wide: the short name
-                text = text.split(" (")[0]
-            add_text(sc, "label_" + kind, text, 10 + i, 1, n, (col + 0.5) * panel_width / width,
-                     1 - (TITLE_H + (row + 1) * panel_height - size) / height, size)
-        title_size = max(8, min(24, int(width / max(len(title), 1) / 0.6)))
-        add_text(sc, "title", title, 20, 1, n, 0.5, 1 - TITLE_H / 2 / height, title_size, box=None)
+        compose_strips(sc, lay, [panel_dir(output, k, root) for k in kinds], work, kinds, labels, frames,
+                       title, speeds)
         with files.atomic_path(output) as tmp:
             set_mp4(sc, tmp)
             bpy.ops.render.render(animation=True, scene=sc.name)
     finally:
+        shutil.rmtree(work, ignore_errors=True)
+        action = sc.animation_data.action if sc.animation_data else None
         bpy.data.scenes.remove(sc)
+        if action is not None and action.users == 0:
+            bpy.data.actions.remove(action)
     return output
 
 
@@ -209,18 +237,6 @@ class Session:
                 shutil.rmtree(d, ignore_errors=True)
 
 
-def annotate_speed(path, text, scale=2):
-    """Print ``text`` (the live angular speed) into the top-left corner of a panel PNG."""
-    from .images import load_canvas, save_png
-
-    canvas = load_canvas(path)
-    scale = max(1, min(scale, canvas.height // 60))
-    tw, th = canvas.text_size(text, scale)
-    canvas.rect(4, 4, 10 + tw, 10 + th, (0.0, 0.0, 0.0, 1.0))
-    canvas.text(7, 7, text, (1.0, 1.0, 1.0, 1.0), scale)
-    save_png(canvas, path)
-
-
 def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
@@ -238,11 +254,7 @@ def render_steps(source, twins, labels, req):
     for i, (kind, first, last) in enumerate(chunks):
         yield i, total, f"rendering {labels[kind]} frames {first}-{last}"
         render_chunk(scenes[kind], first, last)
-        if req.speeds is not None:
-            for f in range(first, last + 1):
-                annotate_speed(os.path.join(req.panel_dir(kind), f"f_{f:04d}.png"),
-                               f"{req.speeds[kind][f]:5.2f} DEG/FRAME")
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root)
+            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root, speeds=req.speeds)
     yield total, total, f"wrote {req.output}"

@@ -1,12 +1,13 @@
 """qflight.render_comparison: the side-by-side clip of the comparison twins."""
 
-import json
+import sys
 
 import bpy
 
 from ... import options
 from ...render import clip
 from .. import compare
+from ..report import clip_labels, frame_speeds  # noqa: F401  (re-exported)
 
 __all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "clip_request", "source_of", "frame_speeds"]
 
@@ -19,30 +20,6 @@ def source_of(obj):
     """The flight's own object for ``obj`` (itself, or the source of a twin)."""
     name = obj.get("qflight_twin_of") if obj is not None else None
     return bpy.data.objects.get(name) if name else obj
-
-
-def frame_speeds(twins, first, last):
-    """kind -> {frame: angular speed in °/frame}, from what Blender evaluates half a frame
-    either side of each frame."""
-    import numpy as np
-
-    from ...core.metrics import angular_velocity
-    frames = np.arange(first, last + 1)
-    t = np.arange(first - 0.5, last + 1.0)                 # interval i is centred on frames[i]
-    out = {}
-    for kind, twin in twins.items():
-        q, _, _ = compare.evaluate_twin(twin, t)
-        speed = np.degrees(np.linalg.norm(angular_velocity(q, t), axis=1))
-        out[kind] = dict(zip(frames.tolist(), speed.tolist()))
-    return out
-
-
-def clip_labels(source):
-    order = "XYZ"
-    if source.qflight.comparison:
-        order = json.loads(source.qflight.comparison).get("euler_order", order)
-    return {"EULER": f"Euler {order} (Blender)", "QUATERNION": "Quaternion W/X/Y/Z (Blender)",
-            "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
 
 
 def clip_request(output, first, last, engine, width, height, fps, title, panels, keep_panels, scene=None):
@@ -93,7 +70,8 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         items=[(k, v, f"Show the {v} twin") for k, v in compare.TWINS.items()],
         description="Which twins to show (2 to 4)")
     show_speed: bpy.props.BoolProperty(name="Live Angular Speed", default=False,
-                                       description="Print each twin's angular speed on its panel, frame by frame")
+                                       description="Show each twin's angular speed under its panel, frame by frame, "
+                                                   "with a speed trace and a moving cursor")
 
     _steps = None
     _timer = None
@@ -144,7 +122,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                     wm.progress_begin(0, total)
                 wm.progress_update(done)
                 if bpy.app.background:
-                    print(f"qflight.render_comparison: [{done}/{total}] {message}", flush=True)
+                    print(f"qflight.render_comparison: [{done}/{total}] {message}", file=sys.stderr, flush=True)
             ok = True
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, f"Rendering failed: {exc}")
