@@ -92,3 +92,45 @@ def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
     assert out.returncode == 1
     assert out.stderr.strip().splitlines()[-1].startswith("qflight bake: error: --object '': no such object")
     assert not saved.exists()
+
+
+README = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "README.md")
+COMMANDS = ("samples", "bake", "compare", "render", "report", "demo")
+
+
+def _readme_cli_options():
+    """(command, option) for every CLI option the README shows: the synopsis and every example."""
+    text = open(README, encoding="utf-8").read()
+    found = set()
+    synopsis = re.search(r"```\nsamples list \|.*?```", text, re.S).group(0)
+    command = None
+    for line in synopsis.splitlines()[1:-1]:
+        words = line.split()
+        if words and words[0] in COMMANDS:
+            command = words[0]
+        found |= {(command, o) for o in re.findall(r"(--[a-z][a-z-]*)", line)}
+    for m in re.finditer(r"(?:`|\$PY |addon\.cli )(%s)((?:\s+--?[A-Za-z][\w-]*(?:[ =](?!-)[^\s`]+)?)+)"
+                         % "|".join(COMMANDS), text):
+        found |= {(m.group(1), o) for o in re.findall(r"(--[a-z][a-z-]*)", m.group(2))}
+    return found
+
+
+def test_every_cli_option_the_readme_shows_exists(capsys):
+    from addon import cli
+    shown = _readme_cli_options()
+    assert len({c for c, _ in shown}) == len(COMMANDS) and len(shown) > 30     # the parse found them
+    for command in COMMANDS:
+        capsys.readouterr()
+        with pytest.raises(SystemExit):
+            cli.parser().parse_args([command, "--help"])
+        help_text = capsys.readouterr().out
+        accepted = set(re.findall(r"(--[a-z][a-z-]*)", help_text))
+        missing = sorted(o for c, o in shown if c == command and o not in accepted)
+        assert not missing, f"README shows `{command}` options its --help does not have: {missing}"
+
+
+def test_every_operator_the_readme_names_is_registered(registered):
+    names = set(re.findall(r"`(?:bpy\.ops\.)?qflight\.([a-z_]+)`", open(README, encoding="utf-8").read()))
+    assert len(names) >= 10
+    missing = sorted(n for n in names if not hasattr(bpy.types, "QFLIGHT_OT_" + n))
+    assert not missing, f"README names operators that are not registered: {missing}"
