@@ -243,8 +243,8 @@ def test_ctrl_c_during_a_render_leaves_the_old_clip(scratch, tmp_path):
     env = dict(os.environ, BLENDER_USER_RESOURCES=user)
     p = subprocess.Popen([sys.executable, "-m", "addon.cli", "render", "--blend", str(d / COMPARED), "--frames",
                           "1..400", "--panel-size", "32x18", "--output", str(out)], cwd=ROOT, env=env,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for line in p.stdout:                        # interrupt once the first chunk has been rendered
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    for line in p.stderr:                        # interrupt once the first chunk has been rendered (progress: stderr)
         if "[2/" in line:
             p.send_signal(signal.SIGINT)
             break
