@@ -105,12 +105,17 @@ RANGES = [
     (["samples", "list", "orbit"], "samples", "samples list takes no NAME and no --output (use samples build NAME "
      "--output F.blend)"),
     (["bake", "--method", "LERP"], "bake", "argument --method: invalid choice: 'LERP' (choose from 'SLERP', 'SQUAD')"),
+    (["bake", "--tolerance"], "bake", "argument --tolerance: expected one argument"),
+    (["bake", "--foo"], None, "unrecognized arguments: --foo"),
+    (["fly"], None, "argument command: invalid choice: 'fly' (choose from 'samples', 'bake', 'compare', 'render', "
+     "'report', 'demo')"),
+    ([], None, "the following arguments are required: command"),
 ]
 
 
-@pytest.mark.parametrize("args, cmd, message", RANGES, ids=[" ".join(a) for a, _, _ in RANGES])
+@pytest.mark.parametrize("args, cmd, message", RANGES, ids=[" ".join(a) or "nothing" for a, _, _ in RANGES])
 def test_bad_command_lines_are_refused_before_anything_runs(scratch, args, cmd, message):
-    refused(scratch, args, 2, f"qflight {cmd}: error: {message}")
+    refused(scratch, args, 2, f"qflight{' ' + cmd if cmd else ''}: error: {message}")
 
 
 def test_help_documents_the_ranges_it_enforces(scratch):
@@ -149,6 +154,8 @@ FILES = [
      "qflight report: error: --output {d}/notes.txt: is a file, not a folder", None),
     ("missing clip", ["report", "--blend", "{d}/" + COMPARED, "--output", "{d}/rep", "--clip", "{d}/none.mp4"],
      "qflight report: error: --clip {d}/none.mp4: no such file", None),
+    ("text as clip", ["report", "--blend", "{d}/" + COMPARED, "--output", "{d}/rep", "--clip", "{d}/notes.txt"],
+     "qflight report: error: --clip {d}/notes.txt: must be the comparison clip, an .mp4", None),
     ("no such object", ["compare", "--blend", "{d}/" + ORBIT, "--object", "Nope"], None, None),
     ("render before compare", ["render", "--blend", "{d}/" + ORBIT, "--frames=-20..10", "--output", "{d}/new/c.mp4"],
      "qflight render: error: 'Camera' has no comparison twins: run `compare` first", None),

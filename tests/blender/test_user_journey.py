@@ -79,7 +79,7 @@ def test_report_refuses_a_clip_that_is_not_an_mp4(tmp_path):
     rep = tmp_path / "rep"
     out = cli("report", "--clip", str(wrong), "--output", str(rep), tmp=tmp_path)
     assert out.returncode == 1
-    assert out.stderr.strip().splitlines()[-1] == f"qflight report: error: --clip {wrong}: must end in .mp4"
+    assert out.stderr.strip().splitlines()[-1] == f"qflight report: error: --clip {wrong}: must be the comparison clip, an .mp4"
     assert not rep.exists()
 
 
