@@ -21,7 +21,7 @@ from ..core.sparse import location_span_errors, reduce_keys
 from ..core.timing import TIMINGS, constant_speed_times
 from . import fcurves, stack, twins
 from .bake_rotation import bake_rotation
-from .keys import turn_warnings
+from .keys import flight_fingerprint, hand_edit_warning, turn_warnings
 from .stack import editable_problem, rotation_constraints
 
 __all__ = ["BakeRequest", "BakeResult", "MAX_SAMPLES", "editable_problem", "key_poses",
@@ -214,6 +214,9 @@ def bake(obj, request, progress=None):
         loc_idx = reduce_keys(n, location_span_errors(t, p), max(request.location_tolerance, 1e-6), keyed)
 
     n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
+    edited = hand_edit_warning(obj, "this bake replaced those edits (undo brings them back)")
+    if edited:
+        result.warnings.append(edited)
     say("choosing and writing the rotation keys")
     _ensure_flight_action(obj, plan.delta)
     rotation, result.max_error_deg = bake_rotation(obj, quats, frames, t, request)
@@ -224,6 +227,7 @@ def bake(obj, request, progress=None):
     else:                                    # the user's action keys no location: none of ours either
         fcurves.remove_fcurves(obj, ("location",))
         obj.location = tuple(obj.qflight.original_location)
+    obj.qflight.flight_fingerprint = flight_fingerprint(obj)
     rot_idx = rotation.keys.x
     result.samples, result.rotation_keys, result.location_keys = n, len(rot_idx), n_loc
     result.seconds = time.perf_counter() - t_start
@@ -250,6 +254,7 @@ def restore(obj):
     obj.rotation_quaternion = tuple(s.original_rotation_quaternion)
     obj.location = tuple(s.original_location)
     s.is_baked = False
+    s.flight_fingerprint = ""
     s.flight_action = None
     s.original_action = None
     if flight is not None and flight.users == 0:

@@ -1,11 +1,14 @@
 """Key poses: captured from an object's animation, or added from a transform or view."""
 
+import hashlib
+
 import numpy as np
 
 from .. import core
 from . import fcurves, stack
 
-__all__ = ["capture", "turn_warnings", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local"]
+__all__ = ["capture", "turn_warnings", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local",
+           "flight_fingerprint", "hand_edit_warning"]
 
 def _source(obj):
     """The user's own animation: the remembered original while a bake is assigned."""
@@ -14,6 +17,43 @@ def _source(obj):
         return fcurves.action_fcurves(s.original_action, s.original_slot or None), \
             s.original_rotation_mode or obj.rotation_mode
     return fcurves.object_fcurves(obj), obj.rotation_mode
+
+
+# The channels a bake rewrites (or removes) in the flight action.
+_BAKED_PATHS = ("rotation_quaternion", "location", "rotation_euler", "rotation_axis_angle")
+
+
+def flight_fingerprint(obj):
+    """Digest of the keys on the channels a bake rewrites in ``obj``'s flight action ('' unbaked).
+
+    The bake stores it; a different digest later means keys were set, moved or removed
+    there by hand (after a bake the flight action is the active one, so keying lands in it).
+    """
+    s = obj.qflight
+    if not s.is_baked or s.flight_action is None:
+        return ""
+    ad = obj.animation_data
+    if ad is not None and ad.action == s.flight_action:
+        curves = fcurves.object_fcurves(obj)
+    else:
+        curves = fcurves.action_fcurves(s.flight_action, s.original_slot or None)
+    digest = hashlib.sha1()
+    for fc in sorted((c for c in curves if c.data_path in _BAKED_PATHS), key=lambda c: (c.data_path, c.array_index)):
+        co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+        fc.keyframe_points.foreach_get("co", co)
+        digest.update(f"{fc.data_path}[{fc.array_index}]".encode())
+        digest.update(co.tobytes())
+    return digest.hexdigest()
+
+
+def hand_edit_warning(obj, consequence):
+    """A warning when ``obj``'s flight action was keyed by hand since the last bake, else None."""
+    s = obj.qflight
+    if not s.is_baked or not s.flight_fingerprint or flight_fingerprint(obj) == s.flight_fingerprint:
+        return None
+    return (f"'{s.flight_action.name}' was edited by hand since the last bake (rotation or location keys "
+            f"set, moved or removed there): {consequence}; to keep such changes, Restore Original and key "
+            "your own action")
 
 
 # Longest span (frames) over which capture follows the animation frame by frame to
@@ -95,6 +135,11 @@ def capture(obj, warnings=None):
     obj.qflight.active_key = 0
     if warnings is not None:
         warnings += turn_warnings(frames, turns, quats[at_keys])
+        own = obj.qflight.original_action
+        edited = hand_edit_warning(obj, f"Capture reads your own animation{f' ({own.name!r})' if own else ''}, "
+                                        "not those keys, and the next Bake replaces them")
+        if edited:
+            warnings.append(edited)
     return len(frames)
 
 

@@ -138,6 +138,9 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     original_location: bpy.props.FloatVectorProperty(
         name="Original Location", size=3, subtype="TRANSLATION",
         description="location before the bake (a static location the bake may animate)")
+    flight_fingerprint: bpy.props.StringProperty(
+        name="Flight Fingerprint", default="", options={"HIDDEN"},
+        description="Digest of the rotation and location keys the last bake wrote (to notice keys set by hand)")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")
 

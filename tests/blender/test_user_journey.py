@@ -134,3 +134,37 @@ def test_every_operator_the_readme_names_is_registered(registered):
     assert len(names) >= 10
     missing = sorted(n for n in names if not hasattr(bpy.types, "QFLIGHT_OT_" + n))
     assert not missing, f"README names operators that are not registered: {missing}"
+
+
+def _said_edited(warnings, action_name):
+    return [w for w in warnings if action_name in w and "by hand" in w]
+
+
+def test_keys_set_by_hand_in_the_flight_action_are_warned_about(registered):
+    """After a bake the flight action is the active one, so an animator's next keyframe_insert
+    lands there; Capture does not read it and Bake replaces it: both say so."""
+    from addon.blender import flight, keys
+    sc = bpy.context.scene
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    sc.collection.objects.link(cam)
+    cam.rotation_mode = "XYZ"
+    for f, rot in [(1, (80, 0, 0)), (10, (60, 30, 45))]:
+        cam.rotation_euler = [math.radians(a) for a in rot]
+        cam.keyframe_insert("rotation_euler", frame=f)
+    warnings = []
+    keys.capture(cam, warnings)
+    result = flight.bake(cam, flight.BakeRequest())
+    assert not _said_edited(warnings + result.warnings, "Cam Flight")
+    warnings = []
+    keys.capture(cam, warnings)                                  # nothing edited: nothing said
+    assert not _said_edited(warnings, "Cam Flight")
+    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+
+    assert cam.animation_data.action.name == "Cam Flight"
+    cam.rotation_quaternion = (0.9, 0.0, 0.43, 0.0)
+    cam.keyframe_insert("rotation_quaternion", frame=20)         # the animator keys on
+    warnings = []
+    assert keys.capture(cam, warnings) == 2                      # the hand key is not a pose ...
+    assert _said_edited(warnings, "Cam Flight")                  # ... and Capture says so
+    assert _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
