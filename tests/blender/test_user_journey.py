@@ -92,3 +92,79 @@ def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
     assert out.returncode == 1
     assert out.stderr.strip().splitlines()[-1].startswith("qflight bake: error: --object '': no such object")
     assert not saved.exists()
+
+
+README = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "README.md")
+COMMANDS = ("samples", "bake", "compare", "render", "report", "demo")
+
+
+def _readme_cli_options():
+    """(command, option) for every CLI option the README shows: the synopsis and every example."""
+    text = open(README, encoding="utf-8").read()
+    found = set()
+    synopsis = re.search(r"```\nsamples list \|.*?```", text, re.S).group(0)
+    command = None
+    for line in synopsis.splitlines()[1:-1]:
+        words = line.split()
+        if words and words[0] in COMMANDS:
+            command = words[0]
+        found |= {(command, o) for o in re.findall(r"(--[a-z][a-z-]*)", line)}
+    for m in re.finditer(r"(?:`|\$PY |addon\.cli )(%s)((?:\s+--?[A-Za-z][\w-]*(?:[ =](?!-)[^\s`]+)?)+)"
+                         % "|".join(COMMANDS), text):
+        found |= {(m.group(1), o) for o in re.findall(r"(--[a-z][a-z-]*)", m.group(2))}
+    return found
+
+
+def test_every_cli_option_the_readme_shows_exists(capsys):
+    from addon import cli
+    shown = _readme_cli_options()
+    assert len({c for c, _ in shown}) == len(COMMANDS) and len(shown) > 30     # the parse found them
+    for command in COMMANDS:
+        capsys.readouterr()
+        with pytest.raises(SystemExit):
+            cli.parser().parse_args([command, "--help"])
+        help_text = capsys.readouterr().out
+        accepted = set(re.findall(r"(--[a-z][a-z-]*)", help_text))
+        missing = sorted(o for c, o in shown if c == command and o not in accepted)
+        assert not missing, f"README shows `{command}` options its --help does not have: {missing}"
+
+
+def test_every_operator_the_readme_names_is_registered(registered):
+    names = set(re.findall(r"`(?:bpy\.ops\.)?qflight\.([a-z_]+)`", open(README, encoding="utf-8").read()))
+    assert len(names) >= 10
+    missing = sorted(n for n in names if not hasattr(bpy.types, "QFLIGHT_OT_" + n))
+    assert not missing, f"README names operators that are not registered: {missing}"
+
+
+def _said_edited(warnings, action_name):
+    return [w for w in warnings if action_name in w and "by hand" in w]
+
+
+def test_keys_set_by_hand_in_the_flight_action_are_warned_about(registered):
+    """After a bake the flight action is the active one, so an animator's next keyframe_insert
+    lands there; Capture does not read it and Bake replaces it: both say so."""
+    from addon.blender import flight, keys
+    sc = bpy.context.scene
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    sc.collection.objects.link(cam)
+    cam.rotation_mode = "XYZ"
+    for f, rot in [(1, (80, 0, 0)), (10, (60, 30, 45))]:
+        cam.rotation_euler = [math.radians(a) for a in rot]
+        cam.keyframe_insert("rotation_euler", frame=f)
+    warnings = []
+    keys.capture(cam, warnings)
+    result = flight.bake(cam, flight.BakeRequest())
+    assert not _said_edited(warnings + result.warnings, "Cam Flight")
+    warnings = []
+    keys.capture(cam, warnings)                                  # nothing edited: nothing said
+    assert not _said_edited(warnings, "Cam Flight")
+    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+
+    assert cam.animation_data.action.name == "Cam Flight"
+    cam.rotation_quaternion = (0.9, 0.0, 0.43, 0.0)
+    cam.keyframe_insert("rotation_quaternion", frame=20)         # the animator keys on
+    warnings = []
+    assert keys.capture(cam, warnings) == 2                      # the hand key is not a pose ...
+    assert _said_edited(warnings, "Cam Flight")                  # ... and Capture says so
+    assert _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
