@@ -5,7 +5,7 @@ import hashlib
 import numpy as np
 
 from .. import core
-from . import fcurves, stack
+from . import channels, fcurves, stack
 
 __all__ = ["capture", "turn_warnings", "current_pose", "view_pose", "aimed_rotation", "add_pose", "world_to_local",
            "flight_fingerprint", "hand_edit_warning"]
@@ -115,8 +115,8 @@ def capture(obj, warnings=None):
         frames = stack.nla_key_times(obj, (path, "location"))
     if not frames:
         raise ValueError(f"'{obj.name}' has no rotation or location keys to capture")
-    values = fcurves.evaluate_channel(obj, path, length, frames, curves)
-    fcurves.rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
+    values = channels.evaluate_channel(obj, path, length, frames, curves)
+    channels.rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
     span = frames[-1] - frames[0]
     times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames

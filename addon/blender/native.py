@@ -10,7 +10,8 @@ import bpy
 import numpy as np
 
 from .. import core
-from .fcurves import evaluate_channel, key_property
+from .channels import evaluate_channel
+from .fcurves import key_property
 
 __all__ = ["euler_keys", "native_orientations"]
 

@@ -120,7 +120,7 @@ def key_pose_rows(obj):
 
     Returns ``{"mode": mode, "rows": [(frame, (x, y, z), values), ...]}``.
     """
-    from . import fcurves, flight
+    from . import channels, fcurves, flight
 
     s = obj.qflight
     mode = (s.original_rotation_mode or obj.rotation_mode) if s.is_baked else obj.rotation_mode
@@ -129,7 +129,7 @@ def key_pose_rows(obj):
     curves = (fcurves.action_fcurves(s.original_action, s.original_slot or None)
               if s.is_baked and s.original_action else fcurves.object_fcurves(obj))
     if len(frames) and any(fc.data_path == path for fc in curves):
-        values = np.asarray(fcurves.evaluate_channel(obj, path, length, frames, curves), dtype=np.float64)
+        values = np.asarray(channels.evaluate_channel(obj, path, length, frames, curves), dtype=np.float64)
     elif path == "rotation_euler":
         values = np.empty((len(frames), 3))
         prev = None

@@ -9,7 +9,7 @@ import pytest
 from mathutils import Quaternion
 
 from addon import core
-from addon.blender import compare, fcurves
+from addon.blender import channels, compare, fcurves
 from addon.blender.gimbal import near_gimbal_lock
 from addon.render.plots import COLORS
 from flight_scene import curve_snapshot, keyed_camera, run
@@ -55,8 +55,8 @@ def test_euler_twin_is_what_blender_keying_writes(registered):
             assert np.allclose(a, b, atol=2e-5)
         assert ours[key][3] == theirs[key][3] == ["BEZIER"] * len(cam.qflight.keys)
     t = np.linspace(1, 97, 200)
-    assert np.allclose(fcurves.evaluate_channel(twins["EULER"], "rotation_euler", 3, t),
-                       fcurves.evaluate_channel(ref, "rotation_euler", 3, t), atol=2e-5)
+    assert np.allclose(channels.evaluate_channel(twins["EULER"], "rotation_euler", 3, t),
+                       channels.evaluate_channel(ref, "rotation_euler", 3, t), atol=2e-5)
 
 
 def test_euler_twin_keeps_the_users_own_euler_curves(registered):

@@ -8,7 +8,8 @@ import pytest
 from mathutils import Euler, Quaternion
 
 from addon import core
-from addon.blender.fcurves import keyed_rotations, object_fcurves
+from addon.blender.channels import keyed_rotations
+from addon.blender.fcurves import object_fcurves
 from figures_oracle import angle_deg, depsgraph_samples, own_grid
 
 KEY_FRAMES = [1, 13, 30, 42]

@@ -1,38 +1,12 @@
 """qflight.measure: angular-speed figures of the keyed rotation, re-interpolated."""
 
 import bpy
-import numpy as np
 
 from ... import core, options
-from ...core.metrics import speed_figures
-from ..fcurves import keyed_rotations
+from ..measure import measure_flight
 from . import poll_active_object
 
 __all__ = ["QFLIGHT_OT_measure", "measure_flight"]
-
-
-def measure_flight(obj, method, subframes):
-    """Angular-speed figures of ``obj``'s keyed rotation re-interpolated by ``method``.
-
-    Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
-    interior key is the difference of the curve's analytic one-sided angular
-    velocities there (``core.angular_velocity``, sides 'left' and 'right').
-    Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
-    object's animation cannot be measured.
-    """
-    frames, quats = keyed_rotations(obj)
-    if len(frames) < 2:
-        raise ValueError(f"'{obj.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
-                         "key its rotation at two or more frames first")
-    times = core.sample_grid(frames, subframes)
-    fig = speed_figures(core.sample(quats, frames, times, method), times)
-    inner = frames[1:-1]
-    left, right = (core.angular_velocity(quats, frames, inner, method, side=side) for side in ("left", "right"))
-    fig["max_key_jump"] = float(np.degrees(np.linalg.norm(right - left, axis=-1)).max()) if len(inner) else 0.0
-    message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
-               f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
-               f"largest speed jump at a key {fig['max_key_jump']:.3f}°/frame")
-    return fig, message
 
 
 class QFLIGHT_OT_measure(bpy.types.Operator):
