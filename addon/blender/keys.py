@@ -75,15 +75,17 @@ def turn_warnings(frames, turns, quats=None):
     """Warnings for key segments that are ambiguous: the source animation turned more than
     180° (``turns`` (K,), degrees), or the poses ``quats`` (K, 4) are about 180° apart."""
     turns = np.asarray(turns, dtype=np.float64)
-    half = np.zeros(len(turns), dtype=bool)
+    apart = np.full(len(turns), np.nan)
     if quats is not None and len(quats) > 1:
-        half[1:] = np.degrees(core.angle_between(quats[1:], quats[:-1])) >= _HALF_TURN_DEG
+        apart[1:] = np.degrees(core.angle_between(quats[1:], quats[:-1]))
+    half = apart >= _HALF_TURN_DEG
     out = []
     for i in range(1, len(turns)):
         span = f"frames {frames[i - 1]:g} and {frames[i]:g}"
         if turns[i] > 180.0:
+            short = "under 180°" if np.isnan(apart[i]) else f"the key poses are {apart[i]:.0f}° apart"
             out.append(f"the animation turns {turns[i]:.0f}° between {span}: a key pose keeps only the "
-                       "short way (under 180°); add a key pose in between to keep the long turn")
+                       f"short way ({short}); add a key pose in between if the long turn is meant")
         elif half[i]:
             out.append(f"the key poses at {span} are 180° apart: which way round is ambiguous; "
                        "add a key pose in between")

@@ -168,3 +168,21 @@ def test_keys_set_by_hand_in_the_flight_action_are_warned_about(registered):
     assert _said_edited(warnings, "Cam Flight")                  # ... and Capture says so
     assert _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
     assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+
+
+def test_long_turn_warning_says_how_far_apart_the_poses_are(registered):
+    """The gimbal dive's Euler curves turn 253° between keys 2 and 3 whose poses are far
+    closer: the warning gives both angles, so the user can tell a detour from a meant turn."""
+    from mathutils import Quaternion
+    from addon.blender import keys
+    from flight_scene import keyed_camera
+    cam = keyed_camera()
+    warnings = []
+    keys.capture(cam, warnings)
+    poses = {p.frame: Quaternion(p.rotation) for p in cam.qflight.keys}
+    long_turns = [w for w in warnings if w.startswith("the animation turns")]
+    assert long_turns
+    for w in long_turns:
+        a, b = (float(x) for x in re.search(r"between frames (\S+) and (\S+):", w).groups())
+        apart = math.degrees(poses[a].rotation_difference(poses[b]).angle)
+        assert f"the key poses are {apart:.0f}° apart" in w, w
