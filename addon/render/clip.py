@@ -26,7 +26,7 @@ import bpy
 from .. import files
 from .captions import compose_strips, frame_file, timecode
 from .layout import Layout, grid
-from .vse import eevee_id, set_mp4, set_png, strips_of
+from .vse import eevee_id, set_mp4, set_png
 
 __all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
            "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
