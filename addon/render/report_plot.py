@@ -92,6 +92,7 @@ SYNC_SCRIPT = r"""<script>
   function show(f){
     cur.setAttribute('x1', xOf(f)); cur.setAttribute('x2', xOf(f));
     cur.setAttribute('data-frame', f);
+    cur.setAttribute('visibility', f >= P.t0 && f <= P.t1 ? 'visible' : 'hidden');   // off the plotted keys
     var i = P.frames.indexOf(f), parts = ['Frame ' + f];
     if (i >= 0) for (var k in P.speeds) parts.push(k + ': ' + P.speeds[k][i].toFixed(2) + '°/frame');
     out.textContent = parts.join(' · ');
