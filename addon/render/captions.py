@@ -27,12 +27,12 @@ def timecode(frame, fps, fps_base=1.0):
     return bpy.utils.smpte_from_frame(frame, fps=fps, fps_base=fps_base)
 
 
-def compose_strips(sc, lay, folders, work, kinds, labels, frames, title, speeds):
+def compose_strips(sc, lay, folders, work, kinds, labels, frames, title, speeds, key_frames=()):
     """Fill the compose scene ``sc``: background, pictures, captions, frame number and
     timecode, and with ``speeds`` the readouts and keyed cursors.
 
     ``folders``: each kind's panel image folder; ``work``: a folder for the background
-    and cursor images.
+    and cursor images; ``key_frames`` are ticked on the speed traces.
     """
     from ..blender import fcurves
 
@@ -40,7 +40,7 @@ def compose_strips(sc, lay, folders, work, kinds, labels, frames, title, speeds)
     sp_frames, sp = (None, None) if speeds is None else (list(speeds[0]), speeds[1])
     if sp_frames is not None and sp_frames[:1] + sp_frames[-1:] != frames[:1] + frames[-1:]:
         raise ValueError(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}")
-    bg, ends = lay.background(kinds, sp, sp_frames)
+    bg, ends = lay.background(kinds, sp, sp_frames, key_frames)
     add_image(sc, "background", save_png(bg, os.path.join(work, "background.png")), 1, 1,
               lay.width / 2, lay.height / 2).frame_final_duration = n
     for i, kind in enumerate(kinds):

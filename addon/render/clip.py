@@ -46,6 +46,7 @@ class ClipRequest:
         self.fps, self.fps_base, self.title, self.panels = int(fps), float(fps_base), title, panels
         self.keep_panels, self.chunk = keep_panels, int(chunk)
         self.speeds = speeds          # (frames (n,), kind -> (n,) °/frame) to show per panel, or None
+        self.key_frames = ()          # key frames to tick on the speed traces
         # Where the panel sequences go: beside the clip (farm, --keep-panels), or a private
         # temporary folder for a one-shot render (set by render_steps, removed by Session).
         self.panel_root = os.path.splitext(self.output)[0] + "_panels"
@@ -172,15 +173,15 @@ def _render_frames(scene, first, last):
 
 
 def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_height, fps, title="",
-            fps_base=1.0, root=None, speeds=None):
+            fps_base=1.0, root=None, speeds=None, key_frames=()):
     """Lay the panel sequences (in ``root``, default ``<output>_panels``) out
     (:class:`~.layout.Layout`), caption them, encode ``output`` (MP4).
 
     ``speeds``: ``(frames, dict kind -> (n,) °/frame)``, shown as a readout and a trace
-    with a cursor under each panel, or None. The clip is written under a temporary name
-    and renamed at the end (:func:`addon.files.atomic_path`), so a failed encode never
-    leaves a half-written file under the final name, and an old clip stays until the new
-    one is complete.
+    with a cursor under each panel (``key_frames`` ticked on the traces), or None. The
+    clip is written under a temporary name and renamed at the end
+    (:func:`addon.files.atomic_path`), so a failed encode never leaves a half-written file
+    under the final name, and an old clip stays until the new one is complete.
     """
     files.check_output(output, "output", (".mp4",))
     frames = list(range(frame_start, frame_end + 1))
@@ -202,7 +203,7 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
         sc.frame_start, sc.frame_end = 1, n
         sc.view_settings.view_transform = "Standard"      # else the PNGs are tone-mapped again
         compose_strips(sc, lay, [panel_dir(output, k, root) for k in kinds], work, kinds, labels, frames,
-                       title, speeds)
+                       title, speeds, key_frames)
         with files.atomic_path(output) as tmp:
             set_mp4(sc, tmp)
             bpy.ops.render.render(animation=True, scene=sc.name)
@@ -256,5 +257,6 @@ def render_steps(source, twins, labels, req):
         render_chunk(scenes[kind], first, last)
     yield len(chunks), total, "composing the clip"
     compose(req.output, kinds, labels, req.frame_start, req.frame_end, req.panel_width, req.panel_height,
-            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root, speeds=req.speeds)
+            req.fps, req.title, fps_base=req.fps_base, root=req.panel_root, speeds=req.speeds,
+            key_frames=req.key_frames)
     yield total, total, f"wrote {req.output}"

@@ -87,10 +87,11 @@ class Layout:
         """Normalized sequencer position (0..1, y up) of pixel (x, y)."""
         return x / self.width, 1.0 - y / self.height
 
-    def background(self, kinds, speeds=None, frames=None):
+    def background(self, kinds, speeds=None, frames=None, key_frames=()):
         """The static frame: bands, separators, colour swatches and the speed traces.
 
-        ``speeds``: dict kind -> (n,) °/frame at ``frames`` (n,), all traces on one scale.
+        ``speeds``: dict kind -> (n,) °/frame at ``frames`` (n,), all traces on one scale,
+        with a grey tick at each of ``key_frames`` in range.
         Returns the canvas and, with speeds, dict kind -> (x of the first frame, x of the last).
         """
         c = Canvas(self.width, self.height, SEPARATOR)
@@ -107,7 +108,7 @@ class Layout:
             if speeds:
                 tx0, ty0, tx1, ty1 = self.trace(i)
                 mini, fx = mini_trace(frames, speeds[kind], tx1 - tx0, ty1 - ty0, vmax or 1.0,
-                                      COLORS.get(kind, TRACE), BAND)
+                                      COLORS.get(kind, TRACE), BAND, key_frames)
                 c.pixels[ty0:ty1, tx0:tx1] = mini.pixels
                 ends[kind] = (tx0 + float(fx(frames[0])), tx0 + float(fx(frames[-1])))
         for r in self.separators():

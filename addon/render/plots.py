@@ -17,6 +17,7 @@ COLORS = {"EULER": (0.85, 0.20, 0.15, 1.0), "QUATERNION": (0.95, 0.60, 0.05, 1.0
           "SLERP": (0.20, 0.45, 0.85, 1.0), "SQUAD": (0.15, 0.65, 0.30, 1.0)}
 _INK, _GRID, _KEY = (0.1, 0.1, 0.1, 1.0), (0.90, 0.90, 0.90, 1.0), (0.45, 0.45, 0.45, 1.0)
 _WHITE = (1.0, 1.0, 1.0, 1.0)
+KEY_TICK = (0.5, 0.5, 0.5, 1.0)   # key frames on the clip's speed traces
 UNDEFINED_TILT_DEG = 5.0        # no horizon when the camera looks within this of straight up or down
 
 
@@ -271,8 +272,9 @@ def trace_chart(directions, labels, times=None, key_frames=(),
     return c
 
 
-def mini_trace(times, speed, width, height, vmax=None, color=(1, 1, 1, 1), background=(0, 0, 0, 0)):
-    """A small speed trace for a clip caption: the curve only, transparent background.
+def mini_trace(times, speed, width, height, vmax=None, color=(1, 1, 1, 1), background=(0, 0, 0, 0), keys=()):
+    """A small speed trace for a clip caption: the curve, a grey tick at each key frame in
+    range (``keys``), on ``background``.
 
     Returns the canvas and a function frame -> x pixel, so a cursor can follow it.
     """
@@ -283,5 +285,8 @@ def mini_trace(times, speed, width, height, vmax=None, color=(1, 1, 1, 1), backg
     t0, t1 = float(t[0]), float(t[-1]) if t[-1] > t[0] else float(t[0]) + 1.0
     fx = lambda f: 1 + (np.asarray(f, dtype=np.float64) - t0) / (t1 - t0) * (width - 3)   # noqa: E731
     c.polyline([0, width - 1], [height - 1] * 2, (0.6, 0.6, 0.6, 1.0))
+    for k in keys:
+        if t0 <= k <= t1:
+            c.polyline([fx(k)] * 2, [0, height - 1], KEY_TICK)
     c.polyline(fx(t), (height - 2) - v / vmax * (height - 4), color, 2 if height >= 16 else 1)
     return c, fx

@@ -190,3 +190,20 @@ def test_live_speed_readout_numbers_and_cursor(registered, tmp_path, monkeypatch
         assert region(f, (tx1, sy0, sx1, sy1)).std() > 0.08        # the readout is printed
     tx0, _, tx1, _ = lay.trace(0)
     assert abs(xs[0] - tx0) <= 3 and abs(xs[2] - (tx1 - 1)) <= 3 and abs(xs[1] - (tx0 + tx1) / 2) <= 3, xs
+
+
+def test_speed_traces_tick_the_key_frames(registered, tmp_path):
+    scene, cam = sample_with_twins()                              # a key pose at frame 25
+    out = tmp_path / "keys.mp4"
+    assert render(cam, out, 21, 29, fps=24, show_speed=True, panels={"EULER", "SQUAD"}) == {"FINISHED"}
+    lay = clip.Layout(2, PW, PH, show_speed=True)
+    f = clip_frame(str(out), 9)                                   # cursor at the far right, frame 29
+    for i in range(2):
+        tx0, ty0, tx1, ty1 = lay.trace(i)
+        trace = region(f, (tx0, ty0, tx1, ty1))
+        grey = (np.abs(trace - 0.5) < 0.12).all(axis=2).mean(axis=0)          # share of grey per column
+        x_key = int(np.argmax(grey))
+        assert grey[x_key] > 0.5                                  # one tick, most of the trace's height
+        assert abs(x_key - (tx1 - tx0 - 1) / 2) <= 2             # at frame 25, halfway from 21 to 29
+        far = np.abs(np.arange(len(grey)) - x_key) > 3
+        assert grey[far].max() < 0.35                             # nowhere else (the baseline row: 0.1)

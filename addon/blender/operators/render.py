@@ -105,6 +105,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         req.validate(twins)
         if self.show_speed:
             req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)
+            req.key_frames = sorted(p.frame for p in src.qflight.keys)
         return src, twins, req
 
     def execute(self, context):
