@@ -20,39 +20,38 @@ if __package__ in (None, ""):                        # blender --python addon/de
     __package__ = "addon"
 
 from addon import core  # noqa: E402
-from addon.core.metrics import speed_figures  # noqa: E402
+from addon.core.metrics import gimbal_frames, key_probe_times, key_velocity_jumps, speed_figures  # noqa: E402
 from addon.samples.flights import gimbal_dive  # noqa: E402
 
 GIMBAL_MARGIN_DEG = 5.0
 
 
-def gimbal_frames(qs, frames, order, margin_deg=GIMBAL_MARGIN_DEG):
-    """Frames where the Euler middle angle is within ``margin_deg`` of ±90°."""
-    middle = "XYZ".index(order[1])
-    e = np.degrees(core.to_euler(qs, order))[:, middle]
-    return frames[np.abs(90.0 - np.abs(e)) <= margin_deg]
-
-
 def measure(step=0.25):
     """Rows of figures for each method on the gimbal dive: list of dicts."""
-    import bpy  # noqa: F401  (Blender's own interpolation needs Blender)
     from addon.blender.native import native_orientations
 
     flight = gimbal_dive()
-    frames = np.arange(flight.frames[0], flight.frames[-1] + step / 2, step)
+    kf, kq = flight.frames, flight.quaternions
+    frames = core.sample_grid(kf, int(round(1 / step)))
+    probes = key_probe_times(kf)
+    # Each method evaluated at the samples, the keys and the one-sided probes around them.
+    t = np.concatenate([frames, kf[1:-1], probes.ravel()])
     methods = {
-        "SLERP (Quaternion Flight)": core.sample(flight.quaternions, flight.frames, frames, "SLERP"),
-        "SQUAD (Quaternion Flight)": core.sample(flight.quaternions, flight.frames, frames, "SQUAD"),
-        f"Euler {flight.euler_order} (Blender)": native_orientations(
-            flight.frames, flight.quaternions, frames, flight.euler_order),
-        "Quaternion W/X/Y/Z (Blender)": native_orientations(
-            flight.frames, flight.quaternions, frames, "QUATERNION"),
+        "SLERP (Quaternion Flight)": core.sample(kq, kf, t, "SLERP"),
+        "SQUAD (Quaternion Flight)": core.sample(kq, kf, t, "SQUAD"),
+        f"Euler {flight.euler_order} (Blender)": native_orientations(kf, kq, t, flight.euler_order),
+        "Quaternion W/X/Y/Z (Blender)": native_orientations(kf, kq, t, "QUATERNION"),
     }
+    n, j = len(frames), len(kf) - 2
     rows = []
-    for name, qs in methods.items():
+    for name, q in methods.items():
+        qs = q[:n]
         fig = speed_figures(qs, frames)
         fig["method"] = name
-        fig["gimbal_frames"] = len(np.unique(np.round(gimbal_frames(qs, frames, flight.euler_order))))
+        fig["key_jump"] = float(key_velocity_jumps(q[n:n + j], q[n + j:].reshape(probes.shape + (4,)))[0].max()) \
+            if j else 0.0
+        fig["gimbal_frames"] = len(np.unique(np.round(gimbal_frames(qs, frames, flight.euler_order,
+                                                                    GIMBAL_MARGIN_DEG))))
         rows.append(fig)
     return flight, rows
 
@@ -63,15 +62,15 @@ def format_table(flight, rows):
              f"sampled every 1/4 frame.",
              "",
              f"{'method':30s} {'peak °/fr':>9s} {'at frame':>8s} {'mean °/fr':>9s} "
-             f"{'speed CV':>8s} {'max jump':>8s} {'gimbal fr':>9s}"]
+             f"{'speed CV':>8s} {'key jump':>8s} {'gimbal fr':>9s}"]
     for r in rows:
         lines.append(f"{r['method']:30s} {r['peak']:9.2f} {r['peak_frame']:8.2f} {r['mean']:9.2f} "
-                     f"{r['speed_cv']:8.3f} {r['max_jump']:8.3f} {r['gimbal_frames']:9d}")
+                     f"{r['speed_cv']:8.3f} {r['key_jump']:8.3f} {r['gimbal_frames']:9d}")
     lines += ["",
               "peak/mean: angular speed in degrees per frame; speed CV: its standard deviation over",
-              "its mean (0 = perfectly even); max jump: largest change of angular velocity between",
-              f"quarter frames; gimbal fr: frames within {GIMBAL_MARGIN_DEG:g}° of the Euler "
-              f"{flight.euler_order} gimbal lock (middle angle ±90°)."]
+              "its mean (0 = perfectly even); key jump: largest jump of the angular velocity at a",
+              "key pose (°/frame, 0 where the curve is smooth); gimbal fr: frames within",
+              f"{GIMBAL_MARGIN_DEG:g}° of the Euler {flight.euler_order} gimbal lock (middle angle ±90°)."]
     return "\n".join(lines)
 
 

@@ -39,9 +39,22 @@ def test_demo_table(capsys):
     for name in ("SLERP (Quaternion Flight)", "SQUAD (Quaternion Flight)", "Euler XYZ (Blender)",
                  "Quaternion W/X/Y/Z (Blender)"):
         assert name in out
-    _, rows = demo.measure()
+    flight, rows = demo.measure()
     by = {r["method"].split()[0]: r for r in rows}
-    assert by["SQUAD"]["max_jump"] < by["SLERP"]["max_jump"] / 10      # C1 against C0 at the keys
+    # SLERP's speed jumps at a key by the change of its arcs' angular velocities, computed
+    # here with mathutils: 2·log(q_{i+1} q_i⁻¹)/h per arc, world frame.
+    from mathutils import Quaternion
+    keys = [Quaternion(q) for q in flight.quaternions]
+    arcs = []
+    for i in range(len(keys) - 1):
+        d = keys[i + 1] @ keys[i].inverted()
+        axis, angle = d.to_axis_angle()
+        angle = angle if angle <= np.pi else angle - 2 * np.pi
+        arcs.append(np.array(axis) * np.degrees(angle) / (flight.frames[i + 1] - flight.frames[i]))
+    slerp_jumps = [np.linalg.norm(arcs[i + 1] - arcs[i]) for i in range(len(arcs) - 1)]
+    assert np.isclose(by["SLERP"]["key_jump"], max(slerp_jumps), rtol=1e-3)
+    for smooth in ("SQUAD", "Euler", "Quaternion"):                 # C1 curves: no jump at keys
+        assert by[smooth]["key_jump"] < 0.01, smooth
     assert by["Euler"]["gimbal_frames"] > by["SQUAD"]["gimbal_frames"]
     # Blender's locked-key split sends the Euler curves on a detour: the camera whips round
     assert by["Euler"]["peak"] >= 2 * by["SQUAD"]["peak"]
