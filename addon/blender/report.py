@@ -86,18 +86,28 @@ def write_metrics(doc, evaluated, times, base_path, plots=True):
     return paths
 
 
-def frame_speeds(twins, first, last):
+def frame_speeds(twins, first, last, key_range=None):
     """Angular speed of each twin at each whole frame of ``first..last``, °/frame.
 
-    The speed at frame f is the world rotation angle from f − ½ to f + ½ (what the
-    camera turns over the frame's own time), so it is the number a viewer of that
-    frame of the clip should read. Returns ``(frames (n,), dict kind -> (n,))``.
+    The speed at frame f is the world rotation angle over the frame's own time,
+    f − ½ to f + ½, per frame: the number a viewer of that frame of the clip should
+    read. With ``key_range = (first key, last key)`` the window is cut to the key range
+    (before the first key and after the last the camera holds still), so the frames of
+    the first and last key show the speed the camera leaves or reaches them with,
+    not half of it. Returns ``(frames (n,), dict kind -> (n,))``.
     """
     frames = np.arange(int(first), int(last) + 1)
-    t = np.arange(int(first) - 0.5, int(last) + 1.0)
+    lo, hi = frames - 0.5, frames + 0.5
+    if key_range is not None:
+        lo, hi = np.clip(lo, *key_range), np.clip(hi, *key_range)
+    span = hi - lo
     kinds = list(twins)
-    q = {k: r[0] for k, r in zip(kinds, world.evaluated_rotations([twins[k] for k in kinds], t))}
-    return frames, {k: np.degrees(np.linalg.norm(core.metrics.angular_velocity(q[k], t), axis=1)) for k in kinds}
+    rotations = world.evaluated_rotations([twins[k] for k in kinds], np.concatenate([lo, hi]))
+    out = {}
+    for k, (q, _, _) in zip(kinds, rotations):
+        turn = np.degrees(core.angle_between(q[:len(frames)], q[len(frames):]))
+        out[k] = np.divide(turn, span, out=np.zeros_like(turn), where=span > 1e-9)
+    return frames, out
 
 
 def clip_labels(source):
@@ -162,6 +172,7 @@ def report_inputs(obj, twins, clip_first=None, clip_last=None, fps=None):
     a = first if clip_first is None else int(clip_first)
     b = last if clip_last is None else int(clip_last)
     labels = clip_labels(obj)
-    return {"key_poses": rows, "speeds": frame_speeds(twins, first, last) if twins else None,
+    key_range = (rows["rows"][0][0], rows["rows"][-1][0])
+    return {"key_poses": rows, "speeds": frame_speeds(twins, first, last, key_range) if twins else None,
             "clip": {"first": a, "frames": b - a + 1, "fps": fps or r.fps / r.fps_base},
             "labels": {k: labels[k] for k in twins}}

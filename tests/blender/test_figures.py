@@ -234,3 +234,21 @@ def test_per_frame_speeds_for_the_clip(registered):
         own = angle_deg(m[:-1], m[1:])
         assert np.allclose(by_kind[kind], own, atol=2e-3), kind
         assert own.max() > 1.0
+
+
+def test_per_frame_speeds_at_the_ends_of_the_key_range(registered):
+    """At the first and last key the clip shows the speed the camera leaves or reaches the
+    pose with (the window cut to the key range), not half of it; outside, it holds still."""
+    from addon.blender import report
+    cam, order, doc, twins = compared(gimbal_sample)
+    k0, k1 = doc["key_frames"][0], doc["key_frames"][-1]
+    frames, by_kind = report.frame_speeds(twins, int(k0) - 1, int(k0) + 1, (k0, k1))
+    tail_frames, tail = report.frame_speeds(twins, int(k1) - 1, int(k1) + 1, (k0, k1))
+    for kind, tw in twins.items():
+        m, _ = depsgraph_samples(tw, np.array([k0, k0 + 0.5, k0 + 1.5, k1 - 1.5, k1 - 0.5, k1]))
+        a = angle_deg(m[:-1], m[1:])
+        assert by_kind[kind][0] == 0.0 and tail[kind][2] == 0.0, kind          # before / after the keys
+        assert np.isclose(by_kind[kind][1], a[0] / 0.5, atol=2e-3), kind       # [k0, k0 + ½] per frame
+        assert np.isclose(by_kind[kind][2], a[1], atol=2e-3), kind
+        assert np.isclose(tail[kind][1], a[4] / 0.5, atol=2e-3), kind
+        assert np.isclose(tail[kind][0], a[3], atol=2e-3), kind

@@ -104,8 +104,9 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                            f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
         req.validate(twins)
         if self.show_speed:
-            req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last)
             req.key_frames = sorted(p.frame for p in src.qflight.keys)
+            key_range = (req.key_frames[0], req.key_frames[-1]) if req.key_frames else None
+            req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last, key_range)
         return src, twins, req
 
     def execute(self, context):
