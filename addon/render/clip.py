@@ -27,6 +27,7 @@ from .. import files
 from .captions import compose_strips, frame_file, timecode
 from .layout import Layout, grid
 from .vse import eevee_id, set_mp4, set_png
+from .images import png_size
 
 __all__ = ["ClipRequest", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
            "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
@@ -191,6 +192,10 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
         if missing:
             raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
                              f"({len(missing)} of {n}): render them first")
+        size = png_size(panel_file(output, kind, frames[0], root))
+        if size != (panel_width, panel_height):
+            raise ValueError(f"panel {kind.lower()} was rendered at {size[0]}x{size[1]}, not the clip's "
+                             f"{panel_width}x{panel_height}: compose with the panel size it was prepared with")
     lay = Layout(len(kinds), panel_width, panel_height, show_speed=speeds is not None)
     old = bpy.data.scenes.get(COMPOSE_SCENE)
     if old is not None:

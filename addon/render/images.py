@@ -1,10 +1,14 @@
 """Numpy canvases to PNG through Blender's image API (no other dependency)."""
 
+import struct
+
 import bpy
 
 from .. import files
 
-__all__ = ["save_png"]
+__all__ = ["save_png", "png_size"]
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def save_png(canvas, path):
@@ -22,3 +26,15 @@ def save_png(canvas, path):
     finally:
         bpy.data.images.remove(img)
     return path
+
+
+def png_size(path):
+    """``(width, height)`` of a PNG file, read from its header (no decoding).
+
+    Raises ``ValueError`` naming the file when it is not a PNG.
+    """
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if len(head) < 24 or head[:8] != _PNG_SIGNATURE or head[12:16] != b"IHDR":
+        raise ValueError(f"{path} is not a PNG image")
+    return struct.unpack(">II", head[16:24])

@@ -135,6 +135,10 @@ def test_chunked_farm_render_then_compose_equals_one_shot(registered, tmp_path):
             assert proc.returncode == 0, proc.stderr[-2000:]
     from addon.blender.operators.render import clip_labels
     labels = clip_labels(cam)
+    # Composing at another panel size than the panels were rendered at is refused, writing nothing.
+    with pytest.raises(ValueError, match=f"was rendered at {PW}x{PH}, not the clip's {PW + 2}x{PH + 2}"):
+        clip.compose(str(farm), list(twins), labels, *FRAMES, PW + 2, PH + 2, 24, "")
+    assert not farm.exists()
     clip.compose(str(farm), list(twins), labels, *FRAMES, PW, PH, 24, f"{scene.name}: {cam.name}")
     for f in range(1, FRAMES[1] - FRAMES[0] + 2):
         assert np.abs(clip_frame(str(one), f) - clip_frame(str(farm), f)).max() < 2 / 255
