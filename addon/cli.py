@@ -35,8 +35,35 @@ class CliError(Exception):
     """A refusal or failure the user caused or can fix: printed as one line, exit 1."""
 
 
+def _first_time(action, namespace, option_string):
+    """Refuse an option given twice (argparse would keep the last one silently)."""
+    given = namespace.__dict__.setdefault("_given", set())
+    if action.dest in given:
+        raise argparse.ArgumentError(action, f"{option_string} is given more than once; give it once")
+    given.add(action.dest)
+
+
+class _Once(argparse._StoreAction):
+    def __call__(self, parser, namespace, values, option_string=None):
+        _first_time(self, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
+class _OnceTrue(argparse._StoreTrueAction):
+    def __call__(self, parser, namespace, values, option_string=None):
+        _first_time(self, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage block): ``qflight CMD: error: ...``, exit 2."""
+    """argparse with one-line errors (no usage block): ``qflight CMD: error: ...``, exit 2;
+    an option given twice is refused."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.register("action", None, _Once)
+        self.register("action", "store", _Once)
+        self.register("action", "store_true", _OnceTrue)
 
     def error(self, message):
         m = re.match(r"argument ([^:]+): (.*)$", message, re.S)
@@ -53,6 +80,18 @@ def _typed(parse, option):
             raise argparse.ArgumentTypeError(str(exc)) from None
     convert.__name__ = option.lstrip("-")
     return convert
+
+
+def _path(option):
+    """A path option's word: not empty or blank (an unset shell variable), not ``-`` (no stdin/stdout here)."""
+    def check(text, name):
+        if not text.strip():
+            raise ValueError(f"{name} {text!r}: an empty path is no file name")
+        if text.strip() == "-":
+            raise ValueError(f"{name} '-': standard input/output is not supported; give a file name "
+                             "(./- for a file named '-')")
+        return text
+    return _typed(check, option)
 
 
 def _range(r, option):
@@ -85,10 +124,10 @@ def parser():
     s = sub.add_parser("samples", help="list or build the sample scenes")
     s.add_argument("action", choices=["list", "build"])
     s.add_argument("name", nargs="?", choices=list(FLIGHTS), help="sample to build (with build)")
-    s.add_argument("--output", metavar="FILE.blend", help="save the built scene as this .blend")
+    s.add_argument("--output", type=_path("--output"), metavar="FILE.blend", help="save the built scene as this .blend")
 
     def common(sp):
-        sp.add_argument("--blend", metavar="FILE.blend",
+        sp.add_argument("--blend", type=_path("--blend"), metavar="FILE.blend",
                         help="open this .blend first (a real Blender can take it before --python)")
         sp.add_argument("--object", help="the flight's object (default: the scene camera)")
     b = sub.add_parser("bake", help="bake SLERP/SQUAD into keyframes")
@@ -99,19 +138,19 @@ def parser():
                    help=o.TOLERANCE.help("0 keys every sample"))
     b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
                    help=o.BAKE_SUBFRAMES.help("samples per frame"))
-    b.add_argument("--save", metavar="FILE.blend", help="save the result as this .blend")
+    b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
     c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
-    c.add_argument("--metrics", metavar="FILE.json|DIR",
+    c.add_argument("--metrics", type=_path("--metrics"), metavar="FILE.json|DIR",
                    help="also write the metrics: FILE.json, FILE.csv and FILE_speed.png, FILE_roll.png, "
                         "FILE_trace.png beside it; an existing folder (or a path ending in /) gets metrics.json "
                         "etc. inside")
-    c.add_argument("--save", metavar="FILE.blend", help="save the result as this .blend")
+    c.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
     common(r)
-    r.add_argument("--output", default="comparison.mp4", metavar="FILE.mp4",
+    r.add_argument("--output", type=_path("--output"), default="comparison.mp4", metavar="FILE.mp4",
                    help="the clip (default comparison.mp4); never a folder")
     r.add_argument("--engine", default="BLENDER_WORKBENCH", choices=["BLENDER_WORKBENCH", "EEVEE", "CYCLES"])
     r.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
@@ -124,8 +163,8 @@ def parser():
     mode = r.add_mutually_exclusive_group()
     mode.add_argument("--panel", choices=list(o.PANEL_NAMES), help="render only this panel's frames (a farm chunk)")
     mode.add_argument("--compose", action="store_true", help="only compose already rendered panels")
-    mode.add_argument("--prepare", metavar="FILE.blend", help="save FILE with one scene per panel, for a farm")
-    r.add_argument("--job", metavar="FILE.yaml", help="with --prepare: also write FILE, an Open Job Description "
+    mode.add_argument("--prepare", type=_path("--prepare"), metavar="FILE.blend", help="save FILE with one scene per panel, for a farm")
+    r.add_argument("--job", type=_path("--job"), metavar="FILE.yaml", help="with --prepare: also write FILE, an Open Job Description "
                    "job that renders the prepared file's clip on a farm (openjd run FILE)")
     r.add_argument("--keep-panels", action="store_true", help="keep the panel images of a one-shot render "
                    "in OUTPUT_panels/ (refused if that would replace frames already there)")
@@ -134,11 +173,11 @@ def parser():
     r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel (one-shot only)")
     rp = sub.add_parser("report", help="write the HTML report folder")
     common(rp)
-    rp.add_argument("--output", default="report", metavar="DIR", help="the report folder (default report)")
-    rp.add_argument("--clip", metavar="FILE.mp4", help="the comparison clip to embed")
+    rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
+    rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
     d = sub.add_parser("demo", help="build a sample, compare, render the clip and write the report")
     d.add_argument("--sample", default=next(iter(FLIGHTS)), choices=list(FLIGHTS))
-    d.add_argument("--out", metavar="DIR", help="output folder (default out/SAMPLE)")
+    d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
     d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
                    metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
     return p
@@ -159,6 +198,13 @@ def check_command_line(args):
             raise CliError(f"{one_shot_only[0]} is for a one-shot render and cannot go with {farm}")
         if args.job and not args.prepare:
             raise CliError("--job needs --prepare FILE.blend: the job renders that prepared file")
+        if args.prepare and args.blend and _same(args.prepare, args.blend):
+            raise CliError(f"--prepare {args.prepare}: is the --blend file itself; prepare into another file "
+                           "(the farm's copy), so the original stays as it is")
+
+
+def _same(a, b):
+    return os.path.realpath(os.path.expanduser(a)) == os.path.realpath(os.path.expanduser(b))
 
 
 def main(argv=None):

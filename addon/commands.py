@@ -10,16 +10,23 @@ import json
 import os
 import sys
 
+import re
+
 import bpy
 
 import addon
-from addon import files, options
+from addon import files
 from addon.blender import compare as compare_lib
+from addon.console import blender_reports
 from addon.samples.flights import FLIGHTS
 
-__all__ = ["run", "write_report", "CliError", "save_blend", "check_blend"]
+__all__ = ["run", "write_report", "CliError", "save_blend", "check_blend", "say", "op", "open_blend",
+           "flight_object", "output", "checked", "object_of"]
 
 _BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")     # plain, gzip, zstd
+# The file's Blender version in its header: "BLENDER-v405" (up to 4.x) or "BLENDER17-01v0500" (5.0 on).
+# Compressed files often keep the header's bytes as a literal near the start.
+_BLEND_VERSION = re.compile(rb"BLENDER(?:[_-][vV](\d)(\d\d)|\d\d-\d\d[vV](\d\d)(\d\d))")
 
 
 class CliError(Exception):
@@ -30,15 +37,17 @@ def say(msg):
     print(f"qflight: {msg}", file=sys.stderr, flush=True)
 
 
-def _checked(fn, *a, **kw):
+def checked(fn, *a, **kw):
     try:
         return fn(*a, **kw)
     except ValueError as exc:
         raise CliError(str(exc)) from None
 
 
-def _op(name, obj, **kw):
-    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]):
+def op(name, obj, **kw):
+    """Run ``qflight.<name>`` on ``obj`` headless; its ERROR report becomes a ``CliError``.
+    Blender's echo of the reports is sorted (addon.console): warnings on stderr, no Info echoes."""
+    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]), blender_reports():
         try:
             return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
         except RuntimeError as exc:                  # an operator's ERROR report
@@ -50,25 +59,40 @@ def _op(name, obj, **kw):
 
 def check_blend(path, option="--blend"):
     """An existing, readable .blend file (by its first bytes, not its name); returns it absolute."""
-    path = _checked(files.check_input, path, option)
+    path = checked(files.check_input, path, option)
     with open(path, "rb") as f:
-        head = f.read(7)
+        head = f.read(64)
+    if not head:
+        raise CliError(f"{option} {path}: is empty (0 bytes), not a .blend file")
     if not head.startswith(_BLEND_MAGIC):
         raise CliError(f"{option} {path}: is not a .blend file")
+    m = _BLEND_VERSION.search(head)
+    if m:
+        major, minor = (int(g) for g in (m.group(1, 2) if m.group(1) else m.group(3, 4)))
+        _refuse_newer(path, (major, minor), option)
     return path
 
 
-def _open(args):
-    if getattr(args, "blend", None):
+def _refuse_newer(path, version, option):
+    if tuple(version) > tuple(bpy.app.version[:2]):
+        raise CliError(f"{option} {path}: was saved by Blender {version[0]}.{version[1]}, newer than this "
+                       f"Blender {bpy.app.version_string}: open it with Blender {version[0]}.{version[1]} or later")
+
+
+def open_blend(args):
+    """Open ``--blend`` if given: checked first, Blender's own failure as one line, a newer file refused."""
+    if getattr(args, "blend", None) is not None:
         path = check_blend(args.blend)
         try:
-            bpy.ops.wm.open_mainfile(filepath=path)
+            with blender_reports():
+                bpy.ops.wm.open_mainfile(filepath=path)
         except RuntimeError as exc:
             why = str(exc).strip().splitlines()[0].removeprefix("Error: ")
             raise CliError(f"--blend {path}: cannot be opened by Blender {bpy.app.version_string}: {why}") from None
+        _refuse_newer(path, bpy.data.version[:2], "--blend")
 
 
-def _object(args):
+def object_of(args):
     name = getattr(args, "object", None)
     if name is not None:
         obj = bpy.data.objects.get(name)
@@ -84,16 +108,18 @@ def _object(args):
 
 def save_blend(path, folders=None):
     """Save the open file as ``path`` (checked), atomically; the open file keeps its own path."""
-    path = _checked(files.check_output, path, "the .blend", (".blend",))
+    path = checked(files.check_output, path, "the .blend", (".blend",))
     if folders is not None:
         folders.make_parent(path)
-    with files.atomic_path(path) as tmp:
+    # Blender's "Saved copy as <temporary name>" echo is dropped: the user reads the final name.
+    with files.atomic_path(path) as tmp, blender_reports():
         bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, check_existing=False)
     say(f"saved {path}")
 
 
-def _out(path, option, suffixes=(".blend",), folder=False):
-    return _checked(files.check_output, path, option, suffixes, folder) if path else None
+def output(path, option, suffixes=(".blend",), folder=False):
+    """``path`` checked as the output ``option`` (None when the option was not given)."""
+    return checked(files.check_output, path, option, suffixes, folder) if path is not None else None
 
 
 def cmd_samples(args, folders):
@@ -102,7 +128,7 @@ def cmd_samples(args, folders):
             print(f"{name:12s} {fn().description}")
         return
     from addon.samples.scenes import build_sample
-    out = _out(args.output, "--output")
+    out = output(args.output, "--output")
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.name, bpy.context.scene)
     scene.name = args.name
@@ -111,115 +137,37 @@ def cmd_samples(args, folders):
         save_blend(out, folders)
 
 
-def _flight_object(args):
+def flight_object(args):
     """Open ``--blend``, pick the object, capture its key poses if it has none yet."""
-    _open(args)
-    obj = _object(args)
+    open_blend(args)
+    obj = object_of(args)
     if not obj.qflight.keys:
-        _op("capture_keys", obj)
+        op("capture_keys", obj)
     return obj
 
 
 def cmd_bake(args, folders):
-    save = _out(args.save, "--save")
-    obj = _flight_object(args)
+    save = output(args.save, "--save")
+    obj = flight_object(args)
     kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
                                 subframes=args.subframes).items() if v is not None}
-    _op("bake", obj, **kw)
+    op("bake", obj, **kw)
     say(f"baked '{obj.name}': {obj.qflight.last_keys} rotation keys, max error {obj.qflight.last_error_deg:.4f}°")
     if save:
         save_blend(save, folders)
 
 
 def cmd_compare(args, folders):
-    save = _out(args.save, "--save")
-    metrics = _checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics else None
-    obj = _flight_object(args)
-    _op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
+    save = output(args.save, "--save")
+    metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
+    obj = flight_object(args)
+    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
     _print_verdicts(obj)
     if metrics:
         folders.make_parent(metrics[0])
-        _op("export_metrics", obj, filepath=metrics[0])
+        op("export_metrics", obj, filepath=metrics[0])
     if save:
         save_blend(save, folders)
-
-
-def _render_request(args, obj, twins):
-    from addon.blender.operators.render import clip_request
-    frames = args.frames
-    if frames is None:
-        keys = sorted(p.frame for p in obj.qflight.keys)
-        if not keys:
-            raise CliError(f"'{obj.name}' has no key poses: pass --frames A..B")
-        frames = options.check_frame_range(int(keys[0]), int(keys[-1]))
-    w, h = args.panel_size
-    sc = bpy.context.scene
-    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, args.fps,
-                        f"{sc.name}: {obj.name}", None, False, sc)
-
-
-def cmd_render(args, folders):
-    from addon.render import clip
-    out = _out(args.output, "--output", (".mp4",))
-    prepare = _out(args.prepare, "--prepare")
-    job = _out(getattr(args, "job", None), "--job", (".yaml", ".yml"))
-    _open(args)
-    obj = _object(args)
-    twins = compare_lib.twins_of(obj.name)
-    if not twins:
-        raise CliError(f"'{obj.name}' has no comparison twins: run `compare` first")
-    if not (args.panel or args.compose or args.prepare):
-        w, h = args.panel_size
-        kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
-              "keep_panels": args.keep_panels, "show_speed": args.speed}
-        if args.fps is not None:
-            kw["fps"] = args.fps
-        if args.frames is not None:
-            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
-        if args.panels:
-            kw["panels"] = args.panels
-        folders.make_parent(out)
-        _op("render_comparison", obj, **kw)
-        print(out)
-        return
-    req = _checked(_render_request, args, obj, twins)
-    _checked(req.validate, twins)
-    _checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
-    first, last = req.frame_start, req.frame_end
-    from addon.blender.operators.render import clip_labels
-    try:
-        if args.panel:
-            kind = args.panel.upper()
-            if kind not in twins:
-                raise CliError(f"--panel {args.panel}: no such twin; accepted: {', '.join(k.lower() for k in twins)}")
-            scenes = clip.prepare_panels(bpy.context.scene, {kind: twins[kind]}, req)
-            say(f"rendering panel {args.panel} frames {first}..{last}")
-            folders.make(clip.panel_dir(req.output, kind))
-            clip.render_chunk(scenes[kind], first, last)
-            clip.remove_panels()
-        elif args.prepare:
-            clip.prepare_panels(bpy.context.scene, twins, req)
-            save_blend(prepare, folders)
-            if job:
-                _write_job(job, prepare, req.output)
-            say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
-        else:
-            say("composing")
-            folders.make_parent(req.output)
-            clip.compose(req.output, list(twins), clip_labels(obj), first, last, req.panel_width,
-                         req.panel_height, req.fps, req.title, fps_base=req.fps_base)
-            print(req.output)
-    except ValueError as exc:
-        raise CliError(str(exc)) from None
-
-
-def _write_job(path, prepared, output):
-    """The farm job (addon/farm/comparison_job.yaml) filled in for the file just prepared."""
-    from addon.blender.farm import prepared_job_values
-    from addon.farm.job import write_job
-    values, panels = prepared_job_values(output)
-    values["PreparedBlend"] = prepared
-    say(f"wrote the farm job {_checked(write_job, path, values, panels)}: openjd run it, or submit it to a farm")
 
 
 def _print_verdicts(obj):
@@ -235,9 +183,9 @@ def write_report(obj, folder, clip_path=None, clip_frames=None):
     from addon.render.report_html import write_report as write_html
     if not obj.qflight.comparison:
         raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
-    folder = _checked(files.check_output, folder, "--output", folder=True)
+    folder = checked(files.check_output, folder, "--output", folder=True)
     base = os.path.join(folder, "metrics.json")
-    _op("export_metrics", obj, filepath=base)
+    op("export_metrics", obj, filepath=base)
     with open(base) as f:
         doc = json.load(f)
     plots = [os.path.join(folder, f"metrics_{n}.png") for n in report.PLOTS]
@@ -246,12 +194,12 @@ def write_report(obj, folder, clip_path=None, clip_frames=None):
 
 
 def cmd_report(args, folders):
-    folder = _out(args.output, "--output", folder=True)
-    clip_path = _checked(files.check_input, args.clip, "--clip") if args.clip else None
+    folder = output(args.output, "--output", folder=True)
+    clip_path = checked(files.check_input, args.clip, "--clip") if args.clip is not None else None
     if clip_path and not clip_path.lower().endswith(".mp4"):
         raise CliError(f"--clip {clip_path}: must be the comparison clip, an .mp4")
-    _open(args)
-    obj = _object(args)
+    open_blend(args)
+    obj = object_of(args)
     if not obj.qflight.comparison:
         raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
     folders.make(folder)
@@ -260,23 +208,28 @@ def cmd_report(args, folders):
 
 def cmd_demo(args, folders):
     from addon.samples.scenes import build_sample
-    out = _out(args.out or os.path.join("out", args.sample), "--out", folder=True)
+    out = output(args.out or os.path.join("out", args.sample), "--out", folder=True)
     for name in ("comparison.mp4", os.path.join("report", "index.html"), f"{args.sample}.blend"):
-        _out(os.path.join(out, name), "--out", ())
+        output(os.path.join(out, name), "--out", ())
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.sample, bpy.context.scene)
     scene.name = args.sample
     say(f"built sample {args.sample}")
-    _op("compare", cam)
+    op("compare", cam)
     _print_verdicts(cam)
     clip_path = os.path.join(out, "comparison.mp4")
     w, h = args.panel_size
     folders.make(out)
-    _op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h)
+    op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h)
     folders.make(os.path.join(out, "report"))
     report_path = write_report(cam, os.path.join(out, "report"), clip_path)
     save_blend(os.path.join(out, f"{args.sample}.blend"), folders)
     print(f"\nclip:   {clip_path}\nreport: {report_path}")
+
+
+def cmd_render(args, folders):
+    from addon.commands_render import cmd_render as render
+    return render(args, folders)
 
 
 _COMMANDS = {"samples": cmd_samples, "bake": cmd_bake, "compare": cmd_compare, "render": cmd_render,

@@ -21,7 +21,7 @@ import os
 import shutil
 import tempfile
 
-__all__ = ["METRICS_PLOTS", "check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
+__all__ = ["METRICS_PLOTS", "blend_relative", "check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
            "write_text", "copy_file", "is_temporary", "metrics_outputs"]
 
 _TMP_MARK = ".qflight-tmp-"
@@ -49,6 +49,21 @@ def missing_folders(path):
     return out[::-1]
 
 
+def blend_relative(path, blend_file, option="output"):
+    """``path`` with Blender's ``//`` (the .blend's folder) resolved against ``blend_file``.
+
+    An unsaved file has no folder: ``//`` is refused then (Blender would quietly use the
+    process's working folder). Other paths are returned as they are.
+    """
+    path = str(path)
+    if not path.startswith("//"):
+        return path
+    if not blend_file:
+        raise ValueError(f"{option} {path!r}: '//' means the .blend file's folder, and this file is not saved "
+                         "yet; save it first or give an absolute path")
+    return os.path.join(os.path.dirname(os.path.abspath(blend_file)), path[2:])
+
+
 def check_output(path, option="output", suffixes=(), folder=False):
     """Check that ``path`` can be written as the output ``option``; return it absolute.
 
@@ -60,6 +75,11 @@ def check_output(path, option="output", suffixes=(), folder=False):
         raise ValueError(f"{option}: an empty path is no file name")
     path = os.path.abspath(os.path.expanduser(str(path)))
     what = "folder" if folder else "file"
+    if os.path.islink(path) and not os.path.exists(path):
+        raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)}); "
+                         "remove it or give another name")
+    if not folder and os.path.islink(path) and os.path.isfile(path):
+        path = os.path.realpath(path)           # written through the link: the link stays, its file is replaced
     if os.path.lexists(path):
         if folder and not os.path.isdir(path):
             raise ValueError(f"{option} {path}: is a file, not a folder")
@@ -182,6 +202,8 @@ def atomic_path(path, allow_empty=False):
     path = os.path.abspath(path)
     if os.path.isdir(path):
         raise ValueError(f"{path} is a folder; not replacing it with a file")
+    if os.path.islink(path) and os.path.isfile(path):
+        path = os.path.realpath(path)           # replace the linked file, keep the link
     folder, name = os.path.split(path)
     os.makedirs(folder, exist_ok=True)
     stem, ext = os.path.splitext(name)

@@ -13,10 +13,20 @@ import re
 
 __all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
            "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
-           "check_values", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
+           "check_values", "check_index", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
+
+
+_FLT_MAX = 3.4028234663852886e38     # Blender stores float properties as float32: it turns ±inf into ±FLT_MAX
+
+
+def _limit(v):
+    """A range limit, exactly: 1048574, not 1.04857e+06."""
+    return str(int(v)) if float(v).is_integer() else _fmt(v)
 
 
 def _fmt(v):
+    if isinstance(v, float) and math.isfinite(v) and abs(v) >= _FLT_MAX:
+        v = math.copysign(math.inf, v)
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
@@ -40,7 +50,7 @@ class Range:
     @property
     def accepted(self):
         text = f"{'even numbers' if self.even else ('whole numbers' if self.kind is int else 'numbers')} " \
-               f"from {_fmt(self.lo)} to {_fmt(self.hi)}"
+               f"from {_limit(self.lo)} to {_limit(self.hi)}"
         return f"{text} {self.unit}".rstrip()
 
     def check(self, value, name=None):
@@ -114,6 +124,15 @@ def check_values(values, ranges=None, labels=None):
         out[name] = r.check(value, labels.get(name, r.label if r is not EASE else name.replace("_", " ").title())) \
             if r is not None else value
     return out
+
+
+def check_index(value, count, name="Index", what="key pose"):
+    """A list index from an operator: -1 (the active item) or 0 to ``count - 1``; returns it."""
+    if isinstance(value, bool) or not isinstance(value, int) or not (value == -1 or 0 <= value < count):
+        accepted = f"-1 (the active {what}) or whole numbers from 0 to {count - 1}" if count else \
+            f"none: the list has no {what}s yet"
+        raise ValueError(f"{name} {value!r} is out of range; accepted: {accepted}")
+    return value
 
 
 def fps_pair(fps):

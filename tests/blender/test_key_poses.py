@@ -110,7 +110,7 @@ def test_remove_and_jump(registered):
     assert bpy.context.scene.frame_current == 49
     assert run("remove_key", cam, index=2) == {"FINISHED"}
     assert poses(cam)[0].tolist() == [1, 25, 73, 97]
-    with pytest.raises(RuntimeError, match=r"there is no key pose 9 \(the list has 4\)"):
+    with pytest.raises(RuntimeError, match=r"Index 8 is out of range; accepted: -1 \(the active key pose\) or whole numbers from 0 to 3"):
         run("remove_key", cam, index=8)
 
 

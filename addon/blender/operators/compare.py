@@ -5,7 +5,7 @@ import json
 import bpy
 from bpy_extras.io_utils import ExportHelper
 
-from ... import core, options
+from ... import core, files, options
 from .. import compare, report
 from . import poll_active_object
 
@@ -103,6 +103,9 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
     # ExportHelper: the file browser with a *.json filter and Blender's overwrite warning;
     # headless callers pass filepath= with EXEC_DEFAULT. NAME.csv and NAME_*.png go beside it.
     filename_ext = ".json"
+    filepath: bpy.props.StringProperty(
+        name="File Path", maxlen=1024, subtype="FILE_PATH", options={"PATH_SUPPORTS_BLEND_RELATIVE"},
+        description="The .json file to write (NAME.csv and NAME_*.png go beside it), or a folder for metrics.*")
     filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"}, maxlen=255)
     plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
 
@@ -116,11 +119,9 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
 
     def execute(self, context):
         obj = context.active_object
-        if not self.filepath:
-            self.report({"ERROR"}, "No file path: give the .json file to write")
-            return {"CANCELLED"}
         try:
-            report.check_metrics_path(bpy.path.abspath(self.filepath), self.plots)
+            path = files.blend_relative(self.filepath, bpy.data.filepath, "File Path")
+            files.metrics_outputs(path, "File Path", self.plots)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -134,7 +135,7 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
         metrics, times, evaluated = compare.measure_twins(twins, stored["key_frames"], request)
         doc = report.remeasured_document(stored, metrics)
         try:
-            paths = report.write_metrics(doc, evaluated, times, bpy.path.abspath(self.filepath), self.plots)
+            paths = report.write_metrics(doc, evaluated, times, path, self.plots)
         except (ValueError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}

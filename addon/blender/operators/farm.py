@@ -2,7 +2,7 @@
 
 import bpy
 
-from ... import options
+from ... import files, options
 from .. import farm
 
 __all__ = ["QFLIGHT_OT_compose_prepared"]
@@ -15,7 +15,7 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     filepath: bpy.props.StringProperty(
-        name="Output", subtype="FILE_PATH", default="//comparison.mp4",
+        name="Output", subtype="FILE_PATH", default="//comparison.mp4", options={"PATH_SUPPORTS_BLEND_RELATIVE"},
         description="The clip to write; its panel images are read from <output>_panels beside it")
     # Unless set, the frame range is the one the panels were prepared for.
     frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(
@@ -26,7 +26,9 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
     def execute(self, context):
         try:
             given = self.properties.is_property_set
-            out = farm.compose_prepared(self.filepath, self.frame_start if given("frame_start") else None,
+            path = files.check_output(files.blend_relative(self.filepath, bpy.data.filepath, "Output"), "Output",
+                                      (".mp4",))
+            out = farm.compose_prepared(path, self.frame_start if given("frame_start") else None,
                                         self.frame_end if given("frame_end") else None)
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, str(exc))

@@ -22,6 +22,17 @@ def _view_region(context):
     return None
 
 
+def _index(op, settings):
+    """The key pose ``op.index`` names (-1: the active one), or None after an ERROR report."""
+    try:
+        i = options.check_index(op.index, len(settings.keys))
+        i = settings.active_key if i == -1 else i
+        return options.check_index(i, len(settings.keys), "The active key pose")
+    except ValueError as exc:
+        op.report({"ERROR"}, str(exc))
+        return None
+
+
 class QFLIGHT_OT_capture_keys(bpy.types.Operator):
     """Turn the object's existing animation into key poses: one per frame holding a rotation or location key"""
     bl_idname = "qflight.capture_keys"
@@ -97,9 +108,8 @@ class QFLIGHT_OT_remove_key(bpy.types.Operator):
 
     def execute(self, context):
         s = context.active_object.qflight
-        i = s.active_key if self.index < 0 else self.index
-        if not 0 <= i < len(s.keys):
-            self.report({"ERROR"}, f"there is no key pose {i + 1} (the list has {len(s.keys)})")
+        i = _index(self, s)
+        if i is None:
             return {"CANCELLED"}
         frame = s.keys[i].frame
         s.keys.remove(i)
@@ -119,9 +129,8 @@ class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
 
     def execute(self, context):
         s = context.active_object.qflight
-        i = s.active_key if self.index < 0 else self.index
-        if not 0 <= i < len(s.keys):
-            self.report({"ERROR"}, f"there is no key pose {i + 1} (the list has {len(s.keys)})")
+        i = _index(self, s)
+        if i is None:
             return {"CANCELLED"}
         frame = s.keys[i].frame
         context.scene.frame_set(int(frame), subframe=frame - int(frame))

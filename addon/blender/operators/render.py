@@ -4,7 +4,7 @@ import sys
 
 import bpy
 
-from ... import options
+from ... import files, options
 from ...render import clip
 from .. import compare
 from ..report import clip_labels, frame_speeds  # noqa: F401  (re-exported)
@@ -32,9 +32,8 @@ def clip_request(output, first, last, engine, width, height, fps, title, panels,
         fps, fps_base = scene.render.fps, scene.render.fps_base
     else:
         fps, fps_base = options.fps_pair(options.FPS.check(fps, "Frame Rate"))
-    if not str(output).strip():
-        raise ValueError("Output: an empty path is no file name")
-    return clip.ClipRequest(bpy.path.abspath(output), first, last, engine, width, height, fps, title,
+    output = files.check_output(files.blend_relative(output, bpy.data.filepath, "Output"), "Output", (".mp4",))
+    return clip.ClipRequest(output, first, last, engine, width, height, fps, title,
                             panels=panels, keep_panels=keep_panels, fps_base=fps_base)
 
 
@@ -45,6 +44,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4",
+                                       options={"PATH_SUPPORTS_BLEND_RELATIVE"},
                                        description="The MP4 to write (a file, never a folder)")
     engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH",
                                    description="Render engine of the panels")
