@@ -69,7 +69,8 @@ class _Parser(argparse.ArgumentParser):
         m = re.match(r"argument ([^:]+): (.*)$", message, re.S)
         if m and m.group(2).startswith(m.group(1).split("/")[-1] + " "):
             message = m.group(2)                     # the option is named in the message already
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+        message = re.sub(r"\s*\n\s*", " ", message.strip())     # one line; the value's own spaces kept
+        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _typed(parse, option):

@@ -119,6 +119,8 @@ def check_input(path, option="input", kind="file"):
     path = os.path.abspath(os.path.expanduser(str(path)))
     if not os.path.lexists(path):
         raise ValueError(f"{option} {path}: no such {kind}")
+    if os.path.islink(path) and not os.path.exists(path):
+        raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)})")
     if kind == "file" and os.path.isdir(path):
         raise ValueError(f"{option} {path}: is a folder, not a file")
     if kind == "file" and not os.path.isfile(path):

@@ -88,7 +88,7 @@ def test_export_uses_export_helper_and_checks_every_file_first(cam, tmp_path):
     (tmp_path / "m.csv").mkdir()                         # one of the four files would replace a folder
     with pytest.raises(RuntimeError, match="m.csv: is a folder"):
         run("export_metrics", cam, filepath=str(tmp_path / "m.json"))
-    with pytest.raises(RuntimeError, match="No file path"):
+    with pytest.raises(RuntimeError, match="File Path: an empty path is no file name"):
         run("export_metrics", cam, filepath="")
     assert os.listdir(tmp_path) == ["m.csv"]
     (tmp_path / "dir").mkdir()

@@ -7,3 +7,10 @@ def poll_active_object(cls, context):
         cls.poll_message_set("No active object")
         return False
     return True
+
+
+def file_path_options():
+    """``options`` of a FILE_PATH property that takes Blender's ``//`` (the option exists from 4.5 on;
+    without it 4.5+ warns about every ``//`` path)."""
+    import bpy
+    return {"PATH_SUPPORTS_BLEND_RELATIVE"} if bpy.app.version >= (4, 5, 0) else set()

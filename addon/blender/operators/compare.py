@@ -7,7 +7,7 @@ from bpy_extras.io_utils import ExportHelper
 
 from ... import core, files, options
 from .. import compare, report
-from . import poll_active_object
+from . import file_path_options, poll_active_object
 
 __all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics", "QFLIGHT_OT_remove_comparison"]
 
@@ -104,7 +104,7 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
     # headless callers pass filepath= with EXEC_DEFAULT. NAME.csv and NAME_*.png go beside it.
     filename_ext = ".json"
     filepath: bpy.props.StringProperty(
-        name="File Path", maxlen=1024, subtype="FILE_PATH", options={"PATH_SUPPORTS_BLEND_RELATIVE"},
+        name="File Path", maxlen=1024, subtype="FILE_PATH", options=file_path_options(),
         description="The .json file to write (NAME.csv and NAME_*.png go beside it), or a folder for metrics.*")
     filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"}, maxlen=255)
     plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")

@@ -4,6 +4,7 @@ import bpy
 
 from ... import files, options
 from .. import farm
+from . import file_path_options
 
 __all__ = ["QFLIGHT_OT_compose_prepared"]
 
@@ -15,7 +16,7 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     filepath: bpy.props.StringProperty(
-        name="Output", subtype="FILE_PATH", default="//comparison.mp4", options={"PATH_SUPPORTS_BLEND_RELATIVE"},
+        name="Output", subtype="FILE_PATH", default="//comparison.mp4", options=file_path_options(),
         description="The clip to write; its panel images are read from <output>_panels beside it")
     # Unless set, the frame range is the one the panels were prepared for.
     frame_start: bpy.props.IntProperty(**options.FRAME.op_prop(

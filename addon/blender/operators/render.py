@@ -7,6 +7,7 @@ import bpy
 from ... import files, options
 from ...render import clip
 from .. import compare
+from . import file_path_options
 from ..report import clip_labels, frame_speeds  # noqa: F401  (re-exported)
 
 __all__ = ["QFLIGHT_OT_render_comparison", "clip_labels", "clip_request", "source_of", "frame_speeds"]
@@ -44,7 +45,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4",
-                                       options={"PATH_SUPPORTS_BLEND_RELATIVE"},
+                                       options=file_path_options(),
                                        description="The MP4 to write (a file, never a folder)")
     engine: bpy.props.EnumProperty(name="Engine", items=_ENGINES, default="BLENDER_WORKBENCH",
                                    description="Render engine of the panels")
