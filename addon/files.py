@@ -21,7 +21,8 @@ import os
 import shutil
 import tempfile
 
-__all__ = ["METRICS_PLOTS", "blend_relative", "check_output", "check_input", "missing_folders", "Folders", "atomic_path", "atomic_open",
+__all__ = ["METRICS_PLOTS", "blend_relative", "check_output", "check_input", "missing_folders", "Folders",
+           "atomic_path", "atomic_open",
            "write_text", "copy_file", "is_temporary", "metrics_outputs"]
 
 _TMP_MARK = ".qflight-tmp-"
