@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import core
 from ..core.metrics import flight_metrics, key_probe_times
-from . import fcurves, flight, stack, world
+from . import fcurves, flight, stack, stack_extra, world
 from .native import euler_keys
 from .twins import COLLECTION, comparison_notes, copy_object, remove_comparison, render_only, set_delta, twins_in
 
@@ -108,7 +108,8 @@ def build_twins(obj, request):
     is the user's object's. Raises ``ValueError`` before changing anything when
     ``obj`` has fewer than two key poses or cannot be edited.
     """
-    problem = stack.editable_problem(obj)
+    problem = stack.editable_problem(obj) or stack_extra.animated_delta_problem(
+        obj, stack.user_curves(obj), stack.nla_channels(obj), "Compare")
     if problem:
         raise ValueError(problem)
     frames, locs, quats, _ = flight.key_poses(obj)
@@ -129,7 +130,7 @@ def build_twins(obj, request):
     # exact curve, not on the kinks between per-frame linear keys. The location path
     # (when the bake writes one) is written once, the same way, for every twin.
     sub = request.subframes
-    path = flight.key_poses_path(frames, locs - np.array(obj.delta_location), request.location_interpolation)
+    path = flight.key_poses_path(frames, locs - stack.delta_locations(obj, frames), request.location_interpolation)
     rotations = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))   # without the delta
     twins = {}
     for kind in TWINS:
@@ -141,7 +142,7 @@ def build_twins(obj, request):
             fcurves.ensure_action(twin, f"{twin.name} Action")
             mode = request.euler_order if kind == "EULER" else "QUATERNION"
             if not (keep_euler if kind == "EULER" else keep_quat):
-                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS)
+                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS + ("rotation_mode",))
                 stack.set_rotation_mode(twin, mode)
                 set_delta(twin, plan.delta, mode)
                 if kind == "EULER":
@@ -150,7 +151,8 @@ def build_twins(obj, request):
                     fcurves.key_property(twin, "rotation_quaternion", frames, rotations)
             if kind == "EULER" and request.euler_filter:
                 euler_filter(twin)
-            if plan.write_location:
+            if plan.write_location:              # a fresh path, as the bake writes it
+                fcurves.remove_fcurves(twin, ("location",))
                 flight.write_key_pose_path(twin, path)
         twins[kind] = twin
     return twins

@@ -145,7 +145,7 @@ def _ensure_flight_action(obj, delta):
         fcurves.assign_action(obj, s.flight_action, s.original_slot or None)
     # rotation_quaternion and location curves are rewritten in place; the user's other
     # rotation channels would only confuse whoever opens the flight action.
-    fcurves.remove_fcurves(obj, ("rotation_euler", "rotation_axis_angle"))
+    fcurves.remove_fcurves(obj, ("rotation_euler", "rotation_axis_angle", "rotation_mode"))
     obj.delta_rotation_quaternion = tuple(delta)
     stack.set_rotation_mode(obj, "QUATERNION")
 
@@ -189,7 +189,7 @@ def bake(obj, request, progress=None):
     # Key poses are local transforms, deltas included: the channels get them without the
     # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
     quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
-    locs = locs - np.array(obj.delta_location)
+    locs = locs - stack.delta_locations(obj, frames)
 
     t = core.sample_grid(frames, request.subframes)      # every key time is a sample
     n = len(t)
@@ -220,6 +220,8 @@ def bake(obj, request, progress=None):
     say("choosing and writing the rotation keys")
     _ensure_flight_action(obj, plan.delta)
     rotation, result.max_error_deg = bake_rotation(obj, quats, frames, t, request)
+    if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
+        fcurves.remove_fcurves(obj, ("location",))
     if loc_keys is not None:
         write_key_pose_path(obj, loc_keys)
     elif p is not None:

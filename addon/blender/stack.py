@@ -16,9 +16,9 @@ import bpy
 import numpy as np
 
 from .. import core
-from . import fcurves, world
+from . import fcurves, stack_extra, world
 
-__all__ = ["ROTATION_PATHS", "editable_problem", "rotation_constraints", "drivers", "nla_channels",
+__all__ = ["ROTATION_PATHS", "editable_problem", "user_curves", "delta_locations", "rotation_constraints", "drivers", "nla_channels",
            "nla_key_times",
            "delta_quaternion", "user_rotation_mode", "Plan", "plan_bake", "evaluated_basis",
            "evaluating_original"]
@@ -146,14 +146,17 @@ class Plan:
         self.delta = np.array([1.0, 0.0, 0.0, 0.0])
 
 
-def _user_channels(obj):
-    """Channels the user's own action keys: set of ``(path, index)``."""
+def user_curves(obj):
+    """The F-curves of the user's own action (the remembered original while baked)."""
     s = obj.qflight
     if s.is_baked:
-        curves = fcurves.action_fcurves(s.original_action, s.original_slot or None)
-    else:
-        curves = fcurves.object_fcurves(obj)
-    return {(fc.data_path, fc.array_index) for fc in curves if not fc.mute}
+        return list(fcurves.action_fcurves(s.original_action, s.original_slot or None))
+    return list(fcurves.object_fcurves(obj))
+
+
+def _user_channels(obj):
+    """Channels the user's own action keys: set of ``(path, index)``."""
+    return {(fc.data_path, fc.array_index) for fc in user_curves(obj) if not fc.mute}
 
 
 def plan_bake(obj, key_locations=None):
@@ -173,6 +176,10 @@ def plan_bake(obj, key_locations=None):
     plan.delta = (core.normalize(np.array(obj.delta_rotation_quaternion, dtype=np.float64))
                   if obj.qflight.is_baked else delta_quaternion(obj, mode))
     driven, nla, own = drivers(obj), nla_channels(obj), _user_channels(obj)
+    plan.refusal = (stack_extra.borrowed_order_problem(obj, mode)
+                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla))
+    if plan.refusal:
+        return plan
     location_sources = [c for c in driven if c[0] == "location"] + [c for c in nla if c[0] == "location"]
     if any(c[0] == "location" for c in own):
         plan.write_location = True
@@ -219,7 +226,16 @@ def plan_bake(obj, key_locations=None):
     constrained = rotation_constraints(obj)
     if constrained:
         plan.warnings.append("constraints override the baked rotation: " + ", ".join(constrained))
+    plan.warnings += stack_extra.curve_warnings(obj, user_curves(obj), plan.write_location)
     return plan
+
+
+def delta_locations(obj, frames):
+    """The delta location (K, 3) the user's stack gives at each key time ``frames``."""
+    animated = any(p == "delta_location" for p, _ in
+                   list(_user_channels(obj)) + list(nla_channels(obj)) + drivers(obj))
+    with evaluating_original(obj):
+        return stack_extra.key_delta_locations(obj, frames, animated)
 
 
 def evaluated_basis(obj, times):

@@ -14,7 +14,7 @@ import bpy
 import numpy as np
 
 from .. import core
-from . import fcurves, stack
+from . import fcurves, stack, stack_extra
 
 __all__ = ["COLLECTION", "TWIN_ACTION", "copy_object", "twins_in", "remove_comparison", "render_only",
            "comparison_notes"]
@@ -63,6 +63,12 @@ def copy_object(obj, kind, label, coll):
     for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
         ad.drivers.remove(d)
     ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
+    mode = stack.user_rotation_mode(obj)
+    if mode in core.ORDERS:                      # constraints keep the user's Euler order in any twin mode
+        for con in twin.constraints:
+            attr = stack_extra.BORROWED_ORDER.get(con.type)
+            if attr and getattr(con, attr) == "AUTO":
+                setattr(con, attr, mode)
     ts = twin.qflight
     if s.is_baked:
         stack.set_rotation_mode(twin, s.original_rotation_mode or twin.rotation_mode)

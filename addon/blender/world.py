@@ -11,7 +11,7 @@ import numpy as np
 from .. import core
 from .fcurves import rotation_channel
 
-__all__ = ["evaluated_rotations", "evaluated_matrices"]
+__all__ = ["evaluated_rotations", "evaluated_matrices", "evaluated_values"]
 
 
 def evaluated_rotations(objects, times):
@@ -48,6 +48,7 @@ def evaluated_rotations(objects, times):
     mats, chans = reader.result()                                   # (m, n, 4, 4), path -> (m, n, L)
     rot = mats[:, :, :3, :3]
     rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)          # columns: M = R S
+    rot[..., :, 0] *= np.where(np.linalg.det(rot) < 0, -1.0, 1.0)[..., None]   # mirrored: S has a -1
     quats = core.make_continuous(core.from_matrix(rot)) if len(t) else np.empty((len(objects), 0, 4))
     return [(quats[j], chans[p][j], p) for j, p in enumerate(paths)]
 
@@ -111,9 +112,14 @@ def evaluated_matrices(obj, times, attr="matrix_world"):
     object's own channels after action, NLA, drivers and deltas, before parent and
     constraints). Same stepping and frame restore as :func:`evaluated_rotations`.
     """
+    return evaluated_values(obj, times, attr, (4, 4))
+
+
+def evaluated_values(obj, times, attr, shape):
+    """The evaluated property ``attr`` (of ``shape``) of ``obj`` at each time: array (n, *shape)."""
     t = np.asarray(times, dtype=np.float64)
     whole = np.floor(t)
-    out = np.empty((len(t), 4, 4))
+    out = np.empty((len(t), *shape))
     scene = bpy.context.scene
     keep = scene.frame_current, scene.frame_subframe
     try:

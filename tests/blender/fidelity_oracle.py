@@ -51,6 +51,11 @@ def location_error(a, b):
     return max((x.translation - y.translation).length for x, y in zip(a, b))
 
 
+def matrix_error(a, b):
+    """Largest element difference of the rotation-and-scale parts (3×3) of matrices a and b."""
+    return max(max(abs(x[i][j] - y[i][j]) for i in range(3) for j in range(3)) for x, y in zip(a, b))
+
+
 def scale_error(a, b):
     return max((x.to_scale() - y.to_scale()).length for x, y in zip(a, b))
 

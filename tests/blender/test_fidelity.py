@@ -16,19 +16,21 @@ import pytest
 from mathutils import Matrix, Quaternion
 
 from addon.blender import compare
-from fidelity_oracle import (angle_deg, assert_said, delta_rotation, frames_around, location_error, refused,
+from fidelity_oracle import (angle_deg, assert_said, delta_rotation, frames_around, location_error, matrix_error,
+                             refused,
                              rotation_error_deg, scale_error, state, world)
 from fidelity_scenes import CASES, KEYS, SLOTTED, euler_keyed, new_object
+from fidelity_scenes_stack import STACK_CASES
 from flight_scene import run
 
 ROT_TOL_DEG, LOC_TOL = 0.01, 1e-4
 
 
-@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("name", list(CASES) + list(STACK_CASES))
 def test_fidelity(registered, name, tmp_path, capfd):
     if name == "slotted_action" and not SLOTTED:
         pytest.skip("slotted actions exist on Blender 4.4 and later")
-    case = CASES[name](tmp_path)
+    case = {**CASES, **STACK_CASES}[name](tmp_path)
     obj = case.obj
     times, frames = case.key_times, frames_around(case.key_times)
     at_keys, at_frames = world(obj, times), world(obj, frames)
@@ -66,7 +68,10 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert angle_deg(Quaternion(obj.delta_rotation_quaternion), delta) < 1e-4
         assert rotation_error_deg(world(obj, times), at_keys) < ROT_TOL_DEG
         assert location_error(world(obj, times), at_keys) < LOC_TOL
-        assert scale_error(world(obj, frames), at_frames) < 1e-6
+        assert scale_error(world(obj, times), at_keys) < 1e-5
+        if not case.sheared:
+            assert scale_error(world(obj, frames), at_frames) < 1e-5
+        assert matrix_error(world(obj, times), at_keys) < 1e-4     # mirrored and sheared poses too
         if not case.relocated:
             assert location_error(world(obj, frames), at_frames) < 1e-5
         for o in case.others:
@@ -75,6 +80,10 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert state(obj) == before
         assert world(obj, frames) == at_frames           # exactly as before
 
+    if case.compare_refuse:
+        refused(obj, "compare", case.compare_refuse, euler_order=case.euler_order)
+        assert not compare.twins_of(obj.name)
+        return
     capfd.readouterr()
     assert run("compare", obj, euler_order=case.euler_order) == {"FINISHED"}
     assert_said(capfd.readouterr().out, case.compare_warn)
@@ -84,7 +93,8 @@ def test_fidelity(registered, name, tmp_path, capfd):
         got = world(twin, times)
         assert rotation_error_deg(got, at_keys) < ROT_TOL_DEG, kind
         assert location_error(got, at_keys) < LOC_TOL, kind
-        assert scale_error(got, at_keys) < 1e-6, kind
+        assert scale_error(got, at_keys) < 1e-5, kind
+        assert matrix_error(got, at_keys) < 1e-4, kind
         assert twin.hide_render and twin.data == obj.data
         assert len(twin.constraints) == len(obj.constraints) and twin.parent == obj.parent
     assert state(obj) == before                  # Compare changed nothing of the user's

@@ -1,0 +1,92 @@
+"""More of the transform stack a bake must keep or speak about: Euler orders that
+constraints borrow from the object, animated delta rotations, a keyed rotation
+mode, F-curve modifiers and extrapolation on the channels a bake replaces, and
+negative (mirrored) scale. :func:`.stack.plan_bake` and Compare call these.
+"""
+
+import numpy as np
+
+from .. import core
+from . import world
+
+__all__ = ["BORROWED_ORDER", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
+           "curve_warnings", "signed_columns", "key_delta_locations"]
+
+# Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
+# quaternion or axis-angle mode): attribute holding that order, per type.
+BORROWED_ORDER = {"LIMIT_ROTATION": "euler_order", "COPY_ROTATION": "euler_order", "TRANSFORM": "to_euler_order"}
+_DELTA_ROTATION = ("delta_rotation_euler", "delta_rotation_quaternion")
+_REPLACED = ("rotation_euler", "rotation_quaternion", "rotation_axis_angle")
+
+
+def borrowed_order_problem(obj, mode, action="a bake"):
+    """Why ``action`` cannot keep a constraint that reads ``obj``'s Euler order (its
+    'Default' order in Euler ``mode`` other than XYZ, which quaternion mode changes to XYZ)."""
+    if mode not in core.ORDERS or mode == "XYZ":
+        return None
+    names = [c.name for c in obj.constraints if not c.mute and c.influence > 0
+             and getattr(c, BORROWED_ORDER.get(c.type, ""), None) == "AUTO"]
+    if not names:
+        return None
+    return (f"constraint {', '.join(repr(n) for n in names)} of '{obj.name}' uses the object's Euler order "
+            f"(Default, now {mode}); {action} puts the object in quaternion mode, where Default means XYZ and "
+            f"the constraint would turn it differently: set the constraint's order to {mode} first")
+
+
+def _channels(curves):
+    return {(fc.data_path, fc.array_index) for fc in curves if not fc.mute}
+
+
+def animated_delta_problem(obj, curves, nla, action="a bake"):
+    """Why ``action`` cannot keep an animated delta rotation (keys in ``curves`` or the NLA
+    channels ``nla``), or None: the delta is carried over as one static quaternion."""
+    keyed = sorted(c for c in _channels(curves) | set(nla) if c[0] in _DELTA_ROTATION)
+    if not keyed:
+        return None
+    names = ", ".join(f"{p}[{i}]" for p, i in keyed)
+    return (f"{names} of '{obj.name}' is animated: {action} carries the delta rotation over as one static "
+            "value and would move the key poses; remove the delta's keys (or key the rotation instead) first")
+
+
+def keyed_mode(curves):
+    """Whether the rotation mode is keyed in ``curves``."""
+    return any(fc.data_path == "rotation_mode" and not fc.mute for fc in curves)
+
+
+def curve_warnings(obj, curves, write_location):
+    """Warnings for what the baked curves no longer do: F-curve modifiers and extrapolation
+    on the rotation channels the bake replaces (and on location when it writes a path),
+    and a keyed rotation mode. ``curves`` are the user's own F-curves."""
+    out = []
+    if keyed_mode(curves):
+        out.append(f"the rotation mode of '{obj.name}' is keyed: the flight is in quaternion mode throughout "
+                   "(each key pose keeps what its mode gave)")
+    paths = _REPLACED + (("location",) if write_location else ())
+    linear = []
+    for fc in sorted((c for c in curves if c.data_path in paths and not c.mute),
+                     key=lambda c: (c.data_path, c.array_index)):
+        name = f"{fc.data_path}[{fc.array_index}]"
+        mods = [m.type.replace("_", " ").title() for m in fc.modifiers if not m.mute]
+        if mods:
+            out.append(f"the {', '.join(mods)} modifier on {name} no longer applies after the bake: the baked "
+                       "curve replaces its motion (the key poses keep it)")
+        if fc.extrapolation != "CONSTANT" and not mods:
+            linear.append(name)
+    if linear:
+        out.append(f"{', '.join(linear)} extrapolate{'s' if len(linear) == 1 else ''} linearly beyond "
+                   "the keys: the bake holds the first and last key poses there")
+    return out
+
+
+def signed_columns(obj):
+    """Signs (3,) that turn the unit columns of ``obj``'s local matrix into a rotation: the
+    signs of its scale times delta scale (a mirrored object has an odd number of -1)."""
+    return np.where(np.array(obj.scale) * np.array(obj.delta_scale) < 0, -1.0, 1.0)
+
+
+def key_delta_locations(obj, frames, animated):
+    """The delta location (K, 3) at each key time: evaluated when ``animated`` (keys, NLA or a
+    driver on it), else the static value."""
+    if animated:
+        return world.evaluated_values(obj, frames, "delta_location", (3,))
+    return np.tile(np.array(obj.delta_location, dtype=np.float64), (len(frames), 1))

@@ -1,0 +1,308 @@
+"""More of the transform stack for test_fidelity: constraints, NLA strip settings,
+animated deltas and scale, bone and curve parents, F-curve modifiers and
+extrapolation, keyed rotation mode, odd quaternion keys, mirrored objects, hidden
+objects. Each builds a scene and returns a :class:`fidelity_scenes.Case`."""
+
+import math
+
+import bpy
+from mathutils import Euler, Quaternion
+
+from fidelity_scenes import KEYS, Case, case_quaternion, euler_keyed, key, new_object, _to_nla
+
+
+def _target():
+    target = new_object("Target", "EMPTY")
+    for f, loc, rot in zip((1, 40), ((0, 10, 0), (10, 0, 2)), ((0.1, 0.2, 0.3), (0.8, -0.4, 1.9))):
+        key(target, "location", f, loc)
+        key(target, "rotation_euler", f, rot)
+    return target
+
+
+def _borrowed(label, mode):
+    return (f"constraint '{label}' of 'Obj' uses the object's Euler order (Default, now {mode}); a bake puts the "
+            "object in quaternion mode, where Default means XYZ and the constraint would turn it differently: "
+            f"set the constraint's order to {mode} first")
+
+
+def case_constraint(kind, label, mode="XYZ", influence=1.0, mute=False, refuse=False, **settings):
+    def build(tmp):
+        obj = euler_keyed(mode=mode)
+        target = _target()
+        con = obj.constraints.new(kind)
+        if hasattr(con, "target"):
+            con.target = target
+        for k, v in settings.items():
+            setattr(con, k, v)
+        con.influence, con.mute = influence, mute
+        if mute:
+            return Case(obj, others=[target], euler_order=mode)
+        note = f"constraints override the rotation of 'Obj' ({label}): every twin turns alike"
+        if refuse:                               # the twins keep the order: Compare works
+            return Case(obj, refuse=_borrowed(label, mode), others=[target], compare_warn=[note], euler_order=mode)
+        return Case(obj, warn=[f"constraints override the baked rotation: {label}"], others=[target],
+                    compare_warn=[f"constraints override the rotation of 'Obj' ({label}): every twin turns alike"],
+                    euler_order=mode)
+    return build
+
+
+def case_follow_path(tmp):
+    obj = euler_keyed()
+    curve = bpy.data.curves.new("Path", "CURVE")
+    spline = curve.splines.new("POLY")
+    spline.points.add(2)
+    for p, co in zip(spline.points, ((0, 0, 0, 1), (5, 2, 1, 1), (8, 8, 0, 1))):
+        p.co = co
+    curve.use_path = True
+    path = bpy.data.objects.new("Path", curve)
+    bpy.context.scene.collection.objects.link(path)
+    con = obj.constraints.new("FOLLOW_PATH")
+    con.target, con.use_curve_follow, con.use_fixed_location = path, True, True
+    for f, o in zip((1, 40), (0.0, 1.0)):
+        con.offset_factor = o
+        con.keyframe_insert("offset_factor", frame=f)
+    return Case(obj, warn=["constraints override the baked rotation: Follow Path"], others=[path],
+                compare_warn=["constraints override the rotation of 'Obj' (Follow Path): every twin turns alike"])
+
+
+def case_nla_strip(**settings):
+    def build(tmp):
+        obj = new_object("Obj")
+        _to_nla(obj, "location", [(0, 0, 0), (5, 0, 1), (5, 5, 2), (0, 5, 0)])
+        strip = obj.animation_data.nla_tracks[0].strips[0]
+        for k, v in settings.items():
+            setattr(strip, k, v)
+        for f, e in zip(KEYS, ((10, 20, 30), (60, -30, 80), (100, 40, 150), (80, 10, 200))):
+            key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+        return Case(obj)
+    return build
+
+
+def case_nla_two_strips(tmp):
+    obj = new_object("Obj")
+    _to_nla(obj, "location", [(0, 0, 0), (5, 0, 1), (5, 5, 2), (0, 5, 0)])
+    track = obj.animation_data.nla_tracks.new()
+    track.name = "Above"
+    for f, v in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+        key(obj, "location", f, v, 2)
+    above = obj.animation_data.action
+    obj.animation_data.action = None
+    strip = track.strips.new("Above", 1, above)
+    strip.blend_type = "ADD"
+    muted = obj.animation_data.nla_tracks.new()
+    muted.name = "Muted"
+    for f, v in zip(KEYS, (9.0, -9.0, 9.0, -9.0)):
+        key(obj, "location", f, v, 0)
+    act = obj.animation_data.action
+    obj.animation_data.action = None
+    muted.strips.new("Muted", 1, act)
+    muted.mute = True
+    for f, e in zip(KEYS, ((10, 20, 30), (60, -30, 80), (100, 40, 150), (80, 10, 200))):
+        key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+    return Case(obj)
+
+
+def case_delta_rotation_keyed(tmp):
+    obj = euler_keyed()
+    for f, z in zip((1, 40), (0.0, 0.8)):
+        key(obj, "delta_rotation_euler", f, z, 2)
+    msg = ("delta_rotation_euler[2] of 'Obj' is animated: {} carries the delta rotation over as one static value "
+           "and would move the key poses; remove the delta's keys (or key the rotation instead) first")
+    return Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
+
+
+def case_delta_location_keyed(tmp):
+    obj = euler_keyed()
+    for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+        key(obj, "location", f, x, 0)
+    for f, z in zip((1, 30), (0.0, 2.0)):
+        key(obj, "delta_location", f, z, 2)
+    case = Case(obj, relocated=True)
+    case.key_times = list(KEYS)                  # delta keys make no key pose
+    return case
+
+
+def case_scale_keyed(tmp):
+    obj = euler_keyed()
+    for f, s in zip((1, 25, 40), ((1, 1, 1), (2, 0.5, 1), (0.5, 1, 3))):
+        key(obj, "scale", f, s)
+    return Case(obj)
+
+
+def case_parent_nonuniform(tmp):
+    parent = new_object("Parent", "EMPTY")
+    parent.scale, parent.rotation_euler = (1.0, 3.0, 0.5), (0.3, 0.2, 0.5)
+    obj = euler_keyed()
+    obj.parent = parent
+    return Case(obj, others=[parent], sheared=True)
+
+
+def case_parent_bone(tmp):
+    arm_data = bpy.data.armatures.new("Rig")
+    rig = bpy.data.objects.new("Rig", arm_data)
+    bpy.context.scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = arm_data.edit_bones.new("Head")
+    bone.head, bone.tail = (0, 0, 0), (0, 0, 2)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    pb = rig.pose.bones["Head"]
+    pb.rotation_mode = "XYZ"
+    for f, r in zip((1, 40), ((0, 0, 0), (0.5, 0.3, 1.2))):
+        pb.rotation_euler = r
+        pb.keyframe_insert("rotation_euler", frame=f)
+    obj = euler_keyed()
+    obj.parent, obj.parent_type, obj.parent_bone = rig, "BONE", "Head"
+    return Case(obj, others=[rig])
+
+
+def case_modifier(kind, path="rotation_euler", index=1):
+    def build(tmp):
+        obj = euler_keyed()
+        if path == "location":
+            for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+                key(obj, "location", f, x, 0)
+        from addon.blender import fcurves
+        fc = next(c for c in fcurves.object_fcurves(obj) if c.data_path == path and c.array_index == index)
+        mod = fc.modifiers.new(kind)
+        if kind == "NOISE":
+            mod.strength, mod.scale = 0.5, 3.0
+        label = {"NOISE": "Noise", "CYCLES": "Cycles"}[kind]
+        return Case(obj, relocated=path == "location",
+                    warn=[f"the {label} modifier on {path}[{index}] no longer applies after the bake: the baked "
+                          "curve replaces its motion (the key poses keep it)"])
+    return build
+
+
+def case_extrapolation(kind, path="rotation_euler"):
+    def build(tmp):
+        obj = euler_keyed()
+        if path == "location":
+            for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
+                key(obj, "location", f, x, 0)
+        from addon.blender import fcurves
+        for fc in fcurves.object_fcurves(obj):
+            if fc.data_path == path:
+                fc.extrapolation = kind
+        names = ("location[0] extrapolates" if path == "location" else
+                 "rotation_euler[0], rotation_euler[1], rotation_euler[2] extrapolate")
+        return Case(obj, relocated=path == "location",
+                    warn=[f"{names} linearly beyond the keys: the bake holds the first and last key poses there"])
+    return build
+
+
+def case_constant(tmp):
+    obj = euler_keyed()
+    from addon.blender import fcurves
+    for fc in fcurves.object_fcurves(obj):
+        for kp in fc.keyframe_points:
+            kp.interpolation = "CONSTANT"
+    return Case(obj)
+
+
+def case_mode_keyed(tmp):
+    obj = euler_keyed()
+    obj.rotation_mode = "ZXY"
+    obj.keyframe_insert("rotation_mode", frame=25)
+    obj.rotation_mode = "XYZ"
+    obj.keyframe_insert("rotation_mode", frame=1)
+    turn = ("the animation turns 285° between frames 12 and 25: a key pose keeps only the short way (the key poses "
+            "are 95° apart)")                    # the switch to ZXY at frame 25 turns it (mathutils agrees below)
+    assert round(math.degrees(Euler([math.radians(a) for a in (60, -30, 80)]).to_quaternion().rotation_difference(
+        Euler([math.radians(a) for a in (100, 40, 150)], "ZXY").to_quaternion()).angle)) == 95
+    return Case(obj, capture_warn=[turn], warn=[turn, "the rotation mode of 'Obj' is keyed: the flight is in "
+                                                "quaternion mode throughout"])
+
+
+def case_uneven_channels(tmp):
+    obj = new_object("Obj")
+    for f, v in zip((1, 10, 30), (0.1, 0.9, 0.3)):
+        key(obj, "rotation_euler", f, v, 0)
+    for f, v in zip((5, 30, 44), (0.4, -0.6, 1.2)):
+        key(obj, "rotation_euler", f, v, 2)
+    return Case(obj)
+
+
+def case_quaternion_odd(tmp):
+    obj = new_object("Obj")
+    obj.rotation_mode = "QUATERNION"
+    qs = [Quaternion((0.3, 1, 0.2), 0.4), Quaternion((1, 0.1, 0), 1.6), Quaternion((0, 0.5, 1), 2.5),
+          Quaternion((0.2, 0.2, 1), 2.9)]
+    for i, (f, q) in enumerate(zip(KEYS, qs)):
+        q = q * (2.0 if i % 2 else 0.5)           # non-unit
+        key(obj, "rotation_quaternion", f, -q if i == 2 else q)   # a hemisphere flip
+    # Blender interpolates the components: through the flip the animation turns the long way
+    turns = ["the animation turns 209° between frames 12 and 25", "the animation turns 317° between frames 25 and 40"]
+    return Case(obj, capture_warn=turns, warn=turns)
+
+
+def case_mirrored(tmp):
+    obj = euler_keyed()
+    obj.scale = (-1.0, 1.0, 1.0)
+    return Case(obj)
+
+
+def case_hidden(attr):
+    def build(tmp):
+        obj = euler_keyed()
+        if attr == "hide_set":
+            obj.hide_set(True)
+        else:
+            setattr(obj, attr, True)
+        return Case(obj)
+    return build
+
+
+def case_camera_lens(tmp):
+    obj = euler_keyed()
+    cam = obj.data
+    for f, lens, sx in zip((1, 40), (35.0, 85.0), (0.0, 0.3)):
+        cam.lens, cam.shift_x = lens, sx
+        cam.keyframe_insert("lens", frame=f)
+        cam.keyframe_insert("shift_x", frame=f)
+    return Case(obj)
+
+
+STACK_CASES = {
+    "child_of": case_constraint("CHILD_OF", "Child Of"),
+    "copy_rotation": case_constraint("COPY_ROTATION", "Copy Rotation"),
+    "copy_rotation_partial_zxy": case_constraint("COPY_ROTATION", "Copy Rotation", mode="ZXY", refuse=True, use_y=False,
+                                                 mix_mode="ADD"),
+    "copy_transforms": case_constraint("COPY_TRANSFORMS", "Copy Transforms"),
+    "limit_rotation": case_constraint("LIMIT_ROTATION", "Limit Rotation", use_limit_x=True, max_x=0.5),
+    "limit_rotation_zxy": case_constraint("LIMIT_ROTATION", "Limit Rotation", mode="ZXY", refuse=True, use_limit_x=True,
+                                          max_x=0.5, use_limit_z=True, min_z=0.3, max_z=1.5),
+    "locked_track": case_constraint("LOCKED_TRACK", "Locked Track"),
+    "transform": case_constraint("TRANSFORM", "Transformation", map_to="ROTATION", to_max_z_rot=1.0,
+                                 from_max_x=10.0),
+    "transform_zxy": case_constraint("TRANSFORM", "Transformation", mode="ZXY", refuse=True, map_from="ROTATION",
+                                     map_to="ROTATION", use_motion_extrapolate=True, owner_space="LOCAL",
+                                     target_space="LOCAL", from_max_x_rot=1.0, to_max_z_rot=1.0),
+    "constraint_half": case_constraint("COPY_ROTATION", "Copy Rotation", influence=0.5),
+    "constraint_muted": case_constraint("COPY_ROTATION", "Copy Rotation", mute=True),
+    "follow_path": case_follow_path,
+    "nla_scale_repeat": case_nla_strip(scale=1.5, repeat=2.0),
+    "nla_blend_in_out": case_nla_strip(blend_in=5.0, blend_out=5.0, blend_type="ADD"),
+    "nla_multiply": case_nla_strip(blend_type="MULTIPLY"),
+    "nla_strips": case_nla_two_strips,
+    "delta_rotation_keyed": case_delta_rotation_keyed,
+    "delta_location_keyed": case_delta_location_keyed,
+    "scale_keyed": case_scale_keyed,
+    "parent_nonuniform": case_parent_nonuniform,
+    "parent_bone": case_parent_bone,
+    "noise_rotation": case_modifier("NOISE"),
+    "cycles_rotation": case_modifier("CYCLES"),
+    "noise_location": case_modifier("NOISE", "location", 0),
+    "cycles_location": case_modifier("CYCLES", "location", 0),
+    "linear_extrapolation": case_extrapolation("LINEAR"),
+    "linear_extrapolation_location": case_extrapolation("LINEAR", "location"),
+    "constant_keys": case_constant,
+    "mode_keyed": case_mode_keyed,
+    "uneven_channels": case_uneven_channels,
+    "quaternion_odd": case_quaternion_odd,
+    "mirrored": case_mirrored,
+    "hide_viewport": case_hidden("hide_viewport"),
+    "hide_set": case_hidden("hide_set"),
+    "hide_render": case_hidden("hide_render"),
+    "camera_lens": case_camera_lens,
+}
