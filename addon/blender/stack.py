@@ -176,8 +176,9 @@ def plan_bake(obj, key_locations=None):
     plan.delta = (core.normalize(np.array(obj.delta_rotation_quaternion, dtype=np.float64))
                   if obj.qflight.is_baked else delta_quaternion(obj, mode))
     driven, nla, own = drivers(obj), nla_channels(obj), _user_channels(obj)
+    readers, plan.warnings = stack_extra.readers_said(obj)
     plan.refusal = (stack_extra.borrowed_order_problem(obj, mode)
-                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla))
+                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla) or readers)
     if plan.refusal:
         return plan
     location_sources = [c for c in driven if c[0] == "location"] + [c for c in nla if c[0] == "location"]
@@ -190,7 +191,7 @@ def plan_bake(obj, key_locations=None):
         static = np.array(s.original_location if s.is_baked else obj.location) + np.array(obj.delta_location)
         plan.write_location = key_locations is not None and len(key_locations) > 0 and \
             not np.allclose(key_locations, static, atol=1e-6)
-    written = ("rotation_quaternion", "delta_rotation_quaternion")
+    written = ("rotation_quaternion", "delta_rotation_quaternion", "rotation_mode")
     bad = [c for c in driven if c[0] in written]
     if mode not in ("QUATERNION", "AXIS_ANGLE"):
         bad += [c for c in driven if c[0] == "delta_rotation_euler"]

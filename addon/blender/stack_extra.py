@@ -4,13 +4,15 @@ mode, F-curve modifiers and extrapolation on the channels a bake replaces, and
 negative (mirrored) scale. :func:`.stack.plan_bake` and Compare call these.
 """
 
+import bpy
 import numpy as np
 
 from .. import core
 from . import world
 
 __all__ = ["BORROWED_ORDER", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
-           "curve_warnings", "signed_columns", "key_delta_locations"]
+           "curve_warnings", "signed_columns", "key_delta_locations", "channel_readers", "readers_said",
+           "evaluation_problem"]
 
 # Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
 # quaternion or axis-angle mode): attribute holding that order, per type.
@@ -84,9 +86,57 @@ def signed_columns(obj):
     return np.where(np.array(obj.scale) * np.array(obj.delta_scale) < 0, -1.0, 1.0)
 
 
+def evaluation_problem(obj):
+    """Why Blender does not evaluate ``obj`` (so its animation cannot be read), or None."""
+    if obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).is_evaluated:
+        return None
+    return (f"Blender does not evaluate '{obj.name}' (it is disabled in viewports, or its collection is hidden "
+            "or excluded from the view layer), so its animation cannot be read: enable it first")
+
+
 def key_delta_locations(obj, frames, animated):
     """The delta location (K, 3) at each key time: evaluated when ``animated`` (keys, NLA or a
-    driver on it), else the static value."""
+    driver on it), else the static value. Raises ``ValueError`` when Blender does not evaluate it."""
+    if animated and evaluation_problem(obj):
+        raise ValueError(evaluation_problem(obj))
     if animated:
         return world.evaluated_values(obj, frames, "delta_location", (3,))
     return np.tile(np.array(obj.delta_location, dtype=np.float64), (len(frames), 1))
+
+
+# What a bake changes on the object, so that a driver reading it reads something else.
+CHANGED = ("rotation_euler", "rotation_axis_angle", "rotation_quaternion", "rotation_mode",
+           "delta_rotation_quaternion")
+_ANIMATED = ("objects", "cameras", "lights", "meshes", "materials", "shape_keys", "worlds", "scenes",
+             "node_groups", "curves", "armatures")
+
+
+def channel_readers(obj):
+    """Drivers anywhere in the file whose variables read a channel of ``obj`` a bake changes:
+    list of ``(owner ID, "path[index]", channel read)``; twins are left out."""
+    out = []
+    for coll in (getattr(bpy.data, name) for name in _ANIMATED):
+        for idb in coll:
+            ad = getattr(idb, "animation_data", None)
+            if ad is None or idb.get("qflight_twin"):
+                continue
+            for d in (d for d in ad.drivers if not d.mute):
+                for var in (v for v in d.driver.variables if v.type == "SINGLE_PROP"):
+                    t = var.targets[0]
+                    if t.id == obj and t.data_path.startswith(CHANGED):
+                        out.append((idb, f"{d.data_path}[{d.array_index}]", t.data_path))
+    return out
+
+
+def readers_said(obj):
+    """``(refusal or None, warnings)`` for the drivers that read what a bake changes: on the
+    object itself they would move its key poses (refused), elsewhere they change (warned)."""
+    readers = channel_readers(obj)
+    own = [f"{path} (reads {read})" for idb, path, read in readers if idb == obj]
+    if own:
+        return (f"a driver on {', '.join(own)} of '{obj.name}' reads a rotation channel the bake replaces "
+                "and would move the key poses: make the driver read the world transform (a Transform Channel "
+                "variable) first"), []
+    return None, [f"the driver on {path} of '{idb.name}' reads {read} of '{obj.name}', which the baked flight "
+                  "no longer animates that way (it turns by rotation_quaternion): that driver's value changes"
+                  for idb, path, read in readers]

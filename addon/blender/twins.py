@@ -21,7 +21,7 @@ __all__ = ["COLLECTION", "TWIN_ACTION", "copy_object", "twins_in", "remove_compa
 
 COLLECTION = "Flight Comparison"
 TWIN_ACTION = "qflight_twin_action"          # ID property marking actions made for twins
-_ROTATION_DRIVEN = stack.ROTATION_PATHS + stack.DELTA_ROTATION_PATHS
+_ROTATION_DRIVEN = stack.ROTATION_PATHS + stack.DELTA_ROTATION_PATHS + ("rotation_mode",)
 
 
 def twins_in(source_name=None):
@@ -62,6 +62,10 @@ def copy_object(obj, kind, label, coll):
         bpy.data.actions.remove(copied)           # an action Object.copy() duplicated
     for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
         ad.drivers.remove(d)
+    for d in ad.drivers:                         # copied drivers read the user's rotation, not the twin's
+        for t in (v.targets[0] for v in d.driver.variables if v.type == "SINGLE_PROP"):
+            if t.id == twin and t.data_path.startswith(stack_extra.CHANGED):
+                t.id = obj
     ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
     mode = stack.user_rotation_mode(obj)
     if mode in core.ORDERS:                      # constraints keep the user's Euler order in any twin mode

@@ -263,7 +263,43 @@ def case_camera_lens(tmp):
     return Case(obj)
 
 
+def _reader(owner, obj, read="rotation_euler[2]"):
+    d = owner.driver_add("location", 2)
+    var = d.driver.variables.new()
+    var.name, var.type = "r", "SINGLE_PROP"
+    var.targets[0].id, var.targets[0].data_path = obj, read
+    d.driver.expression = "r * 2"
+
+
+def case_driver_reads_rotation(tmp):
+    obj = euler_keyed()
+    other = new_object("Other", "EMPTY")
+    _reader(other, obj)
+    return Case(obj, warn=["the driver on location[2] of 'Other' reads rotation_euler[2] of 'Obj', which the baked "
+                           "flight no longer animates that way (it turns by rotation_quaternion): that driver's "
+                           "value changes"])
+
+
+def case_driver_reads_own_rotation(tmp):
+    obj = euler_keyed()
+    _reader(obj, obj, "rotation_mode")           # static, so the scene evaluates the same every time
+    return Case(obj, refuse="a driver on location[2] (reads rotation_mode) of 'Obj' reads a rotation channel the "
+                            "bake replaces and would move the key poses")
+
+
+def case_driven_mode(tmp):
+    obj = euler_keyed()
+    from fidelity_scenes import add_driver
+    add_driver(obj, "rotation_mode", -1, "1")
+    return Case(obj, refuse="a driver on rotation_mode[0] of 'Obj' would override what the bake writes",
+                compare_warn=["the twins leave out the driver on rotation_mode[0]"])
+
+
 STACK_CASES = {
+    "driver_reads_rotation": case_driver_reads_rotation,
+    "driver_reads_own_rotation": case_driver_reads_own_rotation,
+    "driven_mode": case_driven_mode,
+
     "child_of": case_constraint("CHILD_OF", "Child Of"),
     "copy_rotation": case_constraint("COPY_ROTATION", "Copy Rotation"),
     "copy_rotation_partial_zxy": case_constraint("COPY_ROTATION", "Copy Rotation", mode="ZXY", refuse=True, use_y=False,
@@ -301,7 +337,6 @@ STACK_CASES = {
     "uneven_channels": case_uneven_channels,
     "quaternion_odd": case_quaternion_odd,
     "mirrored": case_mirrored,
-    "hide_viewport": case_hidden("hide_viewport"),
     "hide_set": case_hidden("hide_set"),
     "hide_render": case_hidden("hide_render"),
     "camera_lens": case_camera_lens,

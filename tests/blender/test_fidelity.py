@@ -32,6 +32,8 @@ def test_fidelity(registered, name, tmp_path, capfd):
         pytest.skip("slotted actions exist on Blender 4.4 and later")
     case = {**CASES, **STACK_CASES}[name](tmp_path)
     obj = case.obj
+    if not case.capture_refuse:                  # the oracle sees the animation (not a stale matrix)
+        assert obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).is_evaluated
     times, frames = case.key_times, frames_around(case.key_times)
     at_keys, at_frames = world(obj, times), world(obj, frames)
     others = {o.name: world(o, frames) for o in case.others}
@@ -136,3 +138,22 @@ def test_key_poses_half_a_turn_apart_warn_at_bake(registered, capfd):
     assert run("bake", obj) == {"FINISHED"}
     assert_said(capfd.readouterr().out, ["the key poses at frames 1 and 20 are 180° apart: which way round "
                                          "is ambiguous; add a key pose in between"])
+
+
+@pytest.mark.parametrize("how", ["object", "collection", "excluded"])
+def test_an_object_blender_does_not_evaluate_is_refused_at_capture(registered, how):
+    obj = euler_keyed()                          # Blender reads a stale matrix for it: capture must not
+    if how == "object":
+        obj.hide_viewport = True
+    else:
+        coll = bpy.data.collections.new("Set")
+        bpy.context.scene.collection.children.link(coll)
+        coll.objects.link(obj)
+        bpy.context.scene.collection.objects.unlink(obj)
+        if how == "collection":
+            coll.hide_viewport = True
+        else:
+            bpy.context.view_layer.layer_collection.children["Set"].exclude = True
+    refused(obj, "capture_keys", f"Blender does not evaluate 'Obj' (it is disabled in viewports, or its "
+                                 "collection is hidden or excluded from the view layer)")
+    assert len(obj.qflight.keys) == 0
