@@ -232,6 +232,11 @@ def case_quaternion_odd(tmp):
         q = q * (2.0 if i % 2 else 0.5)           # non-unit
         key(obj, "rotation_quaternion", f, -q if i == 2 else q)   # a hemisphere flip
     # Blender interpolates the components: through the flip the animation turns the long way
+    # (mathutils on the depsgraph's frames agrees with the degrees the warnings name)
+    from fidelity_oracle import angle_deg, world
+    for (a, b), deg in zip(((12, 25), (25, 40)), (209, 317)):
+        qs = [m.to_quaternion() for m in world(obj, range(a, b + 1))]
+        assert round(sum(angle_deg(p, q) for p, q in zip(qs, qs[1:]))) == deg
     turns = ["the animation turns 209° between frames 12 and 25", "the animation turns 317° between frames 25 and 40"]
     return Case(obj, capture_warn=turns, warn=turns)
 
