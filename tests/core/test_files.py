@@ -179,3 +179,21 @@ def test_metrics_outputs_file_or_folder(tmp_path):
         files.metrics_outputs(base + ".json", "--metrics")
     with pytest.raises(ValueError, match="must end in .json"):
         files.metrics_outputs(base + ".txt", "--metrics")
+
+
+def test_links_and_blend_relative_paths(tmp_path):
+    os.symlink(tmp_path / "nowhere.json", tmp_path / "dangling.json")
+    with pytest.raises(ValueError, match=r"dangling.json: is a dangling link \(to .*nowhere.json\); remove it"):
+        files.check_output(str(tmp_path / "dangling.json"), "out", (".json",))
+    with pytest.raises(ValueError, match=r"dangling.json: is a dangling link \(to .*nowhere.json\)$"):
+        files.check_input(str(tmp_path / "dangling.json"), "in")
+    (tmp_path / "real.json").write_text("old")
+    os.symlink(tmp_path / "real.json", tmp_path / "link.json")
+    assert files.check_output(str(tmp_path / "link.json"), "out") == str(tmp_path / "real.json")
+    files.write_text(str(tmp_path / "link.json"), "new")                 # through the link
+    assert os.path.islink(tmp_path / "link.json") and (tmp_path / "real.json").read_text() == "new"
+    assert listing(tmp_path) == {"dangling.json", "real.json", "link.json"}
+    with pytest.raises(ValueError, match="'//c.mp4': '//' means the .blend file's folder, and this file is not saved"):
+        files.blend_relative("//c.mp4", "", "Output")
+    assert files.blend_relative("//c.mp4", "/a/b/f.blend") == "/a/b/c.mp4"
+    assert files.blend_relative("/x/c.mp4", "") == "/x/c.mp4"

@@ -91,3 +91,18 @@ def test_check_values_uses_each_settings_range_and_label():
 def test_property_keywords():
     assert TOLERANCE.prop(name="T") == {"name": "T", "min": 0.0, "max": 10.0, "soft_min": 0.0, "soft_max": 10.0}
     assert TOLERANCE.op_prop(name="T") == {"name": "T", "soft_min": 0.0, "soft_max": 10.0}
+
+
+def test_inf_from_blender_and_list_indices():
+    from addon.options import check_index, TOLERANCE
+    for v in (math.inf, 3.4028234663852886e38):           # Blender stores ±inf as ±FLT_MAX
+        with pytest.raises(ValueError, match=r"^Tolerance inf is out of range"):
+            TOLERANCE.check(v)
+    assert check_index(-1, 3) == -1 and check_index(2, 3) == 2
+    for v in (-2, 3, 1.0, True):
+        with pytest.raises(ValueError, match=r"is out of range; accepted: -1 \(the active key pose\) or whole "
+                                             r"numbers from 0 to 2$"):
+            check_index(v, 3)
+    with pytest.raises(ValueError, match="accepted: none: the list has no key poses yet"):
+        check_index(0, 0)
+    assert "from -1048574 to 1048574" in options.KEY_FRAME.accepted       # the exact limits, not 1.04857e+06
