@@ -98,6 +98,9 @@ def object_of(args):
         obj = bpy.data.objects.get(name)
         if obj is None:
             raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")
+        if obj.get("qflight_twin"):
+            raise CliError(f"--object {name!r}: is a comparison twin of '{obj.get('qflight_twin_of')}'; "
+                           f"give --object {obj.get('qflight_twin_of')!r}")
         return obj
     sc = bpy.context.scene
     for cand in (sc.camera, bpy.context.view_layer.objects.active):

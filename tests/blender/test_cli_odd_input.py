@@ -143,6 +143,11 @@ REFUSED = [
     (["bake", "--blend", "{d}/ü dir/none.blend"], 1, "qflight bake: error: --blend {d}/ü dir/none.blend: no such file"),
     (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep", "--clip", "{d}/dangling.mp4"], 1,
      "qflight report: error: --clip {d}/dangling.mp4: is a dangling link (to {d}/nowhere.mp4)"),
+    # a comparison twin is not a flight of its own
+    (["bake", "--blend", "{d}/compared.blend", "--object", "Camera SQUAD", "--save", "{d}/tw.blend"], 1,
+     "qflight bake: error: --object 'Camera SQUAD': is a comparison twin of 'Camera'; give --object 'Camera'"),
+    (["render", "--blend", "{d}/compared.blend", "--object", "Camera Euler", "--output", "{d}/tw.mp4"], 1,
+     "qflight render: error: --object 'Camera Euler': is a comparison twin of 'Camera'; give --object 'Camera'"),
     # odd outputs: dangling links, full name collisions with folders
     (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/dangling.blend"], 1, "qflight bake: error: --save "
      "{d}/dangling.blend: is a dangling link (to {d}/nowhere.blend); remove it or give another name"),

@@ -199,3 +199,15 @@ def test_an_output_through_a_link_replaces_the_linked_file_and_keeps_the_link(sc
     assert run("export_metrics", cam, filepath=str(d / "link.json"), plots=False) == {"FINISHED"}
     assert os.path.islink(d / "link.json") and os.readlink(d / "link.json") == str(d / "real.json")
     assert json.loads((d / "real.json").read_text())["twins"]           # the new metrics, through the link
+
+
+def test_a_comparison_twin_is_not_a_flight_to_edit(scene):
+    cam, d = scene
+    from addon.blender import compare
+    twin = compare.twins_of(cam.name)["SQUAD"]
+    before = state(cam, d), state(twin, d)
+    for op in ("bake", "capture_keys", "add_key"):
+        with pytest.raises(RuntimeError, match=rf"^Error: '{twin.name}' is a comparison twin of '{cam.name}': "
+                                               rf"select '{cam.name}' itself \(Remove Comparison deletes the twins\)\n?$"):
+            run(op, twin)
+    assert (state(cam, d), state(twin, d)) == before

@@ -6,7 +6,7 @@ import bpy
 
 from ... import options
 from .. import flight
-from . import poll_active_object
+from . import poll_active_object, twin_refused
 from ..properties import BAKE_SETTINGS, bake_setting
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
@@ -19,7 +19,7 @@ def _active_editable(op, context):
     if obj is None:
         op.report({"ERROR"}, "No active object: select the object to bake")
         return None
-    return obj
+    return None if twin_refused(op, obj) else obj
 
 
 class QFLIGHT_OT_bake(bpy.types.Operator):

@@ -4,7 +4,7 @@ import bpy
 
 from ... import options
 from .. import keys
-from . import poll_active_object
+from . import poll_active_object, twin_refused
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
            "QFLIGHT_OT_jump_to_key"]
@@ -42,6 +42,8 @@ class QFLIGHT_OT_capture_keys(bpy.types.Operator):
 
     def execute(self, context):
         obj = context.active_object
+        if twin_refused(self, obj):
+            return {"CANCELLED"}
         warnings = []
         try:
             n = keys.capture(obj, warnings)
@@ -73,6 +75,8 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
 
     def execute(self, context):
         obj = context.active_object
+        if twin_refused(self, obj):
+            return {"CANCELLED"}
         frame = self.frame if self.properties.is_property_set("frame") else context.scene.frame_current
         try:
             frame = options.KEY_FRAME.check(frame)
