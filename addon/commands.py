@@ -201,6 +201,12 @@ def cmd_report(args, folders):
     clip_path = checked(files.check_input, args.clip, "--clip") if args.clip is not None else None
     if clip_path and not clip_path.lower().endswith(".mp4"):
         raise CliError(f"--clip {clip_path}: must be the comparison clip, an .mp4")
+    if clip_path:
+        with open(clip_path, "rb") as f:
+            head = f.read(12)
+        if head[4:8] != b"ftyp":                   # every MP4 starts with its ftyp box
+            raise CliError(f"--clip {clip_path}: is {'empty' if not head else 'not an MP4 video'}; "
+                           "give the comparison clip that render wrote")
     open_blend(args)
     obj = object_of(args)
     if not obj.qflight.comparison:

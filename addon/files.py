@@ -75,6 +75,7 @@ def check_output(path, option="output", suffixes=(), folder=False):
     if not path or not str(path).strip():
         raise ValueError(f"{option}: an empty path is no file name")
     path = os.path.abspath(os.path.expanduser(str(path)))
+    _check_name_lengths(path, option)
     what = "folder" if folder else "file"
     if os.path.islink(path) and not os.path.exists(path):
         raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)}); "
@@ -98,6 +99,25 @@ def check_output(path, option="output", suffixes=(), folder=False):
     if not _writable(base):
         raise ValueError(f"{option} {path}: the folder {base} is not writable")
     return path
+
+
+_NAME_MAX, _PATH_MAX = 255, 4095          # bytes, as Linux and macOS file systems allow
+
+
+def _short(path):
+    return path if len(path) <= 120 else f"{path[:60]}…{path[-50:]}"
+
+
+def _check_name_lengths(path, option):
+    """Refuse a path the file system cannot hold (before any work, not at the final rename)."""
+    size = len(os.fsencode(path))
+    if size > _PATH_MAX:
+        raise ValueError(f"{option} {_short(path)}: the path is {size} bytes long; accepted: at most {_PATH_MAX}")
+    for name in path.split(os.sep):
+        n = len(os.fsencode(name))
+        if n > _NAME_MAX:
+            raise ValueError(f"{option} {_short(path)}: the name {_short(name)} is {n} bytes long; "
+                             f"accepted: at most {_NAME_MAX}")
 
 
 def _writable(folder):

@@ -77,6 +77,8 @@ def scratch(tmp_path_factory):
     (d / "newer.blend").write_bytes(bytes(data))
     (d / "empty.blend").write_bytes(b"")
     (d / "notes.txt").write_text("the user's notes")
+    (d / "fake.mp4").write_text("not a video")
+    (d / "none.mp4").write_bytes(b"")
     (d / "dir.blend").mkdir()                            # a folder with a .blend's name
     (d / "shots").mkdir()
     (d / "m_speed.png").mkdir()                          # where --metrics m.json's plot would go
@@ -143,6 +145,13 @@ REFUSED = [
     (["bake", "--blend", "{d}/ü dir/none.blend"], 1, "qflight bake: error: --blend {d}/ü dir/none.blend: no such file"),
     (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep", "--clip", "{d}/dangling.mp4"], 1,
      "qflight report: error: --clip {d}/dangling.mp4: is a dangling link (to {d}/nowhere.mp4)"),
+    (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep", "--clip", "{d}/fake.mp4"], 1,
+     "qflight report: error: --clip {d}/fake.mp4: is not an MP4 video; give the comparison clip that render wrote"),
+    (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep", "--clip", "{d}/none.mp4"], 1,
+     "qflight report: error: --clip {d}/none.mp4: is empty; give the comparison clip that render wrote"),
+    (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/new/" + "n" * 250 + ".blend"], 1,
+     "qflight bake: error: --save {short}: the name " + "n" * 60 + "…" + "n" * 44 + ".blend is 256 bytes long; "
+     "accepted: at most 255"),
     # a comparison twin is not a flight of its own
     (["bake", "--blend", "{d}/compared.blend", "--object", "Camera SQUAD", "--save", "{d}/tw.blend"], 1,
      "qflight bake: error: --object 'Camera SQUAD': is a comparison twin of 'Camera'; give --object 'Camera'"),
@@ -173,7 +182,8 @@ REFUSED = [
 def test_odd_command_lines_are_refused_in_one_line_and_change_nothing(scratch):
     d, user = scratch
     newer = f"{bpy.app.version[0]}.{bpy.app.version[1] + 1}"
-    fill = {"d": d, "newer": newer, "V": bpy.app.version_string}
+    long = f"{d}/new/" + "n" * 250 + ".blend"
+    fill = {"d": d, "newer": newer, "V": bpy.app.version_string, "short": f"{long[:60]}…{long[-50:]}"}
     before = listing(d)
     results = batch([[a.format(**fill) for a in args] for args, _, _ in REFUSED], user)
     for (args, status, message), r in zip(REFUSED, results):

@@ -151,7 +151,8 @@ def test_paths_are_refused_before_any_work(scene):
              (f"{d}/folder", "is a folder; give a file name inside it"),
              (f"{d}/file.txt/x{{ext}}", f"cannot make the file's folder, {d}/file.txt is a file"),
              (f"{d}/dangling{{ext}}", f"is a dangling link (to {d}/nowhere{{ext}}); remove it"),
-             (f"{d}/x.txt", "must end in {ext}"), ("-", "must end in {ext}")]
+             (f"{d}/x.txt", "must end in {ext}"), ("-", "must end in {ext}"),
+             (f"{d}/{'n' * 300}{{ext}}", "bytes long; accepted: at most 255")]
     if os.geteuid() == 0:
         cases.append(("/proc/x{ext}", "the folder /proc is not writable"))
     for op, label, ext in (("render_comparison", "Output", ".mp4"), ("export_metrics", "File Path", ".json"),

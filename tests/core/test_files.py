@@ -197,3 +197,14 @@ def test_links_and_blend_relative_paths(tmp_path):
         files.blend_relative("//c.mp4", "", "Output")
     assert files.blend_relative("//c.mp4", "/a/b/f.blend") == "/a/b/c.mp4"
     assert files.blend_relative("/x/c.mp4", "") == "/x/c.mp4"
+
+
+def test_names_the_file_system_cannot_hold_are_refused_up_front(tmp_path):
+    with pytest.raises(ValueError, match=r"the name n+…n+\.json is 256 bytes long; accepted: at most 255$"):
+        files.check_output(str(tmp_path / ("n" * 251 + ".json")), "out")
+    with pytest.raises(ValueError, match="is 258 bytes long; accepted: at most 255"):
+        files.check_output(str(tmp_path / ("ü" * 129) / "x.json"), "out")             # bytes, not characters
+    with pytest.raises(ValueError, match=r"the path is \d+ bytes long; accepted: at most 4095$"):
+        files.check_output(str(tmp_path / "/".join(["d" * 200] * 21) / "x.json"), "out")
+    assert files.check_output(str(tmp_path / ("n" * 250 + ".json")), "out")          # 255 is fine
+    assert listing(tmp_path) == set()
