@@ -75,7 +75,7 @@ def check_output(path, option="output", suffixes=(), folder=False):
     if not path or not str(path).strip():
         raise ValueError(f"{option}: an empty path is no file name")
     path = os.path.abspath(os.path.expanduser(str(path)))
-    _check_name_lengths(path, option)
+    _check_name(path, option)
     what = "folder" if folder else "file"
     if os.path.islink(path) and not os.path.exists(path):
         raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)}); "
@@ -108,8 +108,13 @@ def _short(path):
     return path if len(path) <= 120 else f"{path[:60]}…{path[-50:]}"
 
 
-def _check_name_lengths(path, option):
-    """Refuse a path the file system cannot hold (before any work, not at the final rename)."""
+def _check_name(path, option):
+    """Refuse a path the file system cannot hold (before any work, not at the final rename), or
+    one with control characters (a line break in a file name breaks every one-line message)."""
+    bad = sorted({c for c in path if ord(c) < 32 or ord(c) == 127})
+    if bad:
+        raise ValueError(f"{option} {path!r}: contains the control character {bad[0]!r}; "
+                         "accepted: names without control characters")
     size = len(os.fsencode(path))
     if size > _PATH_MAX:
         raise ValueError(f"{option} {_short(path)}: the path is {size} bytes long; accepted: at most {_PATH_MAX}")

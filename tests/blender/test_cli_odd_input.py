@@ -152,6 +152,9 @@ REFUSED = [
     (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/new/" + "n" * 250 + ".blend"], 1,
      "qflight bake: error: --save {short}: the name " + "n" * 60 + "…" + "n" * 44 + ".blend is 256 bytes long; "
      "accepted: at most 255"),
+    (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/a\nb.blend"], 1,
+     "qflight bake: error: --save '{d}/a\\nb.blend': contains the control character '\\n'; accepted: names "
+     "without control characters"),
     # a comparison twin is not a flight of its own
     (["bake", "--blend", "{d}/compared.blend", "--object", "Camera SQUAD", "--save", "{d}/tw.blend"], 1,
      "qflight bake: error: --object 'Camera SQUAD': is a comparison twin of 'Camera'; give --object 'Camera'"),
@@ -197,11 +200,12 @@ def test_unicode_spaced_and_linked_paths_work_and_stdout_shows_final_names_once(
     """Blender's own echoes are sorted: no temporary file name, each verdict once, warnings on stderr."""
     d, user = scratch
     before = listing(d)
-    bake, compare, through = batch([
+    bake, compare, through, demo = batch([
         ["bake", "--blend", f"{d}/ü dir/or bit.blend", "--save", f"{d}/ü dir/ba ked.blend"],
         ["compare", "--blend", f"{d}/orbit.blend", "--save", f"{d}/cmp.blend"],
-        ["bake", "--blend", f"{d}/orbit.blend", "--save", f"{d}/link.blend"]], user)
-    for r in (bake, compare, through):
+        ["bake", "--blend", f"{d}/orbit.blend", "--save", f"{d}/link.blend"],
+        ["demo", "--sample", "orbit", "--out", f"{d}/dé mo", "--panel-size", "32x18"]], user)
+    for r in (bake, compare, through, demo):
         assert r["rc"] == 0 and "Traceback" not in r["stderr"], r["stderr"][-2000:]
         assert "qflight-tmp" not in r["stdout"] + r["stderr"]
         assert not [line for line in r["stdout"].splitlines() if line.startswith(("Info:", "Error:", "Warning:"))]
@@ -209,14 +213,19 @@ def test_unicode_spaced_and_linked_paths_work_and_stdout_shows_final_names_once(
     assert compare["stderr"].splitlines()[-1] == f"qflight: saved {d}/cmp.blend"
     with bpy.data.libraries.load(str(d / "cmp.blend")) as (src, _):
         assert "Camera" in src.objects
-    verdicts = [line for line in compare["stdout"].splitlines() if line.startswith(("Euler:", "Quaternion:", "SLERP:", "SQUAD:"))]
-    assert [v.split(":")[0] for v in verdicts] == ["Euler", "Quaternion", "SLERP", "SQUAD"]      # each once
+    for r in (compare, demo):
+        verdicts = [line.split(":")[0] for line in r["stdout"].splitlines()
+                    if line.startswith(("Euler:", "Quaternion:", "SLERP:", "SQUAD:"))]
+        assert verdicts == ["Euler", "Quaternion", "SLERP", "SQUAD"]                      # each once
+    assert demo["stdout"].splitlines()[-2:] == [f"clip:   {d}/dé mo/comparison.mp4",
+                                                f"report: {d}/dé mo/report/index.html"]
     # through the link: the link stays, the file it points to is the new .blend
     assert os.readlink(d / "link.blend") == str(d / "target.blend")
     assert (d / "target.blend").read_bytes()[:4] != b"the "
     with bpy.data.libraries.load(str(d / "target.blend")) as (src, _):
         assert "Camera" in src.objects
     after = listing(d)
-    new = set(after) - set(before)
+    new = {k for k in set(after) - set(before) if not k.startswith("dé mo")}
     assert new == {os.path.join("ü dir", "ba ked.blend"), "cmp.blend"}
+    assert {"comparison.mp4", "orbit.blend", "report"} <= set(os.listdir(d / "dé mo"))
     assert {k for k in before if after[k] != before[k]} == {"target.blend"}

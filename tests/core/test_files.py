@@ -208,3 +208,11 @@ def test_names_the_file_system_cannot_hold_are_refused_up_front(tmp_path):
         files.check_output(str(tmp_path / "/".join(["d" * 200] * 21) / "x.json"), "out")
     assert files.check_output(str(tmp_path / ("n" * 250 + ".json")), "out")          # 255 is fine
     assert listing(tmp_path) == set()
+
+
+def test_control_characters_are_refused_so_every_message_stays_one_line(tmp_path):
+    for name in ("a\nb.json", "a\tb.json", "a\x1bb.json"):
+        with pytest.raises(ValueError, match=r"contains the control character .*; accepted: names without control") as e:
+            files.check_output(str(tmp_path / name), "out")
+        assert "\n" not in str(e.value)
+    assert listing(tmp_path) == set()
