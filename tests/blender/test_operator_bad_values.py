@@ -212,3 +212,18 @@ def test_a_comparison_twin_is_not_a_flight_to_edit(scene):
                                                rf"select '{cam.name}' itself \(Remove Comparison deletes the twins\)\n?$"):
             run(op, twin)
     assert (state(cam, d), state(twin, d)) == before
+
+
+def test_a_linked_object_is_refused_by_every_operator_that_edits_it(registered, tmp_path):
+    cam = keyed_camera()
+    run("capture_keys", cam)
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "lib.blend"), copy=True)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(str(tmp_path / "lib.blend"), link=True) as (_, dst):
+        dst.objects = ["Cam"]
+    linked = dst.objects[0]
+    bpy.context.scene.collection.objects.link(linked)
+    for op, kw in (("capture_keys", {}), ("add_key", {}), ("remove_key", {"index": 0}), ("bake", {}),
+                   ("compare", {})):
+        refused(linked, tmp_path, op, kw, "^Error: 'Cam' is linked from a library and cannot be edited: make it "
+                                          "local first$")

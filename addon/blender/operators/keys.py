@@ -4,6 +4,7 @@ import bpy
 
 from ... import options
 from .. import keys
+from ..stack import editable_problem
 from . import poll_active_object, twin_refused
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
@@ -111,6 +112,10 @@ class QFLIGHT_OT_remove_key(bpy.types.Operator):
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
+        problem = editable_problem(context.active_object)
+        if problem:
+            self.report({"ERROR"}, problem)
+            return {"CANCELLED"}
         s = context.active_object.qflight
         i = _index(self, s)
         if i is None:
