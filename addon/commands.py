@@ -178,6 +178,14 @@ def _print_verdicts(obj):
         print(m["verdict"])
 
 
+def check_report_outputs(folder, clip_path=None, option="--output"):
+    """Every file the report writes into ``folder``, checked before any work (no partial report)."""
+    checked(files.metrics_outputs, os.path.join(folder, "metrics.json"), option)
+    checked(files.check_output, os.path.join(folder, "index.html"), option)
+    if clip_path and os.path.abspath(os.path.dirname(clip_path)) != os.path.abspath(folder):
+        checked(files.check_output, os.path.join(folder, os.path.basename(clip_path)), option)
+
+
 def write_report(obj, folder, clip_path=None, clip_frames=None):
     """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
 
@@ -187,6 +195,7 @@ def write_report(obj, folder, clip_path=None, clip_frames=None):
     if not obj.qflight.comparison:
         raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
     folder = checked(files.check_output, folder, "--output", folder=True)
+    check_report_outputs(folder, clip_path)
     base = os.path.join(folder, "metrics.json")
     op("export_metrics", obj, filepath=base)
     with open(base) as f:
@@ -207,6 +216,7 @@ def cmd_report(args, folders):
         if head[4:8] != b"ftyp":                   # every MP4 starts with its ftyp box
             raise CliError(f"--clip {clip_path}: is {'empty' if not head else 'not an MP4 video'}; "
                            "give the comparison clip that render wrote")
+    check_report_outputs(folder, clip_path)
     open_blend(args)
     obj = object_of(args)
     if not obj.qflight.comparison:
@@ -218,8 +228,9 @@ def cmd_report(args, folders):
 def cmd_demo(args, folders):
     from addon.samples.scenes import build_sample
     out = output(args.out or os.path.join("out", args.sample), "--out", folder=True)
-    for name in ("comparison.mp4", os.path.join("report", "index.html"), f"{args.sample}.blend"):
+    for name in ("comparison.mp4", f"{args.sample}.blend"):
         output(os.path.join(out, name), "--out", ())
+    check_report_outputs(os.path.join(out, "report"), os.path.join(out, "comparison.mp4"), "--out")
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.sample, bpy.context.scene)
     scene.name = args.sample

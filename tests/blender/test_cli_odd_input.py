@@ -83,6 +83,10 @@ def scratch(tmp_path_factory):
     (d / "shots").mkdir()
     (d / "m_speed.png").mkdir()                          # where --metrics m.json's plot would go
     (d / "demo" / "comparison.mp4").mkdir(parents=True)
+    (d / "rep_a" / "index.html").mkdir(parents=True)      # report folders where one of its files is a folder
+    (d / "rep_b" / "metrics_trace.png").mkdir(parents=True)
+    (d / "rep_c" / "clip.mp4").mkdir(parents=True)
+    (d / "clip.mp4").write_bytes(b"\0\0\0\x18ftypisom" + bytes(16))
     (d / "ü dir").mkdir()
     (d / "ü dir" / "or bit.blend").write_bytes((d / "orbit.blend").read_bytes())
     for name, to in (("dangling.blend", "nowhere.blend"), ("dangling.mp4", "nowhere.mp4"),
@@ -155,6 +159,12 @@ REFUSED = [
     (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/a\nb.blend"], 1,
      "qflight bake: error: --save '{d}/a\\nb.blend': contains the control character '\\n'; accepted: names "
      "without control characters"),
+    (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep_a"], 1,
+     "qflight report: error: --output {d}/rep_a/index.html: is a folder; give a file name inside it"),
+    (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep_b"], 1,
+     "qflight report: error: --output {d}/rep_b/metrics_trace.png: is a folder; give a file name inside it"),
+    (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep_c", "--clip", "{d}/clip.mp4"], 1,
+     "qflight report: error: --output {d}/rep_c/clip.mp4: is a folder; give a file name inside it"),
     # a comparison twin is not a flight of its own
     (["bake", "--blend", "{d}/compared.blend", "--object", "Camera SQUAD", "--save", "{d}/tw.blend"], 1,
      "qflight bake: error: --object 'Camera SQUAD': is a comparison twin of 'Camera'; give --object 'Camera'"),
