@@ -101,7 +101,17 @@ def build_sample(name, scene=None):
         fcurves.key_property(cam, "rotation_euler", flight.frames,
                              euler_keys(flight.quaternions, flight.key_mode))
     fcurves.key_property(cam, "location", flight.frames, flight.locations)
-    capture(cam)
+    # Capture reads what the depsgraph evaluates, which is the window's scene's: show the
+    # sample's scene for the call (a new scene is in no depsgraph until it is shown).
+    window = bpy.context.window
+    shown = window.scene if window is not None else None
+    if window is not None and shown != scene:
+        window.scene = scene
+    try:
+        capture(cam)
+    finally:
+        if window is not None and shown != scene:
+            window.scene = shown
     scene.frame_start, scene.frame_end = int(flight.frames[0]), int(flight.frames[-1])
     scene.render.fps = 24
     scene["qflight_sample"] = name
