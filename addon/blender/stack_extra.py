@@ -12,7 +12,7 @@ from . import world
 
 __all__ = ["BORROWED_ORDER", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
            "curve_warnings", "signed_columns", "key_delta_locations", "channel_readers", "readers_said",
-           "evaluation_problem"]
+           "evaluation_problem", "solo_problem"]
 
 # Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
 # quaternion or axis-angle mode): attribute holding that order, per type.
@@ -86,6 +86,17 @@ def signed_columns(obj):
     return np.where(np.array(obj.scale) * np.array(obj.delta_scale) < 0, -1.0, 1.0)
 
 
+def solo_problem(obj, action="a bake"):
+    """Why ``action`` cannot show on ``obj`` while one of its NLA tracks is solo (Blender then
+    ignores the active action), or None."""
+    ad = obj.animation_data
+    solo = next((t.name for t in (ad.nla_tracks if ad and ad.use_nla else ()) if t.is_solo), None)
+    if solo is None:
+        return None
+    return (f"NLA track '{solo}' of '{obj.name}' is solo, so Blender ignores the active action where "
+            f"{action} writes its rotation: turn off the track's solo (or push the animation into it) first")
+
+
 def evaluation_problem(obj):
     """Why Blender does not evaluate ``obj`` (so its animation cannot be read), or None."""
     if obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).is_evaluated:
@@ -111,9 +122,10 @@ _ANIMATED = ("objects", "cameras", "lights", "meshes", "materials", "shape_keys"
              "node_groups", "curves", "armatures")
 
 
-def channel_readers(obj):
-    """Drivers anywhere in the file whose variables read a channel of ``obj`` a bake changes:
-    list of ``(owner ID, "path[index]", channel read)``; twins are left out."""
+def channel_readers(obj, order):
+    """Drivers anywhere in the file whose variables read a channel of ``obj`` a bake changes
+    (``order``: the user's rotation mode): list of ``(owner ID, "path[index]", what is read)``;
+    twins are left out."""
     out = []
     for coll in (getattr(bpy.data, name) for name in _ANIMATED):
         for idb in coll:
@@ -121,18 +133,25 @@ def channel_readers(obj):
             if ad is None or idb.get("qflight_twin"):
                 continue
             for d in (d for d in ad.drivers if not d.mute):
-                for var in (v for v in d.driver.variables if v.type == "SINGLE_PROP"):
+                for var in d.driver.variables:
                     t = var.targets[0]
-                    if t.id == obj and t.data_path.startswith(CHANGED):
+                    if t.id != obj:
+                        continue
+                    if var.type == "SINGLE_PROP" and t.data_path.startswith(CHANGED):
                         out.append((idb, f"{d.data_path}[{d.array_index}]", t.data_path))
+                    elif (var.type == "TRANSFORMS" and t.transform_type.startswith("ROT_")
+                          and t.rotation_mode == "AUTO" and order not in ("XYZ", "QUATERNION", "AXIS_ANGLE")):
+                        out.append((idb, f"{d.data_path}[{d.array_index}]",
+                                    f"its rotation in Auto Euler order ({order}, XYZ once in quaternion mode)"))
     return out
 
 
-def readers_said(obj):
+def readers_said(obj, order):
     """``(refusal or None, warnings)`` for the drivers that read what a bake changes: on the
     object itself they would move its key poses (refused), elsewhere they change (warned)."""
-    readers = channel_readers(obj)
+    readers = channel_readers(obj, order)
     own = [f"{path} (reads {read})" for idb, path, read in readers if idb == obj]
+    # (a Transform Channel variable reading obj's rotation in Auto Euler order is listed too)
     if own:
         return (f"a driver on {', '.join(own)} of '{obj.name}' reads a rotation channel the bake replaces "
                 "and would move the key poses: make the driver read the world transform (a Transform Channel "

@@ -300,7 +300,68 @@ def case_driven_mode(tmp):
                 compare_warn=["the twins leave out the driver on rotation_mode[0]"])
 
 
+def case_transform_var(mode):
+    return lambda tmp: _transform_var(mode)
+
+
+def _transform_var(mode):
+    obj = euler_keyed(mode=mode)
+    other = new_object("Other", "EMPTY")
+    d = other.driver_add("location", 2)
+    var = d.driver.variables.new()
+    var.name, var.type = "r", "TRANSFORMS"
+    t = var.targets[0]
+    t.id, t.transform_type, t.rotation_mode, t.transform_space = obj, "ROT_X", "AUTO", "WORLD_SPACE"
+    d.driver.expression = "r"
+    if mode == "XYZ":      # Auto Euler is XYZ in quaternion mode too: no warning (Other follows the
+        return Case(obj)   # world rotation, so it moves between keys as a child would)
+    return Case(obj, euler_order=mode, warn=[
+        f"the driver on location[2] of 'Other' reads its rotation in Auto Euler order ({mode}, XYZ once in "
+        "quaternion mode) of 'Obj', which the baked flight no longer animates that way"])
+
+
+def case_muted_curve(tmp):
+    obj = euler_keyed()
+    from addon.blender import fcurves
+    next(c for c in fcurves.object_fcurves(obj) if c.data_path == "rotation_euler" and c.array_index == 1).mute = True
+    return Case(obj)
+
+
+def case_action_blend(blend, influence):
+    def build(tmp):
+        obj = euler_keyed()
+        obj.rotation_euler = (0.3, 0.2, 0.1)
+        ad = obj.animation_data
+        ad.action_blend_type, ad.action_influence = blend, influence
+        return Case(obj)
+    return build
+
+
+def case_solo(tmp):
+    obj = new_object("Obj")
+    _to_nla(obj, "location", [(0, 0, 0), (5, 0, 1), (5, 5, 2), (0, 5, 0)])
+    track = obj.animation_data.nla_tracks.new()
+    track.name = "Solo"
+    for f, e in zip(KEYS, ((10, 20, 30), (60, -30, 80), (100, 40, 150), (80, 10, 200))):
+        key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+    act = obj.animation_data.action
+    obj.animation_data.action = None
+    track.strips.new("Solo", 1, act)
+    track.is_solo = True
+    msg = ("NLA track 'Solo' of 'Obj' is solo, so Blender ignores the active action where {} writes its "
+           "rotation: turn off the track's solo (or push the animation into it) first")
+    case = Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
+    case.key_times = list(KEYS)
+    return case
+
+
 STACK_CASES = {
+    "driver_transform_variable": case_transform_var("ZXY"),
+    "driver_transform_variable_xyz": case_transform_var("XYZ"),
+    "muted_fcurve": case_muted_curve,
+    "action_influence_half": case_action_blend("REPLACE", 0.5),
+    "action_add": case_action_blend("ADD", 1.0),
+    "nla_solo": case_solo,
     "driver_reads_rotation": case_driver_reads_rotation,
     "driver_reads_own_rotation": case_driver_reads_own_rotation,
     "driven_mode": case_driven_mode,
