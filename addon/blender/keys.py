@@ -117,7 +117,9 @@ def capture(obj, warnings=None):
         raise ValueError(problem)
     curves, mode = _source(obj)
     path, length = fcurves.rotation_path(mode)
-    frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in (path, "location")
+    # a keyed rotation mode: every rotation channel's keys are poses, and the mode's own keys
+    keyed = (*fcurves.ROTATION_PATHS, "rotation_mode") if stack_extra.keyed_mode(curves) else (path,)
+    frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in keyed + ("location",)
                      for kp in fc.keyframe_points})
     if not frames:                   # everything pushed down into the NLA: its keys, in scene time
         frames = stack.nla_key_times(obj, (path, "location"))

@@ -214,6 +214,19 @@ def case_mode_keyed(tmp):
                                                 "quaternion mode throughout"])
 
 
+def case_mode_keyed_to_quaternion(tmp):
+    obj = new_object("Obj")
+    for f, e in zip(KEYS[:2], ((10, 20, 30), (60, -30, 80))):
+        key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+    obj.rotation_mode = "QUATERNION"
+    for f, q in zip(KEYS[2:], (Quaternion((0, 0.5, 1), 2.0), Quaternion((0.2, 0.2, 1), 2.3))):
+        key(obj, "rotation_quaternion", f, q)
+    obj.keyframe_insert("rotation_mode", frame=25)
+    obj.rotation_mode = "XYZ"
+    obj.keyframe_insert("rotation_mode", frame=1)
+    return Case(obj, warn=["the rotation mode of 'Obj' is keyed: the flight is in quaternion mode throughout"])
+
+
 def case_uneven_channels(tmp):
     obj = new_object("Obj")
     for f, v in zip((1, 10, 30), (0.1, 0.9, 0.3)):
@@ -401,6 +414,7 @@ STACK_CASES = {
     "constant_keys": case_constant,
     "mode_keyed": case_mode_keyed,
     "uneven_channels": case_uneven_channels,
+    "mode_keyed_to_quaternion": case_mode_keyed_to_quaternion,
     "quaternion_odd": case_quaternion_odd,
     "mirrored": case_mirrored,
     "hide_set": case_hidden("hide_set"),
