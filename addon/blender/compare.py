@@ -108,7 +108,8 @@ def build_twins(obj, request):
     is the user's object's. Raises ``ValueError`` before changing anything when
     ``obj`` has fewer than two key poses or cannot be edited.
     """
-    problem = stack.editable_problem(obj) or stack_extra.solo_problem(obj, "Compare") or \
+    problem = stack.editable_problem(obj) or stack_extra.time_problem("Compare") or \
+        stack_extra.solo_problem(obj, "Compare") or \
         stack_extra.animated_delta_problem(obj, stack.user_curves(obj), stack.nla_channels(obj), "Compare")
     if problem:
         raise ValueError(problem)

@@ -112,7 +112,8 @@ def capture(obj, warnings=None):
     edited, has no such keys, or a keyed rotation is no rotation; the key poses are
     then left unchanged.
     """
-    problem = stack.editable_problem(obj) or stack_extra.evaluation_problem(obj)
+    problem = stack.editable_problem(obj) or stack_extra.evaluation_problem(obj) or \
+        stack_extra.time_problem("Capture")
     if problem:
         raise ValueError(problem)
     curves, mode = _source(obj)

@@ -12,7 +12,7 @@ from . import world
 
 __all__ = ["BORROWED_ORDER", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
            "curve_warnings", "signed_columns", "key_delta_locations", "channel_readers", "readers_said",
-           "evaluation_problem", "solo_problem"]
+           "evaluation_problem", "solo_problem", "time_problem"]
 
 # Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
 # quaternion or axis-angle mode): attribute holding that order, per type.
@@ -97,6 +97,16 @@ def solo_problem(obj, action="a bake"):
             f"{action} writes its rotation: turn off the track's solo (or push the animation into it) first")
 
 
+def time_problem(action="a bake"):
+    """Why ``action`` cannot keep key poses while the scene remaps time (Time Stretching), or None."""
+    r = bpy.context.scene.render
+    if r.frame_map_old == r.frame_map_new:
+        return None
+    return (f"the scene remaps time (Time Stretching {r.frame_map_old} → {r.frame_map_new}), so key times and "
+            f"scene frames differ and {action} would miss the key poses: set Time Stretching's old and new "
+            "equal first")
+
+
 def evaluation_problem(obj):
     """Why Blender does not evaluate ``obj`` (so its animation cannot be read), or None."""
     if obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).is_evaluated:
@@ -133,6 +143,10 @@ def channel_readers(obj, order):
             if ad is None or idb.get("qflight_twin"):
                 continue
             for d in (d for d in ad.drivers if not d.mute):
+                read = next((c for c in CHANGED if d.driver.use_self and idb == obj
+                             and f"self.{c}" in d.driver.expression), None)
+                if read:                         # the driver's own object, as 'self' in the expression
+                    out.append((idb, f"{d.data_path}[{d.array_index}]", f"self.{read}"))
                 for var in d.driver.variables:
                     t = var.targets[0]
                     if t.id != obj:

@@ -51,13 +51,14 @@ class Case:
     """What a feature's scene must do: the outcome, its messages, what else must not move."""
 
     def __init__(self, obj, refuse=None, warn=(), relocated=False, others=(), capture_refuse=None,
-                 capture_warn=(), compare_warn=(), euler_order="XYZ", compare_refuse=None, sheared=False):
+                 capture_warn=(), compare_warn=(), euler_order="XYZ", compare_refuse=None, sheared=False,
+                 add_refused=True):
         self.obj, self.refuse, self.warn, self.relocated = obj, refuse, tuple(warn), relocated
         self.others, self.capture_refuse, self.capture_warn = tuple(others), capture_refuse, tuple(capture_warn)
         self.compare_warn, self.euler_order = tuple(compare_warn), euler_order
         # compare_refuse: Compare's refusal; sheared: a non-uniform parent scale shears the
         # object as it turns, so its world scale is compared at the key times only
-        self.compare_refuse, self.sheared = compare_refuse, sheared
+        self.compare_refuse, self.sheared, self.add_refused = compare_refuse, sheared, add_refused
         self.key_times = sorted({kp.co[0] for fc in fcurves.object_fcurves(obj) for kp in fc.keyframe_points}) \
             if capture_refuse is None else list(KEYS)
 

@@ -368,7 +368,25 @@ def case_solo(tmp):
     return case
 
 
+def case_frame_map(tmp):
+    sc = bpy.context.scene
+    sc.render.frame_map_old, sc.render.frame_map_new = 100, 50
+    return Case(euler_keyed(), capture_refuse="the scene remaps time (Time Stretching 100 → 50), so key times "
+                                              "and scene frames differ and Capture would miss the key poses",
+                add_refused=False)
+
+
+def case_self_driver(tmp):
+    obj = euler_keyed()
+    d = obj.driver_add("location", 2)
+    d.driver.use_self = True
+    d.driver.expression = "len(self.rotation_mode)"
+    return Case(obj, refuse="a driver on location[2] (reads self.rotation_mode) of 'Obj' reads a rotation channel")
+
+
 STACK_CASES = {
+    "time_remapped": case_frame_map,
+    "self_driver": case_self_driver,
     "driver_transform_variable": case_transform_var("ZXY"),
     "driver_transform_variable_xyz": case_transform_var("XYZ"),
     "muted_fcurve": case_muted_curve,

@@ -40,6 +40,15 @@ def test_fidelity(registered, name, tmp_path, capfd):
     delta = delta_rotation(obj)
     before = state(obj)
 
+    if case.capture_refuse and not case.add_refused:     # the scene, not the object: poses by hand
+        refused(obj, "capture_keys", case.capture_refuse)
+        assert len(obj.qflight.keys) == 0
+        for f in (1.0, 20.0):
+            assert run("add_key", obj, frame=f) == {"FINISHED"}
+        for op, who in (("bake", "a bake"), ("compare", "Compare")):
+            refused(obj, op, case.capture_refuse.replace("Capture", who))
+        assert not compare.twins_of(obj.name)
+        return
     if case.capture_refuse:                      # linked data: nothing is written, key poses included
         for op in ("capture_keys", "bake", "compare"):
             refused(obj, op, case.capture_refuse)
