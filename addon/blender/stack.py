@@ -86,8 +86,8 @@ def nla_channels(obj):
 
 
 def nla_key_times(obj, paths):
-    """Scene times of the keys on ``paths`` in the NLA strips beneath (strip offset, scale
-    and repeats applied): sorted list of floats."""
+    """Scene times of the keys on ``paths`` in the NLA strips beneath (strip offset, scale,
+    repeats and reversal applied): sorted list of floats."""
     ad = obj.animation_data
     if ad is None or not ad.use_nla:
         return []
@@ -104,8 +104,9 @@ def nla_key_times(obj, paths):
                     k = float(kp.co[0])
                     if not a0 - 1e-6 <= k <= a1 + 1e-6:
                         continue
+                    into = (a1 - k) if strip.use_reverse else (k - a0)     # a reversed strip plays backwards
                     for r in range(max(1, int(np.ceil(strip.repeat - 1e-9)))):
-                        t = strip.frame_start + r * period + (k - a0) * strip.scale
+                        t = strip.frame_start + r * period + into * strip.scale
                         if t <= strip.frame_end + 1e-6:
                             out.add(float(np.float32(t)))
     return sorted(out)

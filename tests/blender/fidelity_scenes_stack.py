@@ -384,7 +384,21 @@ def case_self_driver(tmp):
     return Case(obj, refuse="a driver on location[2] (reads self.rotation_mode) of 'Obj' reads a rotation channel")
 
 
+def case_nla_reversed(tmp):
+    from fidelity_scenes import EULERS
+    obj = new_object("Obj")
+    _to_nla(obj, "rotation_euler", [[math.radians(a) for a in e] for e in EULERS])
+    strip = obj.animation_data.nla_tracks[0].strips[0]
+    strip.frame_start, strip.use_reverse = 5.0, True
+    strip.scale = 1.0                            # recomputes frame_end (44) after the move
+    rot = "rotation_euler[0], rotation_euler[1], rotation_euler[2]"
+    case = Case(obj, warn=[f"NLA track 'Beneath' animates {rot}"], compare_warn=[f"the twins replace the NLA rotation ({rot})"])
+    case.key_times = sorted(5.0 + 40.0 - k for k in KEYS)     # played backwards from frame 5
+    return case
+
+
 STACK_CASES = {
+    "nla_reversed": case_nla_reversed,
     "time_remapped": case_frame_map,
     "self_driver": case_self_driver,
     "driver_transform_variable": case_transform_var("ZXY"),
