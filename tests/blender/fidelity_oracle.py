@@ -73,6 +73,10 @@ def state(obj):
                actions=sorted((a.name, a.use_fake_user) for a in bpy.data.actions
                               if not a.get("qflight_twin_action")),
                objects=sorted(o.name for o in bpy.data.objects if not o.get("qflight_twin")))
+    data = obj.data
+    if data is not None and data.animation_data is not None:      # a camera's lens, shift, ... keys
+        out.update(data_action=data.animation_data.action.name if data.animation_data.action else None,
+                   data_curves=curve_snapshot(fcurves.object_fcurves(data)))
     if ad is not None:
         out.update(action=ad.action.name if ad.action else None, slot=fcurves.slot_identifier(obj),
                    blend=(ad.action_blend_type, ad.action_influence),

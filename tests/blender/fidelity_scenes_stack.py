@@ -397,7 +397,25 @@ def case_nla_reversed(tmp):
     return case
 
 
+def case_curve_parent(tmp):
+    curve = bpy.data.curves.new("Path", "CURVE")
+    spline = curve.splines.new("POLY")
+    spline.points.add(2)
+    for p, co in zip(spline.points, ((0, 0, 0, 1), (5, 2, 1, 1), (8, 8, 0, 1))):
+        p.co = co
+    curve.use_path, curve.use_path_follow, curve.path_duration = True, True, 40
+    for f, t in zip((1, 40), (0.0, 40.0)):
+        curve.eval_time = t
+        curve.keyframe_insert("eval_time", frame=f)
+    path = bpy.data.objects.new("Path", curve)
+    bpy.context.scene.collection.objects.link(path)
+    obj = euler_keyed()
+    obj.parent = path                            # parent on a curve: follows the path
+    return Case(obj, others=[path])
+
+
 STACK_CASES = {
+    "curve_parent": case_curve_parent,
     "nla_reversed": case_nla_reversed,
     "time_remapped": case_frame_map,
     "self_driver": case_self_driver,
