@@ -110,7 +110,8 @@ def build_twins(obj, request):
     """
     problem = stack.editable_problem(obj) or stack_extra.time_problem("Compare") or \
         stack_extra.solo_problem(obj, "Compare") or \
-        stack_extra.animated_delta_problem(obj, stack.user_curves(obj), stack.nla_channels(obj), "Compare")
+        stack_extra.animated_delta_problem(obj, stack.user_curves(obj), stack.nla_channels(obj), "Compare",
+                                          stack.user_rotation_mode(obj))
     if problem:
         raise ValueError(problem)
     frames, locs, quats, _ = flight.key_poses(obj)
@@ -143,7 +144,8 @@ def build_twins(obj, request):
             fcurves.ensure_action(twin, f"{twin.name} Action")
             mode = request.euler_order if kind == "EULER" else "QUATERNION"
             if not (keep_euler if kind == "EULER" else keep_quat):
-                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS + ("rotation_mode",))
+                # (delta rotation keys left here are ones the user's mode never applies: the others are refused)
+                fcurves.remove_fcurves(twin, stack.ROTATION_PATHS + stack.DELTA_ROTATION_PATHS + ("rotation_mode",))
                 stack.set_rotation_mode(twin, mode)
                 set_delta(twin, plan.delta, mode)
                 if kind == "EULER":

@@ -179,7 +179,7 @@ def plan_bake(obj, key_locations=None):
     driven, nla, own = drivers(obj), nla_channels(obj), _user_channels(obj)
     readers, plan.warnings = stack_extra.readers_said(obj, mode)
     plan.refusal = (stack_extra.time_problem() or stack_extra.solo_problem(obj) or stack_extra.borrowed_order_problem(obj, mode)
-                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla) or readers)
+                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla, mode=mode) or readers)
     if plan.refusal:
         return plan
     location_sources = [c for c in driven if c[0] == "location"] + [c for c in nla if c[0] == "location"]

@@ -1,7 +1,9 @@
 """More of the transform stack a bake must keep or speak about: Euler orders that
-constraints borrow from the object, animated delta rotations, a keyed rotation
-mode, F-curve modifiers and extrapolation on the channels a bake replaces, and
-negative (mirrored) scale. :func:`.stack.plan_bake` and Compare call these.
+constraints borrow from the object, animated delta rotations and delta locations, a
+keyed rotation mode, F-curve modifiers and extrapolation on the channels a bake
+replaces, drivers that read what a bake changes, solo NLA tracks, Time Stretching,
+objects Blender does not evaluate, and negative (mirrored) scale.
+:func:`.stack.plan_bake`, Capture and Compare call these.
 """
 
 import bpy
@@ -39,10 +41,13 @@ def _channels(curves):
     return {(fc.data_path, fc.array_index) for fc in curves if not fc.mute}
 
 
-def animated_delta_problem(obj, curves, nla, action="a bake"):
+def animated_delta_problem(obj, curves, nla, action="a bake", mode=None):
     """Why ``action`` cannot keep an animated delta rotation (keys in ``curves`` or the NLA
-    channels ``nla``), or None: the delta is carried over as one static quaternion."""
-    keyed = sorted(c for c in _channels(curves) | set(nla) if c[0] in _DELTA_ROTATION)
+    channels ``nla``), or None: the delta is carried over as one static quaternion. Keys on
+    ``delta_rotation_euler`` of an object in quaternion or axis-angle ``mode`` never apply."""
+    mode = mode or obj.rotation_mode
+    paths = ("delta_rotation_quaternion",) if mode in ("QUATERNION", "AXIS_ANGLE") else _DELTA_ROTATION
+    keyed = sorted(c for c in _channels(curves) | set(nla) if c[0] in paths)
     if not keyed:
         return None
     names = ", ".join(f"{p}[{i}]" for p, i in keyed)

@@ -111,6 +111,24 @@ def case_delta_rotation_keyed(tmp):
     return Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
 
 
+def case_delta_euler_keyed_in_quaternion_mode(tmp):
+    obj = case_quaternion(tmp).obj               # the Euler delta never applies in quaternion mode
+    for f, z in zip((1, 40), (0.0, 0.8)):
+        key(obj, "delta_rotation_euler", f, z, 2)
+    case = Case(obj)
+    case.key_times = list(KEYS)
+    return case
+
+
+def case_delta_quaternion_keyed_in_euler_mode(tmp):
+    obj = euler_keyed()                          # unused now, but it would apply in the quaternion flight
+    for f, w in zip((1, 40), (1.0, 0.8)):
+        key(obj, "delta_rotation_quaternion", f, w, 0)
+    msg = ("delta_rotation_quaternion[0] of 'Obj' is animated: {} carries the delta rotation over as one static "
+           "value and would move the key poses")
+    return Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
+
+
 def case_delta_location_keyed(tmp):
     obj = euler_keyed()
     for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
@@ -452,6 +470,8 @@ STACK_CASES = {
     "nla_strips": case_nla_two_strips,
     "delta_rotation_keyed": case_delta_rotation_keyed,
     "delta_location_keyed": case_delta_location_keyed,
+    "delta_euler_keyed_quaternion_mode": case_delta_euler_keyed_in_quaternion_mode,
+    "delta_quaternion_keyed_euler_mode": case_delta_quaternion_keyed_in_euler_mode,
     "scale_keyed": case_scale_keyed,
     "parent_nonuniform": case_parent_nonuniform,
     "parent_bone": case_parent_bone,
