@@ -61,15 +61,11 @@ def hand_edit_warning(obj, consequence):
 _SWEEP_SPAN = 20_000
 
 
-def _matrix_poses(obj, m, times=None):
+def _matrix_poses(obj, m, signs):
     """Locations (n, 3) and unit quaternions (n, 4) of ``obj``'s local matrices (n, 4, 4),
-    scale dropped (a negative scale's mirror too: ``M = T R S`` with S signed)."""
-    rot = m[:, :3, :3] / np.linalg.norm(m[:, :3, :3], axis=1)[:, None, :] * stack_extra.signed_columns(obj)
-    flipped = np.linalg.det(rot) < 0
-    if flipped.any():
-        at = f" at frame {times[int(np.argmax(flipped))]:g}" if times is not None else ""
-        raise ValueError(f"the scale of '{obj.name}' changes sign{at} (mirrored there, not now): a mirror "
-                         "is no rotation; key the scale without changing its sign")
+    scale dropped (a negative scale's mirror too: ``M = T R S`` with S signed by ``signs``,
+    (3,) or (n, 3), see :func:`.stack_extra.signed_columns`)."""
+    rot = m[:, :3, :3] / np.linalg.norm(m[:, :3, :3], axis=1)[:, None, :] * np.asarray(signs)[..., None, :]
     return m[:, :3, 3].copy(), core.from_matrix(rot)
 
 
@@ -132,7 +128,8 @@ def capture(obj, warnings=None):
     span = frames[-1] - frames[0]
     times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
     with stack.evaluating_original(obj):
-        locs, quats = _matrix_poses(obj, stack.evaluated_basis(obj, times), times)
+        signs = stack_extra.signed_columns(obj, times if stack.animated(obj, ("scale", "delta_scale")) else None)
+        locs, quats = _matrix_poses(obj, stack.evaluated_basis(obj, times), signs)
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
@@ -156,7 +153,8 @@ def capture(obj, warnings=None):
 
 def current_pose(obj):
     """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform, deltas included."""
-    locs, quats = _matrix_poses(obj, np.array(obj.matrix_basis, dtype=np.float64)[None])
+    locs, quats = _matrix_poses(obj, np.array(obj.matrix_basis, dtype=np.float64)[None],
+                                stack_extra.signed_columns(obj))
     return locs[0], quats[0]
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from .. import core
 from . import fcurves, stack_extra, world
 
-__all__ = ["ROTATION_PATHS", "editable_problem", "user_curves", "delta_locations", "rotation_constraints", "drivers", "nla_channels",
+__all__ = ["ROTATION_PATHS", "editable_problem", "user_curves", "animated", "delta_locations", "rotation_constraints", "drivers", "nla_channels",
            "nla_key_times",
            "delta_quaternion", "user_rotation_mode", "Plan", "plan_bake", "evaluated_basis",
            "evaluating_original"]
@@ -232,12 +232,15 @@ def plan_bake(obj, key_locations=None):
     return plan
 
 
+def animated(obj, paths):
+    """Whether the user's action, the NLA or a driver animates any of ``paths`` on ``obj``."""
+    return any(p in paths for p, _ in list(_user_channels(obj)) + list(nla_channels(obj)) + drivers(obj))
+
+
 def delta_locations(obj, frames):
     """The delta location (K, 3) the user's stack gives at each key time ``frames``."""
-    animated = any(p == "delta_location" for p, _ in
-                   list(_user_channels(obj)) + list(nla_channels(obj)) + drivers(obj))
     with evaluating_original(obj):
-        return stack_extra.key_delta_locations(obj, frames, animated)
+        return stack_extra.key_delta_locations(obj, frames, animated(obj, ("delta_location",)))
 
 
 def evaluated_basis(obj, times):

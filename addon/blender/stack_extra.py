@@ -85,10 +85,16 @@ def curve_warnings(obj, curves, write_location):
     return out
 
 
-def signed_columns(obj):
-    """Signs (3,) that turn the unit columns of ``obj``'s local matrix into a rotation: the
-    signs of its scale times delta scale (a mirrored object has an odd number of -1)."""
-    return np.where(np.array(obj.scale) * np.array(obj.delta_scale) < 0, -1.0, 1.0)
+def signed_columns(obj, times=None):
+    """Signs that turn the unit columns of ``obj``'s local matrix into a rotation: the signs of
+    its scale times delta scale (a mirrored object has an odd number of -1); (3,) from the
+    current values, or (n, 3) evaluated at ``times`` (an animated scale may change sign)."""
+    if times is None:
+        scale = np.array(obj.scale) * np.array(obj.delta_scale)
+    else:
+        scale = (world.evaluated_values(obj, times, "scale", (3,))
+                 * world.evaluated_values(obj, times, "delta_scale", (3,)))
+    return np.where(scale < 0, -1.0, 1.0)
 
 
 def solo_problem(obj, action="a bake"):

@@ -278,6 +278,13 @@ def case_mirrored(tmp):
     return Case(obj)
 
 
+def case_scale_sign_keyed(tmp):
+    obj = euler_keyed()
+    for f, sx in zip((1, 25, 40), (1.0, -1.0, -2.0)):      # mirrored from frame 13 on
+        key(obj, "scale", f, sx, 0)
+    return Case(obj)
+
+
 def case_hidden(attr):
     def build(tmp):
         obj = euler_keyed()
@@ -487,6 +494,7 @@ STACK_CASES = {
     "mode_keyed_to_quaternion": case_mode_keyed_to_quaternion,
     "quaternion_odd": case_quaternion_odd,
     "mirrored": case_mirrored,
+    "scale_sign_keyed": case_scale_sign_keyed,
     "hide_set": case_hidden("hide_set"),
     "hide_render": case_hidden("hide_render"),
     "camera_lens": case_camera_lens,
