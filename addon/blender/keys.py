@@ -61,15 +61,11 @@ def hand_edit_warning(obj, consequence):
 _SWEEP_SPAN = 20_000
 
 
-def _matrix_poses(obj, m, times=None):
+def _matrix_poses(obj, m, signs):
     """Locations (n, 3) and unit quaternions (n, 4) of ``obj``'s local matrices (n, 4, 4),
-    scale dropped (a negative scale's mirror too: ``M = T R S`` with S signed)."""
-    rot = m[:, :3, :3] / np.linalg.norm(m[:, :3, :3], axis=1)[:, None, :] * stack_extra.signed_columns(obj)
-    flipped = np.linalg.det(rot) < 0
-    if flipped.any():
-        at = f" at frame {times[int(np.argmax(flipped))]:g}" if times is not None else ""
-        raise ValueError(f"the scale of '{obj.name}' changes sign{at} (mirrored there, not now): a mirror "
-                         "is no rotation; key the scale without changing its sign")
+    scale dropped (a negative scale's mirror too: ``M = T R S`` with S signed by ``signs``,
+    (3,) or (n, 3), see :func:`.stack_extra.signed_columns`)."""
+    rot = m[:, :3, :3] / np.linalg.norm(m[:, :3, :3], axis=1)[:, None, :] * np.asarray(signs)[..., None, :]
     return m[:, :3, 3].copy(), core.from_matrix(rot)
 
 
@@ -112,12 +108,15 @@ def capture(obj, warnings=None):
     edited, has no such keys, or a keyed rotation is no rotation; the key poses are
     then left unchanged.
     """
-    problem = stack.editable_problem(obj) or stack_extra.evaluation_problem(obj)
+    problem = stack.editable_problem(obj) or stack_extra.evaluation_problem(obj) or \
+        stack_extra.time_problem("Capture")
     if problem:
         raise ValueError(problem)
     curves, mode = _source(obj)
     path, length = fcurves.rotation_path(mode)
-    frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in (path, "location")
+    # a keyed rotation mode: every rotation channel's keys are poses, and the mode's own keys
+    keyed = (*fcurves.ROTATION_PATHS, "rotation_mode") if stack_extra.keyed_mode(curves) else (path,)
+    frames = sorted({float(kp.co[0]) for fc in curves if fc.data_path in keyed + ("location",)
                      for kp in fc.keyframe_points})
     if not frames:                   # everything pushed down into the NLA: its keys, in scene time
         frames = stack.nla_key_times(obj, (path, "location"))
@@ -129,7 +128,8 @@ def capture(obj, warnings=None):
     span = frames[-1] - frames[0]
     times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
     with stack.evaluating_original(obj):
-        locs, quats = _matrix_poses(obj, stack.evaluated_basis(obj, times), times)
+        signs = stack_extra.signed_columns(obj, times if stack.animated(obj, ("scale", "delta_scale")) else None)
+        locs, quats = _matrix_poses(obj, stack.evaluated_basis(obj, times), signs)
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
@@ -153,7 +153,8 @@ def capture(obj, warnings=None):
 
 def current_pose(obj):
     """Local ``(location (3,), quaternion (4,))`` of ``obj``'s current transform, deltas included."""
-    locs, quats = _matrix_poses(obj, np.array(obj.matrix_basis, dtype=np.float64)[None])
+    locs, quats = _matrix_poses(obj, np.array(obj.matrix_basis, dtype=np.float64)[None],
+                                stack_extra.signed_columns(obj))
     return locs[0], quats[0]
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from .. import core
 from . import fcurves, stack_extra, world
 
-__all__ = ["ROTATION_PATHS", "editable_problem", "user_curves", "delta_locations", "rotation_constraints", "drivers", "nla_channels",
+__all__ = ["ROTATION_PATHS", "editable_problem", "user_curves", "animated", "delta_locations", "rotation_constraints", "drivers", "nla_channels",
            "nla_key_times",
            "delta_quaternion", "user_rotation_mode", "Plan", "plan_bake", "evaluated_basis",
            "evaluating_original"]
@@ -86,8 +86,8 @@ def nla_channels(obj):
 
 
 def nla_key_times(obj, paths):
-    """Scene times of the keys on ``paths`` in the NLA strips beneath (strip offset, scale
-    and repeats applied): sorted list of floats."""
+    """Scene times of the keys on ``paths`` in the NLA strips beneath (strip offset, scale,
+    repeats and reversal applied): sorted list of floats."""
     ad = obj.animation_data
     if ad is None or not ad.use_nla:
         return []
@@ -104,8 +104,9 @@ def nla_key_times(obj, paths):
                     k = float(kp.co[0])
                     if not a0 - 1e-6 <= k <= a1 + 1e-6:
                         continue
+                    into = (a1 - k) if strip.use_reverse else (k - a0)     # a reversed strip plays backwards
                     for r in range(max(1, int(np.ceil(strip.repeat - 1e-9)))):
-                        t = strip.frame_start + r * period + (k - a0) * strip.scale
+                        t = strip.frame_start + r * period + into * strip.scale
                         if t <= strip.frame_end + 1e-6:
                             out.add(float(np.float32(t)))
     return sorted(out)
@@ -176,9 +177,9 @@ def plan_bake(obj, key_locations=None):
     plan.delta = (core.normalize(np.array(obj.delta_rotation_quaternion, dtype=np.float64))
                   if obj.qflight.is_baked else delta_quaternion(obj, mode))
     driven, nla, own = drivers(obj), nla_channels(obj), _user_channels(obj)
-    readers, plan.warnings = stack_extra.readers_said(obj)
-    plan.refusal = (stack_extra.borrowed_order_problem(obj, mode)
-                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla) or readers)
+    readers, plan.warnings = stack_extra.readers_said(obj, mode)
+    plan.refusal = (stack_extra.time_problem() or stack_extra.solo_problem(obj) or stack_extra.borrowed_order_problem(obj, mode)
+                    or stack_extra.animated_delta_problem(obj, user_curves(obj), nla, mode=mode) or readers)
     if plan.refusal:
         return plan
     location_sources = [c for c in driven if c[0] == "location"] + [c for c in nla if c[0] == "location"]
@@ -231,12 +232,15 @@ def plan_bake(obj, key_locations=None):
     return plan
 
 
+def animated(obj, paths):
+    """Whether the user's action, the NLA or a driver animates any of ``paths`` on ``obj``."""
+    return any(p in paths for p, _ in list(_user_channels(obj)) + list(nla_channels(obj)) + drivers(obj))
+
+
 def delta_locations(obj, frames):
     """The delta location (K, 3) the user's stack gives at each key time ``frames``."""
-    animated = any(p == "delta_location" for p, _ in
-                   list(_user_channels(obj)) + list(nla_channels(obj)) + drivers(obj))
     with evaluating_original(obj):
-        return stack_extra.key_delta_locations(obj, frames, animated)
+        return stack_extra.key_delta_locations(obj, frames, animated(obj, ("delta_location",)))
 
 
 def evaluated_basis(obj, times):

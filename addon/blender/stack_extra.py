@@ -1,7 +1,9 @@
 """More of the transform stack a bake must keep or speak about: Euler orders that
-constraints borrow from the object, animated delta rotations, a keyed rotation
-mode, F-curve modifiers and extrapolation on the channels a bake replaces, and
-negative (mirrored) scale. :func:`.stack.plan_bake` and Compare call these.
+constraints borrow from the object, animated delta rotations and delta locations, a
+keyed rotation mode, F-curve modifiers and extrapolation on the channels a bake
+replaces, drivers that read what a bake changes, solo NLA tracks, Time Stretching,
+objects Blender does not evaluate, and negative (mirrored) scale.
+:func:`.stack.plan_bake`, Capture and Compare call these.
 """
 
 import bpy
@@ -12,7 +14,7 @@ from . import world
 
 __all__ = ["BORROWED_ORDER", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
            "curve_warnings", "signed_columns", "key_delta_locations", "channel_readers", "readers_said",
-           "evaluation_problem"]
+           "evaluation_problem", "solo_problem", "time_problem"]
 
 # Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
 # quaternion or axis-angle mode): attribute holding that order, per type.
@@ -39,10 +41,13 @@ def _channels(curves):
     return {(fc.data_path, fc.array_index) for fc in curves if not fc.mute}
 
 
-def animated_delta_problem(obj, curves, nla, action="a bake"):
+def animated_delta_problem(obj, curves, nla, action="a bake", mode=None):
     """Why ``action`` cannot keep an animated delta rotation (keys in ``curves`` or the NLA
-    channels ``nla``), or None: the delta is carried over as one static quaternion."""
-    keyed = sorted(c for c in _channels(curves) | set(nla) if c[0] in _DELTA_ROTATION)
+    channels ``nla``), or None: the delta is carried over as one static quaternion. Keys on
+    ``delta_rotation_euler`` of an object in quaternion or axis-angle ``mode`` never apply."""
+    mode = mode or obj.rotation_mode
+    paths = ("delta_rotation_quaternion",) if mode in ("QUATERNION", "AXIS_ANGLE") else _DELTA_ROTATION
+    keyed = sorted(c for c in _channels(curves) | set(nla) if c[0] in paths)
     if not keyed:
         return None
     names = ", ".join(f"{p}[{i}]" for p, i in keyed)
@@ -80,10 +85,37 @@ def curve_warnings(obj, curves, write_location):
     return out
 
 
-def signed_columns(obj):
-    """Signs (3,) that turn the unit columns of ``obj``'s local matrix into a rotation: the
-    signs of its scale times delta scale (a mirrored object has an odd number of -1)."""
-    return np.where(np.array(obj.scale) * np.array(obj.delta_scale) < 0, -1.0, 1.0)
+def signed_columns(obj, times=None):
+    """Signs that turn the unit columns of ``obj``'s local matrix into a rotation: the signs of
+    its scale times delta scale (a mirrored object has an odd number of -1); (3,) from the
+    current values, or (n, 3) evaluated at ``times`` (an animated scale may change sign)."""
+    if times is None:
+        scale = np.array(obj.scale) * np.array(obj.delta_scale)
+    else:
+        scale = (world.evaluated_values(obj, times, "scale", (3,))
+                 * world.evaluated_values(obj, times, "delta_scale", (3,)))
+    return np.where(scale < 0, -1.0, 1.0)
+
+
+def solo_problem(obj, action="a bake"):
+    """Why ``action`` cannot show on ``obj`` while one of its NLA tracks is solo (Blender then
+    ignores the active action), or None."""
+    ad = obj.animation_data
+    solo = next((t.name for t in (ad.nla_tracks if ad and ad.use_nla else ()) if t.is_solo), None)
+    if solo is None:
+        return None
+    return (f"NLA track '{solo}' of '{obj.name}' is solo, so Blender ignores the active action where "
+            f"{action} writes its rotation: turn off the track's solo (or push the animation into it) first")
+
+
+def time_problem(action="a bake"):
+    """Why ``action`` cannot keep key poses while the scene remaps time (Time Stretching), or None."""
+    r = bpy.context.scene.render
+    if r.frame_map_old == r.frame_map_new:
+        return None
+    return (f"the scene remaps time (Time Stretching {r.frame_map_old} → {r.frame_map_new}), so key times and "
+            f"scene frames differ and {action} would miss the key poses: set Time Stretching's old and new "
+            "equal first")
 
 
 def evaluation_problem(obj):
@@ -111,9 +143,10 @@ _ANIMATED = ("objects", "cameras", "lights", "meshes", "materials", "shape_keys"
              "node_groups", "curves", "armatures")
 
 
-def channel_readers(obj):
-    """Drivers anywhere in the file whose variables read a channel of ``obj`` a bake changes:
-    list of ``(owner ID, "path[index]", channel read)``; twins are left out."""
+def channel_readers(obj, order):
+    """Drivers anywhere in the file whose variables read a channel of ``obj`` a bake changes
+    (``order``: the user's rotation mode): list of ``(owner ID, "path[index]", what is read)``;
+    twins are left out."""
     out = []
     for coll in (getattr(bpy.data, name) for name in _ANIMATED):
         for idb in coll:
@@ -121,18 +154,29 @@ def channel_readers(obj):
             if ad is None or idb.get("qflight_twin"):
                 continue
             for d in (d for d in ad.drivers if not d.mute):
-                for var in (v for v in d.driver.variables if v.type == "SINGLE_PROP"):
+                read = next((c for c in CHANGED if d.driver.use_self and idb == obj
+                             and f"self.{c}" in d.driver.expression), None)
+                if read:                         # the driver's own object, as 'self' in the expression
+                    out.append((idb, f"{d.data_path}[{d.array_index}]", f"self.{read}"))
+                for var in d.driver.variables:
                     t = var.targets[0]
-                    if t.id == obj and t.data_path.startswith(CHANGED):
+                    if t.id != obj:
+                        continue
+                    if var.type == "SINGLE_PROP" and t.data_path.startswith(CHANGED):
                         out.append((idb, f"{d.data_path}[{d.array_index}]", t.data_path))
+                    elif (var.type == "TRANSFORMS" and t.transform_type.startswith("ROT_")
+                          and t.rotation_mode == "AUTO" and order not in ("XYZ", "QUATERNION", "AXIS_ANGLE")):
+                        out.append((idb, f"{d.data_path}[{d.array_index}]",
+                                    f"its rotation in Auto Euler order ({order}, XYZ once in quaternion mode)"))
     return out
 
 
-def readers_said(obj):
+def readers_said(obj, order):
     """``(refusal or None, warnings)`` for the drivers that read what a bake changes: on the
     object itself they would move its key poses (refused), elsewhere they change (warned)."""
-    readers = channel_readers(obj)
+    readers = channel_readers(obj, order)
     own = [f"{path} (reads {read})" for idb, path, read in readers if idb == obj]
+    # (a Transform Channel variable reading obj's rotation in Auto Euler order is listed too)
     if own:
         return (f"a driver on {', '.join(own)} of '{obj.name}' reads a rotation channel the bake replaces "
                 "and would move the key poses: make the driver read the world transform (a Transform Channel "

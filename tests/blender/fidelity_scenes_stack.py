@@ -111,6 +111,24 @@ def case_delta_rotation_keyed(tmp):
     return Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
 
 
+def case_delta_euler_keyed_in_quaternion_mode(tmp):
+    obj = case_quaternion(tmp).obj               # the Euler delta never applies in quaternion mode
+    for f, z in zip((1, 40), (0.0, 0.8)):
+        key(obj, "delta_rotation_euler", f, z, 2)
+    case = Case(obj)
+    case.key_times = list(KEYS)
+    return case
+
+
+def case_delta_quaternion_keyed_in_euler_mode(tmp):
+    obj = euler_keyed()                          # unused now, but it would apply in the quaternion flight
+    for f, w in zip((1, 40), (1.0, 0.8)):
+        key(obj, "delta_rotation_quaternion", f, w, 0)
+    msg = ("delta_rotation_quaternion[0] of 'Obj' is animated: {} carries the delta rotation over as one static "
+           "value and would move the key poses")
+    return Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
+
+
 def case_delta_location_keyed(tmp):
     obj = euler_keyed()
     for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
@@ -214,6 +232,19 @@ def case_mode_keyed(tmp):
                                                 "quaternion mode throughout"])
 
 
+def case_mode_keyed_to_quaternion(tmp):
+    obj = new_object("Obj")
+    for f, e in zip(KEYS[:2], ((10, 20, 30), (60, -30, 80))):
+        key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+    obj.rotation_mode = "QUATERNION"
+    for f, q in zip(KEYS[2:], (Quaternion((0, 0.5, 1), 2.0), Quaternion((0.2, 0.2, 1), 2.3))):
+        key(obj, "rotation_quaternion", f, q)
+    obj.keyframe_insert("rotation_mode", frame=25)
+    obj.rotation_mode = "XYZ"
+    obj.keyframe_insert("rotation_mode", frame=1)
+    return Case(obj, warn=["the rotation mode of 'Obj' is keyed: the flight is in quaternion mode throughout"])
+
+
 def case_uneven_channels(tmp):
     obj = new_object("Obj")
     for f, v in zip((1, 10, 30), (0.1, 0.9, 0.3)):
@@ -244,6 +275,13 @@ def case_quaternion_odd(tmp):
 def case_mirrored(tmp):
     obj = euler_keyed()
     obj.scale = (-1.0, 1.0, 1.0)
+    return Case(obj)
+
+
+def case_scale_sign_keyed(tmp):
+    obj = euler_keyed()
+    for f, sx in zip((1, 25, 40), (1.0, -1.0, -2.0)):      # mirrored from frame 13 on
+        key(obj, "scale", f, sx, 0)
     return Case(obj)
 
 
@@ -300,7 +338,118 @@ def case_driven_mode(tmp):
                 compare_warn=["the twins leave out the driver on rotation_mode[0]"])
 
 
+def case_transform_var(mode):
+    return lambda tmp: _transform_var(mode)
+
+
+def _transform_var(mode):
+    obj = euler_keyed(mode=mode)
+    other = new_object("Other", "EMPTY")
+    d = other.driver_add("location", 2)
+    var = d.driver.variables.new()
+    var.name, var.type = "r", "TRANSFORMS"
+    t = var.targets[0]
+    t.id, t.transform_type, t.rotation_mode, t.transform_space = obj, "ROT_X", "AUTO", "WORLD_SPACE"
+    d.driver.expression = "r"
+    if mode == "XYZ":      # Auto Euler is XYZ in quaternion mode too: no warning (Other follows the
+        return Case(obj)   # world rotation, so it moves between keys as a child would)
+    return Case(obj, euler_order=mode, warn=[
+        f"the driver on location[2] of 'Other' reads its rotation in Auto Euler order ({mode}, XYZ once in "
+        "quaternion mode) of 'Obj', which the baked flight no longer animates that way"])
+
+
+def case_muted_curve(tmp):
+    obj = euler_keyed()
+    from addon.blender import fcurves
+    next(c for c in fcurves.object_fcurves(obj) if c.data_path == "rotation_euler" and c.array_index == 1).mute = True
+    return Case(obj)
+
+
+def case_action_blend(blend, influence):
+    def build(tmp):
+        obj = euler_keyed()
+        obj.rotation_euler = (0.3, 0.2, 0.1)
+        ad = obj.animation_data
+        ad.action_blend_type, ad.action_influence = blend, influence
+        return Case(obj)
+    return build
+
+
+def case_solo(tmp):
+    obj = new_object("Obj")
+    _to_nla(obj, "location", [(0, 0, 0), (5, 0, 1), (5, 5, 2), (0, 5, 0)])
+    track = obj.animation_data.nla_tracks.new()
+    track.name = "Solo"
+    for f, e in zip(KEYS, ((10, 20, 30), (60, -30, 80), (100, 40, 150), (80, 10, 200))):
+        key(obj, "rotation_euler", f, [math.radians(a) for a in e])
+    act = obj.animation_data.action
+    obj.animation_data.action = None
+    track.strips.new("Solo", 1, act)
+    track.is_solo = True
+    msg = ("NLA track 'Solo' of 'Obj' is solo, so Blender ignores the active action where {} writes its "
+           "rotation: turn off the track's solo (or push the animation into it) first")
+    case = Case(obj, refuse=msg.format("a bake"), compare_refuse=msg.format("Compare"))
+    case.key_times = list(KEYS)
+    return case
+
+
+def case_frame_map(tmp):
+    sc = bpy.context.scene
+    sc.render.frame_map_old, sc.render.frame_map_new = 100, 50
+    return Case(euler_keyed(), capture_refuse="the scene remaps time (Time Stretching 100 → 50), so key times "
+                                              "and scene frames differ and Capture would miss the key poses",
+                add_refused=False)
+
+
+def case_self_driver(tmp):
+    obj = euler_keyed()
+    d = obj.driver_add("location", 2)
+    d.driver.use_self = True
+    d.driver.expression = "len(self.rotation_mode)"
+    return Case(obj, refuse="a driver on location[2] (reads self.rotation_mode) of 'Obj' reads a rotation channel")
+
+
+def case_nla_reversed(tmp):
+    from fidelity_scenes import EULERS
+    obj = new_object("Obj")
+    _to_nla(obj, "rotation_euler", [[math.radians(a) for a in e] for e in EULERS])
+    strip = obj.animation_data.nla_tracks[0].strips[0]
+    strip.frame_start, strip.use_reverse = 5.0, True
+    strip.scale = 1.0                            # recomputes frame_end (44) after the move
+    rot = "rotation_euler[0], rotation_euler[1], rotation_euler[2]"
+    case = Case(obj, warn=[f"NLA track 'Beneath' animates {rot}"], compare_warn=[f"the twins replace the NLA rotation ({rot})"])
+    case.key_times = sorted(5.0 + 40.0 - k for k in KEYS)     # played backwards from frame 5
+    return case
+
+
+def case_curve_parent(tmp):
+    curve = bpy.data.curves.new("Path", "CURVE")
+    spline = curve.splines.new("POLY")
+    spline.points.add(2)
+    for p, co in zip(spline.points, ((0, 0, 0, 1), (5, 2, 1, 1), (8, 8, 0, 1))):
+        p.co = co
+    curve.use_path, curve.use_path_follow, curve.path_duration = True, True, 40
+    for f, t in zip((1, 40), (0.0, 40.0)):
+        curve.eval_time = t
+        curve.keyframe_insert("eval_time", frame=f)
+    path = bpy.data.objects.new("Path", curve)
+    bpy.context.scene.collection.objects.link(path)
+    obj = euler_keyed()
+    obj.parent = path                            # parent on a curve: follows the path
+    return Case(obj, others=[path])
+
+
 STACK_CASES = {
+    "curve_parent": case_curve_parent,
+    "nla_reversed": case_nla_reversed,
+    "time_remapped": case_frame_map,
+    "self_driver": case_self_driver,
+    "driver_transform_variable": case_transform_var("ZXY"),
+    "driver_transform_variable_xyz": case_transform_var("XYZ"),
+    "muted_fcurve": case_muted_curve,
+    "action_influence_half": case_action_blend("REPLACE", 0.5),
+    "action_add": case_action_blend("ADD", 1.0),
+    "nla_solo": case_solo,
     "driver_reads_rotation": case_driver_reads_rotation,
     "driver_reads_own_rotation": case_driver_reads_own_rotation,
     "driven_mode": case_driven_mode,
@@ -328,6 +477,8 @@ STACK_CASES = {
     "nla_strips": case_nla_two_strips,
     "delta_rotation_keyed": case_delta_rotation_keyed,
     "delta_location_keyed": case_delta_location_keyed,
+    "delta_euler_keyed_quaternion_mode": case_delta_euler_keyed_in_quaternion_mode,
+    "delta_quaternion_keyed_euler_mode": case_delta_quaternion_keyed_in_euler_mode,
     "scale_keyed": case_scale_keyed,
     "parent_nonuniform": case_parent_nonuniform,
     "parent_bone": case_parent_bone,
@@ -340,8 +491,10 @@ STACK_CASES = {
     "constant_keys": case_constant,
     "mode_keyed": case_mode_keyed,
     "uneven_channels": case_uneven_channels,
+    "mode_keyed_to_quaternion": case_mode_keyed_to_quaternion,
     "quaternion_odd": case_quaternion_odd,
     "mirrored": case_mirrored,
+    "scale_sign_keyed": case_scale_sign_keyed,
     "hide_set": case_hidden("hide_set"),
     "hide_render": case_hidden("hide_render"),
     "camera_lens": case_camera_lens,
