@@ -9,6 +9,8 @@ curves hold (values at frames, keyed rotations) is :mod:`.channels`.
 import bpy
 import numpy as np
 
+from ..core.hermite import bezier_keys
+
 __all__ = ["object_fcurves", "action_fcurves", "rotation_channel", "rotation_path", "key_property",
            "assign_action", "slot_identifier", "remove_fcurves", "write_channels", "ROTATION_PATHS",
            "ensure_action", "copy_curves", "write_bezier_channels", "write_bezier_keys", "sample_curves"]
@@ -170,33 +172,8 @@ def write_bezier_channels(obj, data_path, frames, values, velocities, group="Obj
 
     ``frames`` (K,), ``values`` and ``velocities`` (K, channels).
     """
-    frames = np.asarray(frames, dtype=np.float64)
-    values, vel = np.asarray(values, dtype=np.float64), np.asarray(velocities, dtype=np.float64)
-    k = len(frames)
-    h = np.diff(frames)
-    left_dt = np.concatenate([[h[0] if k > 1 else 1.0], h]) / 3.0       # to the key before
-    right_dt = np.concatenate([h, [h[-1] if k > 1 else 1.0]]) / 3.0     # to the key after
-    free = np.full(k, bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items["FREE"].value,
-                   dtype=np.int32)
-    bezier = np.full(k, _INTERP["BEZIER"].value, dtype=np.int32)
-    co, hl, hr = (np.empty(2 * k, dtype=np.float32) for _ in range(3))
-    co[0::2], hl[0::2], hr[0::2] = frames, frames - left_dt, frames + right_dt
-    for i in range(values.shape[1]):
-        fc = _ensure_fcurve(obj, data_path, i, group)
-        if len(fc.keyframe_points) != k:
-            fc.keyframe_points.clear()
-            fc.keyframe_points.add(k)
-        co[1::2] = values[:, i]
-        hl[1::2] = values[:, i] - vel[:, i] * left_dt
-        hr[1::2] = values[:, i] + vel[:, i] * right_dt
-        kp = fc.keyframe_points
-        kp.foreach_set("co", co)
-        kp.foreach_set("handle_left_type", free)
-        kp.foreach_set("handle_right_type", free)
-        kp.foreach_set("handle_left", hl)
-        kp.foreach_set("handle_right", hr)
-        kp.foreach_set("interpolation", bezier)
-        fc.update()
+    vel = np.asarray(velocities, dtype=np.float64)
+    write_bezier_keys(obj, data_path, bezier_keys(frames, values, vel, vel), np.zeros(len(frames), bool), group)
 
 
 _HANDLE_TYPES = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items

@@ -6,6 +6,7 @@ tools/run_blender_binary_tests.sh sets it before Blender starts).
 """
 
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -19,6 +20,18 @@ if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
 _status = {"code": 0}
+
+
+def run_cli(args, user, timeout=600):
+    """Run the CLI the way a user does: real Blender if this is one, else the wheel's Python,
+    with the user resources in ``user``. Returns the ``CompletedProcess`` (text output)."""
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(user))
+    if bpy.app.binary_path:
+        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
+               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
+    else:
+        cmd = [sys.executable, "-m", "addon.cli", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=timeout)
 
 
 def pytest_report_header(config):

@@ -4,25 +4,18 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 
 import bpy
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import run_cli
 
 
 def cli(*args, tmp):
-    """Run the CLI the way a user does: real Blender if this is one, else the wheel's Python."""
-    env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp / "cli_user"))
-    if bpy.app.binary_path:
-        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
-               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
-    else:
-        cmd = [sys.executable, "-m", "addon.cli", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=600)
+    """Run the CLI the way a user does (conftest.run_cli)."""
+    return run_cli(args, tmp / "cli_user")
 
 
 def test_help_and_listing(tmp_path):

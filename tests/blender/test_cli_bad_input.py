@@ -14,20 +14,14 @@ import bpy
 import pytest
 
 from addon import files
-from conftest import ROOT
+from conftest import ROOT, run_cli
 
 ORBIT = "orbit.blend"           # a sample scene without comparison twins
 COMPARED = "compared.blend"     # the same after `compare`
 
 
 def cli(*args, user):
-    env = dict(os.environ, BLENDER_USER_RESOURCES=user)
-    if bpy.app.binary_path:
-        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
-               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
-    else:
-        cmd = [sys.executable, "-m", "addon.cli", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=300)
+    return run_cli(args, user, timeout=300)
 
 
 def listing(folder):

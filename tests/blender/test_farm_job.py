@@ -16,7 +16,7 @@ import yaml                       # comes with openjd-cli (requirements/blender.
 from addon.farm import job
 from addon.samples.scenes import build_sample
 from clip_frames import clip_frame
-from conftest import ROOT
+from conftest import ROOT, run_cli
 from flight_scene import run
 
 OPENJD = shutil.which("openjd", path=os.path.dirname(sys.executable)) or shutil.which("openjd")
@@ -42,13 +42,7 @@ def blender_command(tmp_path):
 
 
 def cli(*args, tmp):
-    env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp / "cli_user"))
-    if bpy.app.binary_path:
-        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
-               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
-    else:
-        cmd = [sys.executable, "-m", "addon.cli", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=600)
+    return run_cli(args, tmp / "cli_user")
 
 
 def test_the_shipped_template_passes_openjd_check():
