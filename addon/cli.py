@@ -136,7 +136,8 @@ def parser():
     b.add_argument("--method", choices=["SLERP", "SQUAD"])
     b.add_argument("--timing", choices=["KEYED", "CONSTANT_SPEED"])
     b.add_argument("--tolerance", type=_range(o.TOLERANCE, "--tolerance"), metavar="DEG",
-                   help=o.TOLERANCE.help("0 keys every sample"))
+                   help=o.TOLERANCE.help(f"default {o.TOLERANCE.default:g}: the fewest keys within that angle; "
+                                         "0 keys every sample"))
     b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
                    help=o.BAKE_SUBFRAMES.help("samples per frame"))
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")

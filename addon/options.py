@@ -88,7 +88,8 @@ class Range:
         return f"{text}; {self.accepted}" if text else self.accepted
 
 
-TOLERANCE = Range("Tolerance", float, 0.0, 10.0, 0.0, "degrees")
+# The bake's default: the fewest Bezier keys within 0.01° of the exact curve (0 keys every sample).
+TOLERANCE = Range("Tolerance", float, 0.0, 10.0, 0.01, "degrees")
 BAKE_SUBFRAMES = Range("Subframes", int, 1, 16, 1, "samples per frame")
 EASE = Range("Ease", float, 0.0, 0.5, 0.0, "(fraction of the flight)")
 LOCATION_TOLERANCE = Range("Location Tolerance", float, 0.0, 1000.0, 0.001, "scene units")

@@ -128,7 +128,7 @@ def build_twins(obj, request):
     if coll is None:
         coll = bpy.data.collections.new(COLLECTION)
         bpy.context.scene.collection.children.link(coll)
-    # Bake at the measuring resolution, so that the baked twins are measured on their
+    # Bake densely (tolerance 0) at the measuring resolution, so that the baked twins are measured on their
     # exact curve, not on the kinks between per-frame linear keys. The location path
     # (when the bake writes one) is written once, the same way, for every twin.
     sub = request.subframes
@@ -139,7 +139,7 @@ def build_twins(obj, request):
         twin = _new_twin(obj, kind, coll)
         if kind in ("SLERP", "SQUAD"):
             flight.bake(twin, flight.BakeRequest(method=kind, location_interpolation=request.location_interpolation,
-                                                 subframes=sub))
+                                                 subframes=sub, tolerance_deg=0.0))
         else:
             fcurves.ensure_action(twin, f"{twin.name} Action")
             mode = request.euler_order if kind == "EULER" else "QUATERNION"

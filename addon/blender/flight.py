@@ -15,7 +15,7 @@ import time
 import bpy
 import numpy as np
 
-from .. import core
+from .. import core, options
 from ..core.paths import LOCATION_INTERPOLATIONS, interpolate_locations, key_velocities
 from ..core.sparse import location_span_errors, reduce_keys
 from ..core.timing import TIMINGS, constant_speed_times
@@ -35,7 +35,7 @@ MAX_SAMPLES = 1_000_000
 class BakeRequest:
     """What to bake; defaults as ``Object.qflight``'s."""
 
-    def __init__(self, method="SQUAD", timing="KEYED", tolerance_deg=0.0, subframes=1,
+    def __init__(self, method="SQUAD", timing="KEYED", tolerance_deg=options.TOLERANCE.default, subframes=1,
                  location_interpolation="SMOOTH", ease_in=0.0, ease_out=0.0,
                  location_tolerance=0.001, clamp=False):
         self.method, self.timing, self.clamp = method, timing, bool(clamp)

@@ -50,7 +50,7 @@ BAKE_SETTINGS = {
         name="Ease Out", default=0.0, subtype="FACTOR",
         description="Fraction of the flight spent slowing down (Constant Speed)")),
     "tolerance_deg": (bpy.props.FloatProperty, options.TOLERANCE, dict(
-        name="Tolerance (°)", default=0.0, precision=3,
+        name="Tolerance (°)", default=options.TOLERANCE.default, precision=3,
         description="In degrees. 0 keys every sample; above 0, write the fewest keys that keep "
                     f"Blender's own evaluation within this angle of the exact curve ({options.TOLERANCE.accepted})")),
     "location_tolerance": (bpy.props.FloatProperty, options.LOCATION_TOLERANCE, dict(

@@ -34,7 +34,7 @@ def baked_curves(obj, path="rotation_quaternion", n=4):
 @pytest.mark.parametrize("method", list(core.METHODS))
 def test_every_frame_matches_the_core(cam, method):
     flight = gimbal_dive()
-    assert run("bake", cam, method=method) == {"FINISHED"}
+    assert run("bake", cam, method=method, tolerance_deg=0.0) == {"FINISHED"}      # dense: a key per frame
     frames = np.arange(1, 98.0)
     exact = core.sample(flight.quaternions, flight.frames, frames, method)
     fcs = baked_curves(cam)
@@ -49,7 +49,7 @@ def test_every_frame_matches_the_core(cam, method):
 
 
 def test_subframes_for_motion_blur(cam):
-    run("bake", cam, subframes=4)
+    run("bake", cam, subframes=4, tolerance_deg=0.0)                 # dense: a key per sample
     fc = baked_curves(cam)[0]
     assert len(fc.keyframe_points) == 96 * 4 + 1
     assert fc.keyframe_points[1].co[0] == pytest.approx(1.25)

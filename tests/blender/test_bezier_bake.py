@@ -63,7 +63,7 @@ def slopes_at_keys(fc, e=0.02):
 
 @pytest.mark.parametrize("method", list(core.METHODS))
 def test_dense_bake_is_exact_between_frames(cam, method):
-    assert run("bake", cam, method=method) == {"FINISHED"}
+    assert run("bake", cam, method=method, tolerance_deg=0.0) == {"FINISHED"}
     f_err, d_err = errors_deg(cam, method)
     assert f_err < 0.01 and d_err < 0.01
     frames, _ = poses(cam)
@@ -83,7 +83,7 @@ def test_dense_bake_is_exact_between_frames(cam, method):
 def test_dense_linear_keys_would_miss_between_frames(cam):
     # Sanity of the measure: the same keys as LINEAR (what the bake wrote before) are off
     # by more than the 0.01° target between frames on this fast flight.
-    run("bake", cam)
+    run("bake", cam, tolerance_deg=0.0)
     fcs = curves(cam)
     for fc in fcs.values():
         for kp in fc.keyframe_points:

@@ -55,7 +55,9 @@ def test_camera_without_keys(registered):
     props = tab.props()
     assert {"method", "timing", "subframes", "tolerance_deg", "location_interpolation"} <= set(props)
     assert "°" in props["tolerance_deg"].text
-    assert "location_tolerance" not in props and "ease_in" not in props     # only when they apply
+    assert "ease_in" not in props                                           # only when it applies
+    # the default Tolerance is above 0 (a sparse bake), so its Location Tolerance is shown
+    assert props["tolerance_deg"].value == pytest.approx(0.01) and "location_tolerance" in props
 
 
 def test_key_poses_listed_with_frames_and_locations(registered):
@@ -82,6 +84,9 @@ def test_key_poses_listed_with_frames_and_locations(registered):
     cam.qflight.timing, cam.qflight.tolerance_deg = "CONSTANT_SPEED", 0.5
     props = draw(cam).props()
     assert {"ease_in", "ease_out", "location_tolerance"} <= set(props)
+    # ... and Tolerance 0 (a key every sample) has no location tolerance to show
+    cam.qflight.tolerance_deg = 0.0
+    assert "location_tolerance" not in draw(cam).props()
 
 
 def test_baked_shows_the_keys_written_and_restore(registered):

@@ -4,7 +4,7 @@
 import bpy
 from mathutils import Quaternion
 
-from addon.blender import compare
+from addon.blender import compare, fcurves
 from flight_scene import run
 from fidelity_oracle import angle_deg, refused, world
 from fidelity_scenes import euler_keyed
@@ -84,3 +84,18 @@ def test_library_override_is_refused(registered, tmp_path):
     for op in ("capture_keys", "bake", "compare"):
         refused(override, op, "'Lib' is a library override and cannot be edited: make it local first")
     assert len(override.qflight.keys) == 0
+
+
+def test_slerp_and_squad_twins_key_every_sample_whatever_the_bake_default(registered):
+    # The bake's default is sparse (Tolerance above 0); Compare's twins stay dense at the
+    # measuring resolution, so the figures are measured on their exact curves.
+    obj = euler_keyed()
+    assert obj.qflight.tolerance_deg > 0
+    twins = compared(obj, subframes=2)
+    frames = [k.frame for k in obj.qflight.keys]
+    want = [frames[0] + i / 2 for i in range(int(round((frames[-1] - frames[0]) * 2)) + 1)]
+    for kind in ("SLERP", "SQUAD"):
+        curves = [fc for fc in fcurves.object_fcurves(twins[kind]) if fc.data_path == "rotation_quaternion"]
+        assert len(curves) == 4
+        for fc in curves:
+            assert [kp.co[0] for kp in fc.keyframe_points] == want
