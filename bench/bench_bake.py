@@ -93,7 +93,7 @@ def main():
         kq = np.array([tuple(p.rotation) for p in s.keys])
         kl = np.array([tuple(p.location) for p in s.keys])
         t = core.sample_grid(kf, 1)
-        dense = BakeRequest(method="SQUAD")
+        dense = BakeRequest(method="SQUAD", tolerance_deg=0.0)
         plan = br.plan_keys(kq, kf, t, dense)
 
         bare_obj = bpy.data.objects.new("Bare", None)
