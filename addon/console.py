@@ -18,14 +18,18 @@ import tempfile
 
 __all__ = ["blender_reports", "sort_lines"]
 
-_LIBC = ctypes.CDLL(None)
+try:
+    _LIBC = ctypes.CDLL(None)                  # the process's own C library (POSIX dlopen(NULL))
+except (OSError, TypeError):                   # Windows has no such handle: Python's flush only
+    _LIBC = None
 
 
 def _flush_all():
     sys.stdout.flush()
     sys.stderr.flush()
-    with contextlib.suppress(Exception):
-        _LIBC.fflush(None)                     # C stdio buffers (Blender's printf)
+    if _LIBC is not None:
+        with contextlib.suppress(AttributeError, OSError):
+            _LIBC.fflush(None)                 # C stdio buffers (Blender's printf)
 
 
 def sort_lines(text):
