@@ -5,6 +5,8 @@ world matrices after parents, constraints, drivers and NLA, and the values of ea
 object's own rotation channel (what its Euler gimbal or its quaternion curves do).
 """
 
+from contextlib import contextmanager
+
 import bpy
 import numpy as np
 
@@ -12,6 +14,27 @@ from .. import core
 from .fcurves import rotation_channel
 
 __all__ = ["evaluated_rotations", "evaluated_matrices", "evaluated_values"]
+
+
+@contextmanager
+def _stepping(times):
+    """An iterator that sets the scene to each of ``times`` in turn (fractional and negative
+    frames via ``frame_set(frame, subframe=)``) and yields its index; the scene's frame
+    and subframe are put back when the block ends, also on error."""
+    t = np.asarray(times, dtype=np.float64)
+    whole = np.floor(t)
+    frames, subs = whole.astype(int).tolist(), (t - whole).tolist()
+    scene = bpy.context.scene
+    keep = scene.frame_current, scene.frame_subframe
+
+    def steps():
+        for i, (f, sub) in enumerate(zip(frames, subs)):
+            scene.frame_set(f, subframe=sub)
+            yield i
+    try:
+        yield steps()
+    finally:
+        scene.frame_set(keep[0], subframe=keep[1])
 
 
 def evaluated_rotations(objects, times):
@@ -33,18 +56,11 @@ def evaluated_rotations(objects, times):
     channel ``path`` ('rotation_euler', 'rotation_quaternion' or 'rotation_axis_angle')
     """
     t = np.asarray(times, dtype=np.float64)
-    whole = np.floor(t)
-    frames, subs = whole.astype(int).tolist(), (t - whole).tolist()
     paths = [rotation_channel(o)[0] for o in objects]
     reader = _Bulk(objects, paths, len(t)) if _Bulk.shared(objects) else _OneByOne(objects, paths, len(t))
-    scene = bpy.context.scene
-    keep = scene.frame_current, scene.frame_subframe
-    try:
-        for i, (f, s) in enumerate(zip(frames, subs)):
-            scene.frame_set(f, subframe=s)
+    with _stepping(t) as steps:
+        for i in steps:
             reader.read(i)
-    finally:
-        scene.frame_set(keep[0], subframe=keep[1])
     mats, chans = reader.result()                                   # (m, n, 4, 4), path -> (m, n, L)
     rot = mats[:, :, :3, :3]
     rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)          # columns: M = R S
@@ -118,14 +134,8 @@ def evaluated_matrices(obj, times, attr="matrix_world"):
 def evaluated_values(obj, times, attr, shape):
     """The evaluated property ``attr`` (of ``shape``) of ``obj`` at each time: array (n, *shape)."""
     t = np.asarray(times, dtype=np.float64)
-    whole = np.floor(t)
     out = np.empty((len(t), *shape))
-    scene = bpy.context.scene
-    keep = scene.frame_current, scene.frame_subframe
-    try:
-        for i, (f, s) in enumerate(zip(whole.astype(int).tolist(), (t - whole).tolist())):
-            scene.frame_set(f, subframe=s)
+    with _stepping(t) as steps:
+        for i in steps:
             out[i] = getattr(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()), attr)
-    finally:
-        scene.frame_set(keep[0], subframe=keep[1])
     return out

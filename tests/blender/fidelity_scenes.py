@@ -282,7 +282,9 @@ def case_slotted(tmp):
     return Case(obj, others=[other])
 
 
-def case_linked(tmp):
+def linked_object(tmp):
+    """An Euler-keyed object 'Lib' written to a library .blend in ``tmp`` and linked back
+    into an empty file (with its action)."""
     src = euler_keyed("Lib")
     path = str(tmp / "lib.blend")
     bpy.data.libraries.write(path, {src, src.animation_data.action})
@@ -291,6 +293,11 @@ def case_linked(tmp):
         dst.objects = ["Lib"]
     obj = bpy.data.objects["Lib"]
     bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def case_linked(tmp):
+    obj = linked_object(tmp)
     return Case(obj, capture_refuse="'Lib' is linked from a library and cannot be edited: make it local first")
 
 

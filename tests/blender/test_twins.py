@@ -7,7 +7,7 @@ from mathutils import Quaternion
 from addon.blender import compare, fcurves
 from flight_scene import run
 from fidelity_oracle import angle_deg, refused, world
-from fidelity_scenes import euler_keyed
+from fidelity_scenes import euler_keyed, linked_object
 
 
 def compared(obj, **kw):
@@ -71,14 +71,7 @@ def test_compare_a_baked_object_copies_its_original(registered):
 
 
 def test_library_override_is_refused(registered, tmp_path):
-    src = euler_keyed("Lib")
-    path = str(tmp_path / "lib.blend")
-    bpy.data.libraries.write(path, {src, src.animation_data.action})
-    bpy.ops.wm.read_homefile(use_empty=True)
-    with bpy.data.libraries.load(path, link=True) as (_, dst):
-        dst.objects = ["Lib"]
-    linked = bpy.data.objects["Lib"]
-    bpy.context.scene.collection.objects.link(linked)
+    linked = linked_object(tmp_path)
     override = linked.override_create(remap_local_usages=True)
     assert override.override_library is not None
     for op in ("capture_keys", "bake", "compare"):
