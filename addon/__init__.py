@@ -8,10 +8,10 @@ __all__ = ["register", "unregister"]
 
 
 def register():
-    from .blender import registration
+    from .ui import registration
     registration.register()
 
 
 def unregister():
-    from .blender import registration
+    from .ui import registration
     registration.unregister()

@@ -31,9 +31,11 @@ import addon  # noqa: E402
 from addon import core  # noqa: E402
 from addon.core.paths import key_velocities  # noqa: E402
 from addon.core.bezier_fit import fit_keys  # noqa: E402
-from addon.blender import fcurves  # noqa: E402
-from addon.blender import bake_rotation as br  # noqa: E402
-from addon.blender.flight import BakeRequest  # noqa: E402
+
+from addon.blender.bake import rotation_keys as br
+from addon.operation_options import BakeOptions as BakeRequest
+from addon.blender.animation import keyframes
+from addon.blender.animation.target import Target  # noqa: E402
 
 FRAMES, POSES, REPEATS = 10_000, 50, 5
 
@@ -71,8 +73,8 @@ def scene():
     locs = np.cumsum(rng.uniform(-2, 2, (POSES, 3)), axis=0)
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     bpy.context.scene.collection.objects.link(cam)
-    fcurves.key_property(cam, "rotation_euler", frames, euler)
-    fcurves.key_property(cam, "location", frames, locs)
+    keyframes.key_property(cam, "rotation_euler", frames, euler)
+    keyframes.key_property(cam, "location", frames, locs)
     bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, FRAMES + 1
     return cam
 
@@ -111,18 +113,18 @@ def main():
         def bare(mode):
             """The same keys as the bake writes, written bare: rotation every sample,
             location at the key poses (Bezier handles for SMOOTH, LINEAR otherwise)."""
-            fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned)
+            keyframes.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned)
             if mode == "SMOOTH":
-                fcurves.write_bezier_channels(bare_obj, "location", kf, kl, vel)
+                keyframes.write_bezier_channels(bare_obj, "location", kf, kl, vel)
             else:
-                fcurves.write_channels(bare_obj, "location", kf, kl)
+                keyframes.write_channels(bare_obj, "location", kf, kl)
         t_bare = {m: median(lambda m=m: bare(m), setup=fresh_action) for m in ("SMOOTH", "LINEAR")}
         t_bare_rot, t_keying, r_keying = paired(
-            lambda: fcurves.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned),
-            lambda: br.write_keys(bare_obj, br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
+            lambda: keyframes.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned),
+            lambda: br.write_keys(Target(bare_obj), br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
         tc, qc = br.check_values(kq, kf, t, dense)
-        br.write_keys(bare_obj, plan)
-        t_measure = median(lambda: br.measure_error_deg(bare_obj, tc, qc))
+        br.write_keys(Target(bare_obj), plan)
+        t_measure = median(lambda: br.measure_error_deg(Target(bare_obj), tc, qc))
         t_measure_check = median(lambda: br.check_values(kq, kf, t, dense))
         fits = {}
         for tol in (0.01, 0.05):
@@ -133,7 +135,7 @@ def main():
         t_bake = {m: median(lambda m=m: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
                                             location_interpolation=m)) for m in ("SMOOTH", "LINEAR")}
         # the whole bake and its measuring part, timed alternately (their ratio is robust)
-        t_meas_p, t_bake_p, _ = paired(lambda: br.measure_error_deg(bare_obj, tc, qc),
+        t_meas_p, t_bake_p, _ = paired(lambda: br.measure_error_deg(Target(bare_obj), tc, qc),
                                        lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
         keys = s.last_keys
 

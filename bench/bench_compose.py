@@ -17,10 +17,11 @@ import bpy
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import addon  # noqa: E402
-from addon.blender import compare  # noqa: E402
-from addon.blender.operators.render import clip_labels  # noqa: E402
-from addon.render import clip  # noqa: E402
+
+from addon.blender.output.report_inputs import clip_labels
+from addon.blender.output import clip
 from addon.samples.scenes import build_sample  # noqa: E402
+from addon.blender.compare import twins as twin_lib
 
 FRAMES = (1, 49)
 
@@ -33,7 +34,7 @@ def main():
         scene, cam = build_sample("gimbal_dive", bpy.context.scene)
         with bpy.context.temp_override(active_object=cam, object=cam):
             bpy.ops.qflight.compare("EXEC_DEFAULT")
-        twins = compare.twins_of(cam.name)
+        twins = twin_lib.twins_of(cam.name)
         req = clip.ClipRequest(os.path.join(out, "raw.mp4"), *FRAMES, keep_panels=True)
         scenes = clip.prepare_panels(scene, twins, req)
         t0 = time.perf_counter()

@@ -19,8 +19,12 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import addon  # noqa: E402
 from addon import core  # noqa: E402
-from addon.blender import compare  # noqa: E402
+
 from addon.core.metrics import flight_metrics, key_probe_times  # noqa: E402
+from addon.blender.compare import measure as compare_measure
+from addon.blender.compare import build as compare_build
+from addon.operation_options import CompareOptions
+from addon.blender.animation.target import Target  # noqa: E402
 from bench_bake import FRAMES, op, scene  # noqa: E402
 
 
@@ -36,13 +40,13 @@ def main():
     try:
         cam = scene()
         op("capture_keys", cam)
-        req = compare.CompareRequest(subframes=1)
-        twins = compare.build_twins(cam, req)
+        req = CompareOptions(subframes=1)
+        twins = compare_build.build_twins(Target(cam), req)
         kf = np.array(sorted(p.frame for p in cam.qflight.keys))
         t = core.sample_grid(kf, req.subframes)
         probes = key_probe_times(kf)
         all_t = np.concatenate([t, probes.ravel()])
-        ev = compare.evaluate_twins(twins, all_t)
+        ev = compare_measure.evaluate_twins(twins, all_t)
         n = len(t)
         bare, comp, totals = [], [], []
         for _ in range(5):
@@ -54,7 +58,7 @@ def main():
                 flight_metrics(q[:n], t, kf, ref, req.euler_order, req.margin_deg, None if e is None else e[:n],
                                None if r is None else r[:n], key_probes=q[n:].reshape(probes.shape + (4,)))
             t2 = time.perf_counter()
-            compare.measure_twins(twins, kf, req)
+            compare_measure.measure_twins(twins, kf, req)
             t3 = time.perf_counter()
             bare.append(t1 - t0)
             comp.append(t2 - t1)

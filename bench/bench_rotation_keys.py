@@ -26,8 +26,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path[:0] = [os.path.join(HERE, ".."), HERE]
 import addon  # noqa: E402
 from addon import core  # noqa: E402
-from addon.blender import fcurves  # noqa: E402
+
 from addon.core.sparse import reduce_keys, rotation_span_errors  # noqa: E402
+from addon.blender.animation import actions
+from addon.blender.animation import keyframes
 from rotation_flights import FLIGHTS  # noqa: E402
 
 CHECK = 8
@@ -44,13 +46,13 @@ def camera(frames, quats):
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     bpy.context.scene.collection.objects.link(cam)
     cam.rotation_mode = "QUATERNION"
-    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    keyframes.key_property(cam, "rotation_quaternion", frames, quats)
     op("capture_keys", cam)
     return cam
 
 
 def rotation_curves(obj):
-    return {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
+    return {fc.array_index: fc for fc in actions.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
 
 
 def error_deg(obj, tc, exact):
@@ -70,7 +72,7 @@ def decimate(obj, margin):
     old = area.type
     obj.select_set(True)
     ctx.view_layer.objects.active = obj
-    for fc in fcurves.object_fcurves(obj):
+    for fc in actions.object_fcurves(obj):
         fc.select = fc.data_path == "rotation_quaternion"
         fc.hide = fc.data_path != "rotation_quaternion"
     try:
@@ -108,7 +110,7 @@ def linear_sparse(cam, frames, quats, tol, tc, exact):
     t0 = time.perf_counter()
     keep = reduce_keys(len(tc), rotation_span_errors(tc, exact), 0.98 * tol - 1e-5, np.searchsorted(tc, frames))
     seconds = time.perf_counter() - t0
-    fcurves.write_channels(cam, "rotation_quaternion", tc[keep], exact[keep])
+    keyframes.write_channels(cam, "rotation_quaternion", tc[keep], exact[keep])
     return len(keep), error_deg(cam, tc, exact), seconds
 
 

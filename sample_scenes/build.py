@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import bpy  # noqa: E402
 
 import addon  # noqa: E402
-from addon.commands import save_blend  # noqa: E402
+from addon.cli.session import save_blend
 from addon.samples.flights import FLIGHTS  # noqa: E402
 from addon.samples.scenes import build_sample  # noqa: E402
 

@@ -10,8 +10,7 @@ from .rotation import (rotate, to_matrix, from_matrix, from_axis_angle, to_axis_
                        angle_between, make_continuous, look_at)
 from .euler import ORDERS, from_euler, to_euler
 from .slerp import slerp
-from .squad import squad
-from .sampling import METHODS, sample
+from .sampling import METHODS, sample, squad
 from .grid import sample_grid
 from .derivatives import derivative, angular_velocity
 

@@ -33,7 +33,8 @@ import numpy as np
 from ._tracks import great_circle
 from ._checks import as_times
 from .algebra import hamilton
-from .sampling import prepare_keys
+from .sampling import prepare_keys, sample
+from .squad import squad_controls
 
 __all__ = ["derivative", "sample_with_derivative", "angular_velocity", "SIDES"]
 
@@ -85,7 +86,6 @@ def _outer_weights(x, theta, sin_t, cos_t):
 
 def _squad_du(q, kt, t, seg, clamp):
     """SQUAD and its u-derivative at ``t`` (segments ``seg``), component-major (4, n)."""
-    from .squad import squad_controls
 
     a, b = squad_controls(q, kt, clamp)
     p1, th1 = great_circle(q[:-1], q[1:])
@@ -175,8 +175,6 @@ def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="
     -------
     ndarray, shape times.shape + (3,)
     """
-    from .sampling import sample
-
     dq = derivative(keys, key_times, times, method, clamp, side)
     q = sample(keys, key_times, times, method, clamp)
     conj = q * np.array([1.0, -1.0, -1.0, -1.0])

@@ -5,8 +5,9 @@ import numpy as np
 from ._checks import as_unit_quaternions, as_key_times, as_times
 from ._tracks import great_circle, segment_of, run_slerp, run_squad
 from .rotation import make_continuous
+from .squad import squad_controls
 
-__all__ = ["METHODS", "sample", "prepare_keys"]
+__all__ = ["METHODS", "sample", "prepare_keys", "squad"]
 
 # Method name -> the fewest keys it needs. A single key is a constant hold for every
 # method, so each needs one; the table is where a method needing more would say so.
@@ -90,7 +91,6 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
     if method == "SLERP":
         run_slerp(out, t, seg, kt[:-1], 0.5 * theta / h, q0T, pT)
     else:
-        from .squad import squad_controls
         a, b = squad_controls(q, kt, clamp)
         ap, theta2 = great_circle(a, b)
         run_squad(out, t, seg, kt[:-1], 1.0 / h, 0.5 * theta, q0T, pT,
@@ -98,3 +98,24 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
     # The last key exactly, rather than the end of the last segment up to rounding.
     out[:, t >= kt[-1]] = q[-1][:, None]
     return out.T.reshape(shape + (4,))
+
+
+def squad(keys, key_times, times, clamp=False):
+    """SQUAD through ``keys`` at ``key_times``, evaluated at ``times``.
+
+    Equivalent to ``sample(keys, key_times, times, 'SQUAD', clamp=clamp)``; see :func:`sample` for
+    the validation rules and the module docstring for the tangent formula.
+
+    Parameters
+    ----------
+    keys : array_like, shape (K, 4)
+    key_times : array_like, shape (K,), strictly increasing, in frames
+    times : array_like, shape (n,) or any shape
+    clamp : bool, default False
+        Shoemake's SQUAD (False) or the overshoot limits of the module docstring.
+
+    Returns
+    -------
+    ndarray, shape times.shape + (4,), unit, sign-continuous
+    """
+    return sample(keys, key_times, times, "SQUAD", clamp=clamp)

@@ -49,7 +49,7 @@ import numpy as np
 
 from .algebra import exp, multiply, conjugate
 
-__all__ = ["squad", "squad_controls", "knot_velocities"]
+__all__ = ["squad_controls", "knot_velocities"]
 
 
 def _log_vec(r):
@@ -114,25 +114,3 @@ def squad_controls(keys, key_times, clamp=False):
     pure[:, 1:] = (L - omega[1:] * h) / 2
     b = multiply(keys[1:], exp(pure))
     return a, b
-
-
-def squad(keys, key_times, times, clamp=False):
-    """SQUAD through ``keys`` at ``key_times``, evaluated at ``times``.
-
-    Equivalent to ``sample(keys, key_times, times, 'SQUAD', clamp=clamp)``; see :func:`sample` for
-    the validation rules and the module docstring for the tangent formula.
-
-    Parameters
-    ----------
-    keys : array_like, shape (K, 4)
-    key_times : array_like, shape (K,), strictly increasing, in frames
-    times : array_like, shape (n,) or any shape
-    clamp : bool, default False
-        Shoemake's SQUAD (False) or the overshoot limits of the module docstring.
-
-    Returns
-    -------
-    ndarray, shape times.shape + (4,), unit, sign-continuous
-    """
-    from .sampling import sample
-    return sample(keys, key_times, times, "SQUAD", clamp=clamp)

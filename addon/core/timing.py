@@ -5,6 +5,7 @@ import numpy as np
 from ._checks import as_times
 from .sampling import prepare_keys, sample
 from .rotation import angle_between
+from .derivatives import derivative
 
 __all__ = ["TIMINGS", "ease_profile", "ease_speed", "constant_speed_times", "constant_speed_velocity",
            "passing_times"]
@@ -83,8 +84,6 @@ def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0
     curve_times : ndarray, shape (n,)
     dq_dt : ndarray, shape (n, 4), per output frame
     """
-    from .derivatives import derivative
-
     q, kt = prepare_keys(keys, key_times, method)
     frames = as_times(frames, "frames")
     curve_t = (constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp)

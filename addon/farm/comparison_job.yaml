@@ -1,7 +1,7 @@
 # Quaternion Flight: a comparison clip rendered on a farm (Open Job Description 2023-09).
 #
 # Make the prepared file and a filled-in copy of this job with the CLI:
-#     blender -b flight.blend --python addon/cli.py -- render --output shots/clip.mp4 \
+#     blender -b flight.blend --python addon/cli/__main__.py -- render --output shots/clip.mp4 \
 #         --prepare farm.blend --job farm_job.yaml
 # then check and run it locally (pip install openjd-cli), or submit it to a farm that
 # speaks Open Job Description (AWS Deadline Cloud: deadline bundle submit):
@@ -12,7 +12,7 @@
 # the workers need no Quaternion Flight. Compose needs Quaternion Flight enabled in the
 # worker's Blender (installed as an extension); it lays the panels out and encodes the MP4.
 # The panel images go to <Output without .mp4>_panels/<panel>/f_####.png, beside the
-# clip (the folder addon.render.clip.panel_dir names).
+# clip (the folder addon.blender.output.clip.panel_dir names).
 specificationVersion: 'jobtemplate-2023-09'
 name: 'Quaternion Flight comparison clip'
 description: >-

@@ -1,30 +1,41 @@
-"""Numpy canvases to PNG through Blender's image API (no other dependency)."""
+"""Numpy canvases to PNG files, written by this module (zlib; no bpy, no other dependency)."""
 
 import struct
+import zlib
 
-import bpy
+import numpy as np
 
 from .. import files
 
-__all__ = ["save_png", "png_size"]
+__all__ = ["save_png", "png_size", "png_bytes"]
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
+def _chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+
+def png_bytes(canvas):
+    """An 8-bit RGBA PNG (bytes) of ``canvas`` (an ``addon.render.raster.Canvas``, top row first;
+    values clipped to 0..1 and rounded as Blender's sRGB byte buffer does)."""
+    rgba = np.clip(np.asarray(canvas.pixels, dtype=np.float64), 0.0, 1.0)
+    h, w = rgba.shape[:2]
+    raw = np.empty((h, 1 + 4 * w), dtype=np.uint8)
+    raw[:, 0] = 0                                          # filter type None on every row
+    raw[:, 1:] = np.floor(rgba * 255.0 + 0.5).astype(np.uint8).reshape(h, 4 * w)
+    header = struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)
+    return (_PNG_SIGNATURE + _chunk(b"IHDR", header) + _chunk(b"IDAT", zlib.compress(raw.tobytes(), 6))
+            + _chunk(b"IEND", b""))
+
+
 def save_png(canvas, path):
-    """Write ``canvas`` (an ``addon.render.raster.Canvas``) to ``path`` as an 8-bit RGBA PNG,
-    atomically (:func:`addon.files.atomic_path`); a folder at ``path`` is refused."""
+    """Write ``canvas`` to ``path`` as an 8-bit RGBA PNG, atomically (:func:`addon.files.atomic_path`);
+    a folder at ``path`` is refused."""
     path = files.check_output(path, "the image", (".png",))
-    img = bpy.data.images.new("qflight_plot", canvas.width, canvas.height, alpha=True)
-    try:
-        img.colorspace_settings.name = "sRGB"
-        img.pixels.foreach_set(canvas.blender_pixels())
-        with files.atomic_path(path) as tmp:
-            img.filepath_raw = tmp
-            img.file_format = "PNG"
-            img.save()
-    finally:
-        bpy.data.images.remove(img)
+    data = png_bytes(canvas)
+    with files.atomic_open(path, "wb") as f:
+        f.write(data)
     return path
 
 

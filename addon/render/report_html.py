@@ -125,7 +125,7 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, tit
 
     Parameters
     ----------
-    doc : dict, the comparison record (``addon.blender.report.comparison_document``)
+    doc : dict, the comparison record (``addon.blender.output.metrics_files.comparison_document``)
     clip_path : str or None, the MP4 (copied into ``folder``, so the report travels as one piece)
     plot_paths : PNG pictures, shown with captions (``<base>_speed/roll/trace.png``)
     key_poses : dict ``{"mode": rotation mode, "rows": [(frame, (x, y, z), values), ...]}``, the

@@ -7,9 +7,10 @@ import math
 import bpy
 import numpy as np
 
-from ..blender import fcurves
-from ..blender.keys import capture
-from ..blender.native import euler_keys
+from ..blender.animation.keyframes import key_property
+from ..blender.animation.target import Target
+from ..blender.compare.native import euler_keys
+from ..blender.poses.capture import capture
 from .flights import FLIGHTS
 
 __all__ = ["build_sample", "build_environment"]
@@ -96,11 +97,11 @@ def build_sample(name, scene=None):
     scene.camera = cam
     cam.rotation_mode = flight.key_mode
     if flight.key_mode == "QUATERNION":
-        fcurves.key_property(cam, "rotation_quaternion", flight.frames, flight.raw_quaternions)
+        key_property(cam, "rotation_quaternion", flight.frames, flight.raw_quaternions)
     else:
-        fcurves.key_property(cam, "rotation_euler", flight.frames,
+        key_property(cam, "rotation_euler", flight.frames,
                              euler_keys(flight.quaternions, flight.key_mode))
-    fcurves.key_property(cam, "location", flight.frames, flight.locations)
+    key_property(cam, "location", flight.frames, flight.locations)
     # Capture reads what the depsgraph evaluates, which is the window's scene's: show the
     # sample's scene for the call (a new scene is in no depsgraph until it is shown).
     window = bpy.context.window
@@ -108,7 +109,7 @@ def build_sample(name, scene=None):
     if window is not None and shown != scene:
         window.scene = scene
     try:
-        capture(cam)
+        capture(Target(cam))
     finally:
         if window is not None and shown != scene:
             window.scene = shown

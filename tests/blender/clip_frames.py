@@ -6,7 +6,7 @@ import tempfile
 import bpy
 import numpy as np
 
-from addon.render.vse import set_png, strips_of
+from addon.blender.output.vse import set_png, strips_of
 
 
 def clip_frame(path, frame):

@@ -28,7 +28,7 @@ def run_cli(args, user, timeout=600):
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(user))
     if bpy.app.binary_path:
         cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
-               "--python", os.path.join(ROOT, "addon", "cli.py"), "--", *args]
+               "--python", os.path.join(ROOT, "addon", "cli", "__main__.py"), "--", *args]
     else:
         cmd = [sys.executable, "-m", "addon.cli", *args]
     return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, timeout=timeout)

@@ -8,7 +8,7 @@ import bpy
 import pytest
 from mathutils import Euler, Quaternion
 
-from addon.blender import fcurves
+from addon.blender.animation import actions
 from flight_scene import curve_snapshot, run
 
 
@@ -76,11 +76,11 @@ def state(obj):
     data = obj.data
     if data is not None and data.animation_data is not None:      # a camera's lens, shift, ... keys
         out.update(data_action=data.animation_data.action.name if data.animation_data.action else None,
-                   data_curves=curve_snapshot(fcurves.object_fcurves(data)))
+                   data_curves=curve_snapshot(actions.object_fcurves(data)))
     if ad is not None:
-        out.update(action=ad.action.name if ad.action else None, slot=fcurves.slot_identifier(obj),
+        out.update(action=ad.action.name if ad.action else None, slot=actions.slot_identifier(obj),
                    blend=(ad.action_blend_type, ad.action_influence),
-                   curves=curve_snapshot(fcurves.object_fcurves(obj)),
+                   curves=curve_snapshot(actions.object_fcurves(obj)),
                    drivers=[(d.data_path, d.array_index, d.driver.expression) for d in ad.drivers],
                    nla=[(t.name, [(s.name, s.action.name) for s in t.strips]) for t in ad.nla_tracks])
     return out

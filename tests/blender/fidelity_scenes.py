@@ -10,7 +10,7 @@ import math
 import bpy
 from mathutils import Euler, Quaternion
 
-from addon.blender import fcurves
+from addon.blender.animation import actions
 
 SLOTTED = bpy.app.version >= (4, 4, 0)
 KEYS = (1.0, 12.0, 25.0, 40.0)
@@ -59,7 +59,7 @@ class Case:
         # compare_refuse: Compare's refusal; sheared: a non-uniform parent scale shears the
         # object as it turns, so its world scale is compared at the key times only
         self.compare_refuse, self.sheared, self.add_refused = compare_refuse, sheared, add_refused
-        self.key_times = sorted({kp.co[0] for fc in fcurves.object_fcurves(obj) for kp in fc.keyframe_points}) \
+        self.key_times = sorted({kp.co[0] for fc in actions.object_fcurves(obj) for kp in fc.keyframe_points}) \
             if capture_refuse is None else list(KEYS)
 
 

@@ -180,8 +180,8 @@ def case_modifier(kind, path="rotation_euler", index=1):
         if path == "location":
             for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
                 key(obj, "location", f, x, 0)
-        from addon.blender import fcurves
-        fc = next(c for c in fcurves.object_fcurves(obj) if c.data_path == path and c.array_index == index)
+        from addon.blender.animation import actions
+        fc = next(c for c in actions.object_fcurves(obj) if c.data_path == path and c.array_index == index)
         mod = fc.modifiers.new(kind)
         if kind == "NOISE":
             mod.strength, mod.scale = 0.5, 3.0
@@ -198,8 +198,8 @@ def case_extrapolation(kind, path="rotation_euler"):
         if path == "location":
             for f, x in zip(KEYS, (0.0, 2.0, -1.0, 3.0)):
                 key(obj, "location", f, x, 0)
-        from addon.blender import fcurves
-        for fc in fcurves.object_fcurves(obj):
+        from addon.blender.animation import actions
+        for fc in actions.object_fcurves(obj):
             if fc.data_path == path:
                 fc.extrapolation = kind
         names = ("location[0] extrapolates" if path == "location" else
@@ -211,8 +211,8 @@ def case_extrapolation(kind, path="rotation_euler"):
 
 def case_constant(tmp):
     obj = euler_keyed()
-    from addon.blender import fcurves
-    for fc in fcurves.object_fcurves(obj):
+    from addon.blender.animation import actions
+    for fc in actions.object_fcurves(obj):
         for kp in fc.keyframe_points:
             kp.interpolation = "CONSTANT"
     return Case(obj)
@@ -360,8 +360,8 @@ def _transform_var(mode):
 
 def case_muted_curve(tmp):
     obj = euler_keyed()
-    from addon.blender import fcurves
-    next(c for c in fcurves.object_fcurves(obj) if c.data_path == "rotation_euler" and c.array_index == 1).mute = True
+    from addon.blender.animation import actions
+    next(c for c in actions.object_fcurves(obj) if c.data_path == "rotation_euler" and c.array_index == 1).mute = True
     return Case(obj)
 
 

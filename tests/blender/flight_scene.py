@@ -4,7 +4,7 @@ import bpy
 import numpy as np
 
 from addon import core
-from addon.blender import fcurves
+from addon.blender.animation import keyframes
 from addon.samples.flights import gimbal_dive
 
 
@@ -20,10 +20,10 @@ def keyed_camera(name="Cam", mode="XYZ", flight=None):
         axis, angle = core.to_axis_angle(flight.quaternions)
         path, values = "rotation_axis_angle", np.column_stack([angle, axis])
     else:
-        from addon.blender.native import euler_keys
+        from addon.blender.compare.native import euler_keys
         path, values = "rotation_euler", euler_keys(flight.quaternions, mode)
-    fcurves.key_property(cam, path, flight.frames, values)
-    fcurves.key_property(cam, "location", flight.frames, flight.locations)
+    keyframes.key_property(cam, path, flight.frames, values)
+    keyframes.key_property(cam, "location", flight.frames, flight.locations)
     return cam
 
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from addon import core
-from addon.blender import fcurves
+from addon.blender.animation import actions
+from addon.blender.animation import keyframes
 from addon.core.paths import interpolate_locations
 from addon.samples.flights import gimbal_dive
 from flight_scene import curve_snapshot, evaluated_rotations, keyed_camera, run
@@ -26,7 +27,7 @@ def cam(registered):
 
 
 def baked_curves(obj, path="rotation_quaternion", n=4):
-    fcs = {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == path}
+    fcs = {fc.array_index: fc for fc in actions.object_fcurves(obj) if fc.data_path == path}
     assert sorted(fcs) == list(range(n))
     return fcs
 
@@ -63,7 +64,7 @@ def test_sparse_bake_error_measured_on_blenders_curves(registered, tol, capsys):
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     bpy.context.scene.collection.objects.link(cam)
     cam.rotation_mode = "QUATERNION"
-    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    keyframes.key_property(cam, "rotation_quaternion", frames, quats)
     run("capture_keys", cam)
     assert run("bake", cam, tolerance_deg=tol, subframes=2) == {"FINISHED"}
     t = np.arange(1, 150.01, 0.125)
@@ -120,19 +121,19 @@ def test_location_follows_the_key_locations(cam, mode):
 
 def test_original_kept_restore_exact_rebake_idempotent(cam):
     original = cam.animation_data.action
-    before = curve_snapshot(fcurves.object_fcurves(cam))
+    before = curve_snapshot(actions.object_fcurves(cam))
     run("bake", cam)
     flight_action = cam.animation_data.action
     assert flight_action != original and flight_action.name == "Cam Flight"
-    assert original.use_fake_user and curve_snapshot(fcurves.action_fcurves(
+    assert original.use_fake_user and curve_snapshot(actions.action_fcurves(
         original, cam.qflight.original_slot or None)) == before
-    first = curve_snapshot(fcurves.object_fcurves(cam))
+    first = curve_snapshot(actions.object_fcurves(cam))
     run("bake", cam)
-    assert curve_snapshot(fcurves.object_fcurves(cam)) == first           # same keys, no duplicates
-    assert len(fcurves.object_fcurves(cam)) == 7
+    assert curve_snapshot(actions.object_fcurves(cam)) == first           # same keys, no duplicates
+    assert len(actions.object_fcurves(cam)) == 7
     assert run("restore_keys", cam) == {"FINISHED"}
     assert cam.animation_data.action == original and cam.rotation_mode == "XYZ"
-    assert curve_snapshot(fcurves.object_fcurves(cam)) == before
+    assert curve_snapshot(actions.object_fcurves(cam)) == before
     assert not original.use_fake_user and "Cam Flight" not in bpy.data.actions
 
 
@@ -143,7 +144,7 @@ def test_other_channels_keep_animating(cam):
     cam.keyframe_insert("scale", frame=50)
     run("capture_keys", cam)
     run("bake", cam)
-    paths = {fc.data_path for fc in fcurves.object_fcurves(cam)}
+    paths = {fc.data_path for fc in actions.object_fcurves(cam)}
     assert paths == {"rotation_quaternion", "location", "scale"}
 
 
@@ -152,11 +153,11 @@ def test_shared_action_untouched(registered):
     b.animation_data.action = a.animation_data.action
     if hasattr(a.animation_data, "action_slot"):
         b.animation_data.action_slot = a.animation_data.action_slot
-    shared = curve_snapshot(fcurves.object_fcurves(b))
+    shared = curve_snapshot(actions.object_fcurves(b))
     run("capture_keys", a)
     run("bake", a)
     assert b.animation_data.action != a.animation_data.action
-    assert curve_snapshot(fcurves.object_fcurves(b)) == shared and b.rotation_mode == "XYZ"
+    assert curve_snapshot(actions.object_fcurves(b)) == shared and b.rotation_mode == "XYZ"
 
 
 def test_frame_and_selection_unchanged(cam):

@@ -4,7 +4,7 @@ import bpy
 import pytest
 
 from addon import core
-from addon.blender import fcurves
+from addon.blender.animation import actions
 from flight_scene import curve_snapshot, keyed_camera, run
 
 
@@ -18,7 +18,7 @@ def cam(registered):
 def state(obj):
     ad = obj.animation_data
     return (ad.action.name if ad and ad.action else None, obj.rotation_mode, obj.qflight.is_baked,
-            curve_snapshot(fcurves.object_fcurves(obj)), sorted(a.name for a in bpy.data.actions))
+            curve_snapshot(actions.object_fcurves(obj)), sorted(a.name for a in bpy.data.actions))
 
 
 def refused(obj, op, message, **kw):
@@ -49,7 +49,7 @@ def test_one_key_pose_is_held_and_said(registered, capfd):
         obj.qflight.keys.remove(1)
     assert run("bake", obj) == {"FINISHED"}
     assert "only one key pose (frame 1): the bake holds it" in capfd.readouterr().out
-    fcs = {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
+    fcs = {fc.array_index: fc for fc in actions.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
     held = [fcs[i].evaluate(40.0) for i in range(4)]
     assert core.angle_between(held, tuple(obj.qflight.keys[0].rotation)) < 1e-6
 
@@ -58,7 +58,7 @@ def test_two_poses_on_one_frame_are_merged_and_said(cam, capfd):
     cam.qflight.keys[2].frame = cam.qflight.keys[1].frame
     assert run("bake", cam) == {"FINISHED"}
     assert "merged key poses sharing frame 25 (the later one in the list is used)" in capfd.readouterr().out
-    fc = next(fc for fc in fcurves.object_fcurves(cam) if fc.data_path == "rotation_quaternion")
+    fc = next(fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_quaternion")
     assert fc.keyframe_points[0].co[0] == 1 and fc.keyframe_points[-1].co[0] == 97
 
 
@@ -73,7 +73,7 @@ def test_nan_or_zero_quaternion(cam, value, message):
 
 def test_zero_quaternion_in_the_animation_is_named(registered):
     obj = keyed_camera(mode="QUATERNION")
-    for fc in fcurves.object_fcurves(obj):
+    for fc in actions.object_fcurves(obj):
         if fc.data_path == "rotation_quaternion":
             fc.keyframe_points[1].co[1] = 0.0
             fc.update()

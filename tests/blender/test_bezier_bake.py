@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 
 from addon import core
-from addon.blender import fcurves
+from addon.blender.animation import actions
+from addon.blender.animation import keyframes
+from addon.blender.animation import curves as anim_curves
 from addon.core.timing import constant_speed_times
 from flight_scene import evaluated_rotations, keyed_camera, run
 
@@ -33,7 +35,7 @@ def poses(obj):
 
 
 def curves(obj):
-    return {fc.array_index: fc for fc in fcurves.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
+    return {fc.array_index: fc for fc in actions.object_fcurves(obj) if fc.data_path == "rotation_quaternion"}
 
 
 def held(obj, t):
@@ -146,7 +148,7 @@ def test_clamp_overshoot_follows_the_clamped_curve(registered):
     cam.rotation_mode = "QUATERNION"
     frames = np.array([1.0, 11.0, 21.0])
     quats = core.from_axis_angle([0, 0, 1], np.radians([0, 60, 10]))
-    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    keyframes.key_property(cam, "rotation_quaternion", frames, quats)
     run("capture_keys", cam)
     for clamp in (False, True):
         assert run("bake", cam, clamp=clamp, tolerance_deg=0.01) == {"FINISHED"}
@@ -178,7 +180,7 @@ def test_fractional_key_frames_and_subframes(registered):
     frames = np.array([1.0, 7.5, 12.004, 20.25, 31.0])
     quats = core.from_euler(np.radians([(80, 0, 0), (70, 20, 40), (72, 10, 70), (60, 0, 110), (75, -10, 150)]),
                             "XYZ")
-    fcurves.key_property(cam, "rotation_quaternion", frames, quats)
+    keyframes.key_property(cam, "rotation_quaternion", frames, quats)
     run("capture_keys", cam)
     for tol in (0.0, 0.01):
         run("bake", cam, subframes=2, tolerance_deg=tol)
@@ -195,10 +197,10 @@ def test_bulk_sampling_is_blenders_own_evaluation(cam, tol):
     run("bake", cam, tolerance_deg=tol)
     fcs = [curves(cam)[i] for i in range(4)]
     actions = len(bpy.data.actions)
-    t, values = fcurves.sample_curves(fcs, 8, 1.0, 97.0)
+    t, values = anim_curves.sample_curves(fcs, 8, 1.0, 97.0)
     assert len(t) == 96 * 8 + 1 and t[0] == 1.0 and t[-1] == 97.0
     direct = np.array([list(map(fc.evaluate, t.tolist())) for fc in fcs]).T
     assert np.array_equal(values, direct)
     assert len(bpy.data.actions) == actions                       # the scratch action is gone
     with pytest.raises(ValueError, match="power of two"):
-        fcurves.sample_curves(fcs, 6, 1.0, 97.0)
+        anim_curves.sample_curves(fcs, 6, 1.0, 97.0)

@@ -8,8 +8,8 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import compare
-from addon.render import clip
+from addon.blender.compare import twins as twin_lib
+from addon.blender.output import clip
 from addon.samples.scenes import build_sample
 from clip_frames import clip_frame
 from flight_scene import run
@@ -98,7 +98,7 @@ def test_cancel_restores_everything_and_writes_nothing(registered, tmp_path):
     before = settings(scene)
     req = clip.ClipRequest(str(tmp_path / "c.mp4"), *FRAMES, panel_width=PW, panel_height=PH)
     session = clip.Session(bpy.context)
-    steps = clip.render_steps(scene, compare.twins_of(cam.name), {k: k for k in compare.TWINS}, req)
+    steps = clip.render_steps(scene, twin_lib.twins_of(cam.name), {k: k for k in twin_lib.TWINS}, req)
     next(steps)
     next(steps)                                               # one chunk rendered
     steps.close()
@@ -114,7 +114,7 @@ def test_chunked_farm_render_then_compose_equals_one_shot(registered, tmp_path):
     # farm: save a file with one scene per panel, render chunks in fresh processes that
     # have no Quaternion Flight at all, then compose.
     farm = tmp_path / "farm.mp4"
-    twins = compare.twins_of(cam.name)
+    twins = twin_lib.twins_of(cam.name)
     req = clip.ClipRequest(str(farm), *FRAMES, panel_width=PW, panel_height=PH, keep_panels=True)
     clip.prepare_panels(scene, twins, req)
     blend = str(tmp_path / "farm.blend")
@@ -133,7 +133,7 @@ def test_chunked_farm_render_then_compose_equals_one_shot(registered, tmp_path):
                 cmd = [sys.executable, "-c", worker, blend, clip.PANEL_PREFIX + kind.title(), str(a), str(b)]
             proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
             assert proc.returncode == 0, proc.stderr[-2000:]
-    from addon.blender.operators.render import clip_labels
+    from addon.blender.output.report_inputs import clip_labels
     labels = clip_labels(cam)
     # Composing at another panel size than the panels were rendered at is refused, writing nothing.
     with pytest.raises(ValueError, match=f"was rendered at {PW}x{PH}, not the clip's {PW + 2}x{PH + 2}"):

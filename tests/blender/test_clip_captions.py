@@ -14,9 +14,10 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import compare
-from addon.render import captions, clip, layout
-from addon.render.vse import V5, add_text, set_png, strips_of
+from addon.blender.compare import twins as twin_lib
+from addon.blender.output import captions, clip
+from addon.render import layout
+from addon.blender.output.vse import V5, add_text, set_png, strips_of
 from addon.samples.scenes import build_sample
 from clip_frames import clip_frame
 from flight_scene import run
@@ -130,7 +131,7 @@ def test_pictures_uncovered_captions_below_separators_between(registered, tmp_pa
     assert render(cam, out, 36, 38, fps=24, keep_panels=True, show_speed=True) == {"FINISHED"}
     lay = clip.Layout(4, PW, PH, show_speed=True)
     f = clip_frame(str(out), 2)                                   # scene frame 37
-    for i, kind in enumerate(compare.TWINS):
+    for i, kind in enumerate(twin_lib.TWINS):
         img = bpy.data.images.load(clip.panel_file(str(out), kind, 37))
         px = np.empty(PW * PH * 4, dtype=np.float32)
         img.pixels.foreach_get(px)
@@ -171,7 +172,7 @@ def test_live_speed_readout_numbers_and_cursor(registered, tmp_path, monkeypatch
     out = tmp_path / "speed.mp4"
     first, last = 34, 40
     assert render(cam, out, first, last, fps=24, show_speed=True, panels={"EULER", "SQUAD"}) == {"FINISHED"}
-    twins = compare.twins_of(cam.name)
+    twins = twin_lib.twins_of(cam.name)
     shown = {}
     for kind in ("EULER", "SQUAD"):
         for j, f in enumerate(range(first, last + 1)):

@@ -9,24 +9,29 @@ import pytest
 from mathutils import Quaternion
 
 from addon import core
-from addon.blender import channels, compare, fcurves
-from addon.blender.gimbal import near_gimbal_lock
+from addon.blender.animation import actions
+from addon.blender.animation import keyframes
+from addon.blender.animation import curves as anim_curves
+from addon.blender.compare import twins as twin_lib
+from addon.blender.animation import twin_marks
+from addon.blender.compare.gimbal import near_gimbal_lock
 from addon.render.plots import COLORS
+from addon.blender.animation.target import Target
 from flight_scene import curve_snapshot, keyed_camera, run
 
 
 def compared(obj, **kw):
     run("capture_keys", obj)
     assert run("compare", obj, **kw) == {"FINISHED"}
-    return json.loads(obj.qflight.comparison), compare.twins_of(obj.name)
+    return json.loads(obj.qflight.comparison), twin_lib.twins_of(obj.name)
 
 
 def test_four_twins_share_one_location_path(registered):
     cam = keyed_camera(mode="QUATERNION")
     doc, twins = compared(cam)
     assert list(twins) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]
-    assert all(t.users_collection[0].name == compare.COLLECTION for t in twins.values())
-    paths = [curve_snapshot([fc for fc in fcurves.object_fcurves(t) if fc.data_path == "location"])
+    assert all(t.users_collection[0].name == twin_marks.COLLECTION for t in twins.values())
+    paths = [curve_snapshot([fc for fc in actions.object_fcurves(t) if fc.data_path == "location"])
              for t in twins.values()]
     assert all(p == paths[0] for p in paths)
     assert twins["EULER"].rotation_mode == "XYZ" and twins["SQUAD"].rotation_mode == "QUATERNION"
@@ -47,27 +52,27 @@ def test_euler_twin_is_what_blender_keying_writes(registered):
         prev = q.to_euler("ZXY", prev) if prev else q.to_euler("ZXY")
         ref.rotation_euler = prev
         ref.keyframe_insert("rotation_euler", frame=pose.frame)
-    twin_curves = [fc for fc in fcurves.object_fcurves(twins["EULER"]) if fc.data_path == "rotation_euler"]
-    ours, theirs = curve_snapshot(twin_curves), curve_snapshot(fcurves.object_fcurves(ref))
+    twin_curves = [fc for fc in actions.object_fcurves(twins["EULER"]) if fc.data_path == "rotation_euler"]
+    ours, theirs = curve_snapshot(twin_curves), curve_snapshot(actions.object_fcurves(ref))
     assert ours.keys() == theirs.keys()
     for key in ours:
         for a, b in zip(ours[key][:3], theirs[key][:3]):          # keys and both handles
             assert np.allclose(a, b, atol=2e-5)
         assert ours[key][3] == theirs[key][3] == ["BEZIER"] * len(cam.qflight.keys)
     t = np.linspace(1, 97, 200)
-    assert np.allclose(channels.evaluate_channel(twins["EULER"], "rotation_euler", 3, t),
-                       channels.evaluate_channel(ref, "rotation_euler", 3, t), atol=2e-5)
+    assert np.allclose(anim_curves.evaluate_channel(Target(twins["EULER"]), "rotation_euler", 3, t),
+                       anim_curves.evaluate_channel(Target(ref), "rotation_euler", 3, t), atol=2e-5)
 
 
 def test_euler_twin_keeps_the_users_own_euler_curves(registered):
     cam = keyed_camera(mode="XYZ")
-    fc = next(f for f in fcurves.object_fcurves(cam) if f.data_path == "rotation_euler")
+    fc = next(f for f in actions.object_fcurves(cam) if f.data_path == "rotation_euler")
     fc.keyframe_points[2].handle_left_type = "FREE"                  # a hand-edited handle
     fc.keyframe_points[2].handle_left = (45.0, 3.0)
     fc.update()
-    own = curve_snapshot([f for f in fcurves.object_fcurves(cam) if f.data_path == "rotation_euler"])
+    own = curve_snapshot([f for f in actions.object_fcurves(cam) if f.data_path == "rotation_euler"])
     _, twins = compared(cam)
-    assert curve_snapshot([f for f in fcurves.object_fcurves(twins["EULER"])
+    assert curve_snapshot([f for f in actions.object_fcurves(twins["EULER"])
                            if f.data_path == "rotation_euler"]) == own
     assert cam.rotation_mode == "XYZ" and not cam.qflight.is_baked      # the user's object is unchanged
 
@@ -102,7 +107,7 @@ def test_opposite_hemispheres_native_quaternion_goes_the_long_way(registered):
     bpy.context.scene.collection.objects.link(cam)
     cam.rotation_mode = "QUATERNION"
     q1 = core.from_axis_angle([0, 0, 1], np.radians(200))            # w = cos 100° < 0
-    fcurves.key_property(cam, "rotation_quaternion", [1, 41], [[1, 0, 0, 0], q1])
+    keyframes.key_property(cam, "rotation_quaternion", [1, 41], [[1, 0, 0, 0], q1])
     doc, _ = compared(cam)
     n, sl, sq = (doc["twins"][k]["travelled_deg"] for k in ("QUATERNION", "SLERP", "SQUAD"))
     assert sl == pytest.approx(160, abs=0.1) and sq == pytest.approx(160, abs=0.1)
@@ -138,11 +143,11 @@ def test_rerun_leaves_one_collection_and_undo_removes_it(registered):
     bpy.ops.ed.undo_push(message="captured")
     run("compare", cam)
     run("compare", cam)
-    assert [c.name for c in bpy.data.collections] == [compare.COLLECTION]
-    assert len(bpy.data.objects) == 5 and len(compare.twins_of("Cam")) == 4
+    assert [c.name for c in bpy.data.collections] == [twin_marks.COLLECTION]
+    assert len(bpy.data.objects) == 5 and len(twin_lib.twins_of("Cam")) == 4
     bpy.ops.ed.undo_push(message="compared")
     bpy.ops.ed.undo()
-    assert compare.COLLECTION not in bpy.data.collections and len(bpy.data.objects) == 1
+    assert twin_marks.COLLECTION not in bpy.data.collections and len(bpy.data.objects) == 1
     assert not bpy.data.objects["Cam"].qflight.comparison
 
 
@@ -151,7 +156,7 @@ def test_compare_needs_two_key_poses(registered):
     bpy.context.scene.collection.objects.link(cam)
     with pytest.raises(RuntimeError, match="'Cam' has 0 key poses: Compare needs two or more"):
         run("compare", cam)
-    assert compare.COLLECTION not in bpy.data.collections
+    assert twin_marks.COLLECTION not in bpy.data.collections
 
 
 def test_export_json_csv_and_plots(registered, tmp_path):
@@ -166,7 +171,7 @@ def test_export_json_csv_and_plots(registered, tmp_path):
     assert data["seed_claims"]["linmat"]["max_orthonormality_error"] > 0.1      # LinMat leaves SO(3)
     rows = list(csv.DictReader(open(tmp_path / "out" / "flight.csv")))
     assert [r["twin"] for r in rows] == list(twins) and "peak_speed_deg_per_frame" in rows[0]
-    from addon.blender.report import PLOTS
+    from addon.blender.output.metrics_files import PLOTS
     for plot in PLOTS:
         name = f"flight_{plot}.png"
         img = bpy.data.images.load(str(tmp_path / "out" / name))
@@ -194,22 +199,22 @@ def euler_camera(name, middle_deg, mode="XYZ"):
     values = np.zeros((len(middle_deg), 3))
     values[:, "XYZ".index(mode[1])] = np.radians(middle_deg)
     values[:, "XYZ".index(mode[0])] = np.radians(np.linspace(10, 80, len(middle_deg)))
-    fcurves.key_property(cam, "rotation_euler", np.arange(len(middle_deg)) * 10 + 1, values)
+    keyframes.key_property(cam, "rotation_euler", np.arange(len(middle_deg)) * 10 + 1, values)
     return cam
 
 
 def test_gimbal_warning_for_the_users_euler_animation(registered):
-    assert "Euler XYZ: the Y angle reaches gimbal lock" in near_gimbal_lock(keyed_camera("Dive"))
+    assert "Euler XYZ: the Y angle reaches gimbal lock" in near_gimbal_lock(Target(keyed_camera("Dive")))
     # Euler cameras that reach the branch that reads the middle angle's keys
-    assert near_gimbal_lock(euler_camera("Clear", [0, 40, 84, 30])) is None              # 6° off: clear
-    assert near_gimbal_lock(euler_camera("Clear2", [-84, -20, -84])) is None
-    assert near_gimbal_lock(euler_camera("Clear3", [264, 250, 180])) is None               # 270° is -90°
-    assert "reaches gimbal lock" in near_gimbal_lock(euler_camera("Near", [0, 40, 86, 30]))   # 4° off
-    assert "reaches gimbal lock" in near_gimbal_lock(euler_camera("Below", [0, -40, -93.5]))  # 3.5° off
-    assert near_gimbal_lock(euler_camera("Margin", [0, 40, 86, 30]), margin_deg=3.0) is None
-    assert "the X angle" in near_gimbal_lock(euler_camera("Across", [60, 120], mode="ZXY"))   # crosses 90°
-    assert near_gimbal_lock(euler_camera("Calm", [60, 80], mode="ZXY")) is None
-    assert near_gimbal_lock(keyed_camera("Quat", mode="QUATERNION")) is None             # not Euler at all
+    assert near_gimbal_lock(Target(euler_camera("Clear", [0, 40, 84, 30]))) is None              # 6° off: clear
+    assert near_gimbal_lock(Target(euler_camera("Clear2", [-84, -20, -84]))) is None
+    assert near_gimbal_lock(Target(euler_camera("Clear3", [264, 250, 180]))) is None               # 270° is -90°
+    assert "reaches gimbal lock" in near_gimbal_lock(Target(euler_camera("Near", [0, 40, 86, 30])))   # 4° off
+    assert "reaches gimbal lock" in near_gimbal_lock(Target(euler_camera("Below", [0, -40, -93.5])))  # 3.5° off
+    assert near_gimbal_lock(Target(euler_camera("Margin", [0, 40, 86, 30])), margin_deg=3.0) is None
+    assert "the X angle" in near_gimbal_lock(Target(euler_camera("Across", [60, 120], mode="ZXY")))   # crosses 90°
+    assert near_gimbal_lock(Target(euler_camera("Calm", [60, 80], mode="ZXY"))) is None
+    assert near_gimbal_lock(Target(keyed_camera("Quat", mode="QUATERNION"))) is None             # not Euler at all
 
 
 def test_optional_euler_filter_is_blenders_own(registered):
@@ -220,13 +225,13 @@ def test_optional_euler_filter_is_blenders_own(registered):
     other = bpy.data.objects.new("Other", None)
     bpy.context.scene.collection.objects.link(other)
     other.select_set(True)
-    fcurves.key_property(cam, "rotation_euler", [1, 21, 41, 61],
+    keyframes.key_property(cam, "rotation_euler", [1, 21, 41, 61],
                          np.radians([(90, 0, 0), (90, 0, 170), (90, 0, -170), (90, 0, -100)]))
     raw, _ = compared(cam)
     assert run("compare", cam, euler_filter=True) == {"FINISHED"}
     filtered = json.loads(cam.qflight.comparison)
     assert raw["twins"]["EULER"]["travelled_deg"] > filtered["twins"]["EULER"]["travelled_deg"] + 300
-    zf = next(f for f in fcurves.object_fcurves(compare.twins_of("Cam")["EULER"])
+    zf = next(f for f in actions.object_fcurves(twin_lib.twins_of("Cam")["EULER"])
               if f.data_path == "rotation_euler" and f.array_index == 2)
     assert np.degrees(zf.keyframe_points[2].co[1]) == pytest.approx(190, abs=1e-3)
     assert other.select_get() and not cam.select_get()                 # selection put back

@@ -11,7 +11,7 @@ import pytest
 from mathutils import Quaternion
 
 from addon import options
-from addon.blender import fcurves
+from addon.blender.animation import actions
 from addon.samples.scenes import build_sample
 from fidelity_oracle import world
 from flight_scene import run
@@ -68,7 +68,7 @@ def test_default_bake_is_few_keys_at_the_poses_within_the_tolerance(registered):
     assert run("bake", cam) == {"FINISHED"}                             # nothing but the defaults
 
     frames = int(last - first) + 1
-    curves = [fc for fc in fcurves.object_fcurves(cam) if fc.data_path == "rotation_quaternion"]
+    curves = [fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_quaternion"]
     assert sorted(fc.array_index for fc in curves) == [0, 1, 2, 3]
     times = [sorted(kp.co[0] for kp in fc.keyframe_points) for fc in curves]
     assert all(ts == times[0] for ts in times)                          # keys shared by the four channels

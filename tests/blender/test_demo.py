@@ -3,8 +3,9 @@
 import bpy
 import numpy as np
 
-from addon import core, demo
-from addon.blender.native import euler_keys, native_orientations
+from addon import core
+from addon.cli import speed_table as demo
+from addon.blender.compare.native import euler_keys, native_orientations
 from addon.samples.flights import gimbal_dive
 
 

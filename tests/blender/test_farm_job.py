@@ -175,14 +175,14 @@ def test_steps_on_a_file_that_is_not_prepared_fail_with_one_line(tmp_path):
 
 
 def test_compose_prepared_refuses_missing_frames_and_writes_nothing(registered, tmp_path):
-    from addon.blender import compare
-    from addon.render import clip
+    from addon.blender.compare import twins as twin_lib
+    from addon.blender.output import clip
     scene, cam = build_sample("gimbal_dive", bpy.context.scene)
     with pytest.raises(RuntimeError, match="this file has no panel scenes"):
         bpy.ops.qflight.compose_prepared(filepath=str(tmp_path / "c.mp4"))
     assert run("compare", cam) == {"FINISHED"}
     req = clip.ClipRequest(str(tmp_path / "c.mp4"), *FRAMES, panel_width=PW, panel_height=PH)
-    clip.prepare_panels(scene, compare.twins_of(cam.name), req)
+    clip.prepare_panels(scene, twin_lib.twins_of(cam.name), req)
     with pytest.raises(RuntimeError, match=r"panel euler lacks frames 34…36 \(3 of 3\): render them first"):
         bpy.ops.qflight.compose_prepared(filepath=str(tmp_path / "c.mp4"))
     assert not os.path.exists(tmp_path / "c.mp4")

@@ -15,7 +15,7 @@ import bpy
 import pytest
 from mathutils import Matrix, Quaternion
 
-from addon.blender import compare
+from addon.blender.compare import twins as twin_lib
 from fidelity_oracle import (angle_deg, assert_said, delta_rotation, frames_around, location_error, matrix_error,
                              refused,
                              rotation_error_deg, scale_error, state, world)
@@ -47,7 +47,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
             assert run("add_key", obj, frame=f) == {"FINISHED"}
         for op, who in (("bake", "a bake"), ("compare", "Compare")):
             refused(obj, op, case.capture_refuse.replace("Capture", who))
-        assert not compare.twins_of(obj.name)
+        assert not twin_lib.twins_of(obj.name)
         return
     if case.capture_refuse:                      # linked data: nothing is written, key poses included
         for op in ("capture_keys", "bake", "compare"):
@@ -93,12 +93,12 @@ def test_fidelity(registered, name, tmp_path, capfd):
 
     if case.compare_refuse:
         refused(obj, "compare", case.compare_refuse, euler_order=case.euler_order)
-        assert not compare.twins_of(obj.name)
+        assert not twin_lib.twins_of(obj.name)
         return
     capfd.readouterr()
     assert run("compare", obj, euler_order=case.euler_order) == {"FINISHED"}
     assert_said(capfd.readouterr().out, case.compare_warn)
-    twins = compare.twins_of(obj.name)
+    twins = twin_lib.twins_of(obj.name)
     assert list(twins) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]       # the four twins, never none
     for kind, twin in twins.items():
         got = world(twin, times)
@@ -113,7 +113,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
     for o in case.others:
         assert world(o, frames) == others[o.name], f"{o.name} moved"
     assert run("remove_comparison", obj) == {"FINISHED"}
-    assert not compare.twins_of(obj.name) and state(obj) == before
+    assert not twin_lib.twins_of(obj.name) and state(obj) == before
 
 
 def test_key_poses_moved_by_hand_get_their_path_and_restore_puts_the_static_location_back(registered):

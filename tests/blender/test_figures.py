@@ -13,9 +13,14 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import compare, fcurves, world
+from addon.blender.animation import actions
+from addon.blender.animation import keyframes
+from addon.blender.compare import twins as twin_lib
+from addon.blender.animation import depsgraph
+from addon.blender.output import report_inputs
 from addon.core import verdicts
 from addon.samples.scenes import build_sample
+from addon.blender.animation.target import Target
 from figures_oracle import angle_deg, depsgraph_samples, figures
 from flight_scene import run
 
@@ -42,8 +47,8 @@ def own_flight():
     cam.rotation_mode = "ZXY"
     frames = [-6, 3.5, 11, 30, 37]
     deg = [(10, 0, 0), (60, 20, 45), (88, -30, 100), (40, 60, 170), (0, 20, 200)]
-    fcurves.key_property(cam, "rotation_euler", frames, np.radians(deg))
-    fcurves.key_property(cam, "location", frames, [(0, 0, 0), (1, 2, 0), (3, 2, 1), (4, 0, 1), (5, -1, 2)])
+    keyframes.key_property(cam, "rotation_euler", frames, np.radians(deg))
+    keyframes.key_property(cam, "location", frames, [(0, 0, 0), (1, 2, 0), (3, 2, 1), (4, 0, 1), (5, -1, 2)])
     run("capture_keys", cam)
     return cam, "ZXY"
 
@@ -56,7 +61,7 @@ def compared(make, **kw):
     bpy.context.scene.frame_set(5)
     assert run("compare", cam, euler_order=order, **kw) == {"FINISHED"}
     assert bpy.context.scene.frame_current == 5                   # the current frame is put back
-    return cam, order, json.loads(cam.qflight.comparison), compare.twins_of(cam.name)
+    return cam, order, json.loads(cam.qflight.comparison), twin_lib.twins_of(cam.name)
 
 
 # What the README promises: "within the margin (default 5°) of ±90°", "Verdicts mention
@@ -163,7 +168,7 @@ def test_verdicts_follow_the_figures(comparison):
 def test_export_remeasures_and_rederives_the_verdicts(registered, tmp_path):
     cam, order, doc, twins = compared(gimbal_sample)
     # The animator edits the SLERP twin after Compare: turn its last key poses further.
-    for fc in fcurves.object_fcurves(twins["SLERP"]):
+    for fc in actions.object_fcurves(twins["SLERP"]):
         if fc.data_path == "rotation_quaternion":
             co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
             fc.keyframe_points.foreach_get("co", co)
@@ -203,11 +208,11 @@ def test_world_reader_with_and_without_a_shared_collection(registered):
     spin = bpy.data.objects.new("Spin", None)
     other.objects.link(spin)
     spin.rotation_mode = "AXIS_ANGLE"
-    fcurves.key_property(spin, "rotation_axis_angle", [-6, 37], [(0.2, 0, 0.6, 0.8), (2.5, 0, 0.6, 0.8)])
+    keyframes.key_property(spin, "rotation_axis_angle", [-6, 37], [(0.2, 0, 0.6, 0.8), (2.5, 0, 0.6, 0.8)])
     t = np.array([-6.0, -2.25, 0.0, 3.5, 20.125, 37.0])
     bpy.context.scene.frame_set(7, subframe=0.5)
     for objs in ([cam, spin], [cam, cam.parent]):                     # apart; together in the scene's
-        got = world.evaluated_rotations(objs, t)
+        got = depsgraph.evaluated_rotations([Target(o) for o in objs], t)
         assert bpy.context.scene.frame_current == 7 and bpy.context.scene.frame_subframe == pytest.approx(0.5)
         for o, (q, chan, path) in zip(objs, got):
             m, ch = depsgraph_samples(o, t)
@@ -225,9 +230,8 @@ def q_of(m):
 
 def test_per_frame_speeds_for_the_clip(registered):
     """The speed a clip frame shows: the world turn from half a frame before to half after."""
-    from addon.blender import report
     cam, order, doc, twins = compared(gimbal_sample)
-    frames, by_kind = report.frame_speeds(twins, 20, 30)
+    frames, by_kind = report_inputs.frame_speeds(twins, 20, 30)
     assert frames.tolist() == list(range(20, 31))
     for kind, tw in twins.items():
         m, _ = depsgraph_samples(tw, np.arange(19.5, 31.0))
@@ -239,11 +243,10 @@ def test_per_frame_speeds_for_the_clip(registered):
 def test_per_frame_speeds_at_the_ends_of_the_key_range(registered):
     """At the first and last key the clip shows the speed the camera leaves or reaches the
     pose with (the window cut to the key range), not half of it; outside, it holds still."""
-    from addon.blender import report
     cam, order, doc, twins = compared(gimbal_sample)
     k0, k1 = doc["key_frames"][0], doc["key_frames"][-1]
-    frames, by_kind = report.frame_speeds(twins, int(k0) - 1, int(k0) + 1, (k0, k1))
-    tail_frames, tail = report.frame_speeds(twins, int(k1) - 1, int(k1) + 1, (k0, k1))
+    frames, by_kind = report_inputs.frame_speeds(twins, int(k0) - 1, int(k0) + 1, (k0, k1))
+    tail_frames, tail = report_inputs.frame_speeds(twins, int(k1) - 1, int(k1) + 1, (k0, k1))
     for kind, tw in twins.items():
         m, _ = depsgraph_samples(tw, np.array([k0, k0 + 0.5, k0 + 1.5, k1 - 1.5, k1 - 0.5, k1]))
         a = angle_deg(m[:-1], m[1:])

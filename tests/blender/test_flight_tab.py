@@ -6,8 +6,9 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import fcurves, ui_state
-from addon.blender.ui import QFLIGHT_PT_flight
+from addon.blender.animation import actions
+from addon.ui import panel_state
+from addon.ui.panel import QFLIGHT_PT_flight
 from addon.samples.flights import gimbal_dive
 from addon.samples.scenes import build_sample
 from flight_scene import keyed_camera, run
@@ -94,7 +95,7 @@ def test_baked_shows_the_keys_written_and_restore(registered):
     assert run("capture_keys", cam) == {"FINISHED"}
     cam.qflight.tolerance_deg = 0.01
     assert run("bake", cam) == {"FINISHED"}
-    w = next(fc for fc in fcurves.object_fcurves(cam) if fc.data_path == "rotation_quaternion")
+    w = next(fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_quaternion")
     tab = draw(cam)
     box = next(t for t in tab.labels() if t.startswith("Baked:"))
     assert box.startswith(f"Baked: {len(w.keyframe_points)} keys for ")
@@ -110,8 +111,8 @@ def test_compared_table_and_verdicts_parsed_once(registered, monkeypatch):
     assert run("compare", cam) == {"FINISHED"}
     doc = json.loads(cam.qflight.comparison)
     calls = []
-    real = ui_state.json.loads
-    monkeypatch.setattr(ui_state.json, "loads", lambda s: calls.append(1) or real(s))   # json itself
+    real = panel_state.json.loads
+    monkeypatch.setattr(panel_state.json, "loads", lambda s: calls.append(1) or real(s))   # json itself
     tab = draw(cam)
     for _ in range(3):
         draw(cam)
@@ -145,7 +146,7 @@ def test_unreadable_comparison_says_so(registered):
 
 
 def middle_angles(cam):
-    fc = next(fc for fc in fcurves.object_fcurves(cam) if fc.data_path == "rotation_euler" and fc.array_index == 1)
+    fc = next(fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_euler" and fc.array_index == 1)
     return np.degrees([kp.co[1] for kp in fc.keyframe_points])
 
 
@@ -154,8 +155,8 @@ def test_gimbal_warning_read_once_and_follows_the_keys(registered, monkeypatch):
     assert run("capture_keys", cam) == {"FINISHED"}
     assert np.min(np.abs(np.abs(middle_angles(cam)) - 90)) <= 5          # the oracle: the keys
     calls = []
-    real = ui_state.near_gimbal_lock
-    monkeypatch.setattr(ui_state, "near_gimbal_lock", lambda o: calls.append(1) or real(o))
+    real = panel_state.near_gimbal_lock
+    monkeypatch.setattr(panel_state, "near_gimbal_lock", lambda o: calls.append(1) or real(o))
     tab = draw(cam)
     for _ in range(3):
         draw(cam)
@@ -163,7 +164,7 @@ def test_gimbal_warning_read_once_and_follows_the_keys(registered, monkeypatch):
     alerts = text(i for i in tab.items if i.alert)
     assert alerts == "Euler XYZ: the Y angle reaches gimbal lock (±90°) Compare shows what it does to the camera"
     # re-key clear of the lock and capture again: the warning goes
-    for fc in fcurves.object_fcurves(cam):
+    for fc in actions.object_fcurves(cam):
         if fc.data_path == "rotation_euler" and fc.array_index == 1:
             for kp in fc.keyframe_points:
                 kp.co[1] = kp.handle_left[1] = kp.handle_right[1] = np.radians(20.0)
@@ -224,7 +225,7 @@ def test_non_camera_object_flies_with_a_note(registered, kind):
 
 
 def test_every_setting_and_operator_has_a_description(registered):
-    from addon.blender.registration import classes
+    from addon.ui.registration import classes
     missing = []
     for cls in classes:
         if not (cls.__doc__ or "").strip():

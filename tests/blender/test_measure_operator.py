@@ -8,8 +8,9 @@ import pytest
 from mathutils import Euler, Quaternion
 
 from addon import core
-from addon.blender.channels import keyed_rotations
-from addon.blender.fcurves import object_fcurves
+from addon.blender.animation.curves import keyed_rotations
+from addon.blender.animation.actions import object_fcurves
+from addon.blender.animation.target import Target
 from figures_oracle import angle_deg, depsgraph_samples, own_grid
 
 KEY_FRAMES = [1, 13, 30, 42]
@@ -45,7 +46,7 @@ def run_measure(obj, **kw):
 @pytest.mark.parametrize("mode", MODES)
 def test_keyed_rotations_in_every_mode(mode):
     obj = keyed_object(mode)
-    frames, quats = keyed_rotations(obj)
+    frames, quats = keyed_rotations(Target(obj))
     assert np.array_equal(frames, KEY_FRAMES)
     # mathutils: the angle between what was read and what was keyed (float32 keys)
     angles = [Quaternion(tuple(a)).rotation_difference(Quaternion(tuple(b))).angle for a, b in zip(quats, POSES)]

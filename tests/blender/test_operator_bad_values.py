@@ -16,7 +16,7 @@ import bpy
 import pytest
 
 from addon import options
-from addon.render import clip
+from addon.blender.output import clip
 from flight_scene import keyed_camera, run
 
 _DATA = ("objects", "actions", "scenes", "collections", "cameras", "images", "meshes", "materials",
@@ -185,8 +185,8 @@ def test_unknown_enum_members_change_nothing(scene):
 
 def test_compose_prepared_frames_are_checked_against_the_options(scene):
     cam, d = scene
-    from addon.blender import compare
-    clip.prepare_panels(bpy.context.scene, compare.twins_of(cam.name),
+    from addon.blender.compare import twins as twin_lib
+    clip.prepare_panels(bpy.context.scene, twin_lib.twins_of(cam.name),
                         clip.ClipRequest(str(d / "c.mp4"), 1, 2, "BLENDER_WORKBENCH", 32, 18, 24, "t"))
     for prop, label in (("frame_start", "the frame range start"), ("frame_end", "the frame range end")):
         for v in (options.FRAME.lo - 1, options.FRAME.hi + 1):
@@ -204,8 +204,8 @@ def test_an_output_through_a_link_replaces_the_linked_file_and_keeps_the_link(sc
 
 def test_a_comparison_twin_is_not_a_flight_to_edit(scene):
     cam, d = scene
-    from addon.blender import compare
-    twin = compare.twins_of(cam.name)["SQUAD"]
+    from addon.blender.compare import twins as twin_lib
+    twin = twin_lib.twins_of(cam.name)["SQUAD"]
     before = state(cam, d), state(twin, d)
     for op in ("bake", "capture_keys", "add_key"):
         with pytest.raises(RuntimeError, match=rf"^Error: '{twin.name}' is a comparison twin of '{cam.name}': "

@@ -7,7 +7,7 @@ import pytest
 from bpy_extras.io_utils import ExportHelper
 
 from addon import files, options
-from addon.blender import compare
+from addon.blender.animation import twin_marks
 from flight_scene import keyed_camera, run
 
 
@@ -59,7 +59,7 @@ def test_out_of_range_values_are_refused_not_clamped(cam, op, kw, message):
     assert [p.frame for p in cam.qflight.keys] == poses
     assert not cam.qflight.is_baked and not cam.qflight.comparison and not cam.qflight.last_report
     assert sorted(a.name for a in bpy.data.actions) == actions
-    assert compare.COLLECTION not in bpy.data.collections
+    assert twin_marks.COLLECTION not in bpy.data.collections
 
 
 def test_render_refuses_bad_sizes_rates_and_folders_before_rendering(cam, tmp_path):

@@ -3,7 +3,7 @@
 import bpy
 import pytest
 
-from addon.blender import registration
+from addon.ui import registration
 
 NAMES = [cls.__name__ for cls in registration.classes]
 

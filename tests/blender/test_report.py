@@ -10,8 +10,11 @@ import bpy
 import numpy as np
 import pytest
 
-from addon.blender import compare
+from addon.blender.animation import actions
+from addon.blender.compare import twins as twin_lib
+from addon.blender.output import report_inputs
 from addon.samples.scenes import build_sample
+from addon.blender.animation.target import Target
 from browser import Browser, chromium
 from flight_scene import run
 
@@ -38,7 +41,7 @@ def angles_deg(a, b):
 
 @pytest.fixture
 def report(registered, tmp_path):
-    from addon.commands import write_report
+    from addon.cli.commands import write_report
     scene, cam = build_sample("gimbal_dive", bpy.context.scene)
     assert run("compare", cam) == {"FINISHED"}
     clip = tmp_path / "clip.mp4"
@@ -57,7 +60,7 @@ def table(page, table_id):
 
 def test_figures_and_key_poses_match_own_measurements(report):
     cam, path, page = report
-    twins = compare.twins_of(cam.name)
+    twins = twin_lib.twins_of(cam.name)
     keys = sorted(p.frame for p in cam.qflight.keys)
     t = np.arange(keys[0], keys[-1] + 1e-9, 0.25)                 # own grid: quarter frames
     mats = world_mats(twins, t)
@@ -91,8 +94,7 @@ def test_figures_and_key_poses_match_own_measurements(report):
     curves = {fc.array_index: fc for fc in cam.animation_data.action.fcurves if fc.data_path == "rotation_euler"} \
         if hasattr(cam.animation_data.action, "fcurves") and bpy.app.version < (5, 0, 0) else None
     if curves is None:
-        from addon.blender import fcurves
-        curves = {fc.array_index: fc for fc in fcurves.object_fcurves(cam) if fc.data_path == "rotation_euler"}
+        curves = {fc.array_index: fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_euler"}
     assert len(rows) == len(keys)
     for row, f in zip(rows, keys):
         assert float(row[1]) == f
@@ -126,7 +128,7 @@ def test_plot_follows_the_video_and_seeks_it(report, tmp_path):
                           "v.addEventListener('seeked', () => setTimeout(() => r([+document.getElementById('cursor')"
                           ".getAttribute('x1'), document.getElementById('readout').textContent]), 50), {once: true}); "
                           f"v.currentTime = {seconds}; }})")
-        twins = compare.twins_of(cam.name)
+        twins = twin_lib.twins_of(cam.name)
         for frame in (37, 40, 34):
             x, readout = seek_to((frame - FIRST + 0.5) / FPS)        # the middle of the frame's time
             assert x == pytest.approx(x_of(frame), abs=0.6), frame   # the cursor is on that frame
@@ -158,12 +160,11 @@ def test_plot_follows_the_video_and_seeks_it(report, tmp_path):
 @pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE", "ZXY"])
 @pytest.mark.parametrize("baked", [False, True])
 def test_key_poses_in_the_users_own_mode_and_units(registered, tmp_path, mode, baked):
-    from addon.blender import fcurves, report
     from addon.render.report_html import write_report
     from flight_scene import keyed_camera
     cam = keyed_camera(mode=mode)
-    path = fcurves.rotation_path(mode)[0]
-    curves = {fc.array_index: fc for fc in fcurves.object_fcurves(cam) if fc.data_path == path}
+    path = actions.rotation_path(mode)[0]
+    curves = {fc.array_index: fc for fc in actions.object_fcurves(cam) if fc.data_path == path}
     keys = sorted({kp.co[0] for fc in curves.values() for kp in fc.keyframe_points})
     keyed = [[curves[i].evaluate(f) for i in range(len(curves))] for f in keys]     # Blender's own values
     assert run("capture_keys", cam) == {"FINISHED"}
@@ -171,7 +172,7 @@ def test_key_poses_in_the_users_own_mode_and_units(registered, tmp_path, mode, b
         assert run("bake", cam) == {"FINISHED"} and cam.rotation_mode == "QUATERNION"
     assert run("compare", cam) == {"FINISHED"}
     page = open(write_report(str(tmp_path / "r"), json.loads(cam.qflight.comparison),
-                             key_poses=report.key_pose_rows(cam))).read()
+                             key_poses=report_inputs.key_pose_rows(Target(cam)))).read()
     head, rows = table(page, "keyposes")
     want = {"QUATERNION": ["W", "X", "Y", "Z"], "AXIS_ANGLE": ["Angle (°)", "Axis X", "Axis Y", "Axis Z"],
             "ZXY": ["X (°)", "Y (°)", "Z (°)"]}[mode]

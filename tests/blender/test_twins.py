@@ -4,7 +4,9 @@
 import bpy
 from mathutils import Quaternion
 
-from addon.blender import compare, fcurves
+from addon.blender.animation import actions
+from addon.blender.compare import twins as twin_lib
+from addon.blender.animation import twin_marks
 from flight_scene import run
 from fidelity_oracle import angle_deg, refused, world
 from fidelity_scenes import euler_keyed, linked_object
@@ -13,14 +15,14 @@ from fidelity_scenes import euler_keyed, linked_object
 def compared(obj, **kw):
     run("capture_keys", obj)
     assert run("compare", obj, **kw) == {"FINISHED"}
-    return compare.twins_of(obj.name)
+    return twin_lib.twins_of(obj.name)
 
 
 def test_only_the_rendered_twin_renders(registered):
     obj = euler_keyed(kind="MESH")
     twins = compared(obj)
     assert all(t.hide_render for t in twins.values()) and not obj.hide_render
-    with compare.render_only(twins["SQUAD"]):
+    with twin_marks.render_only(twins["SQUAD"]):
         assert [k for k, t in twins.items() if not t.hide_render] == ["SQUAD"]
     assert all(t.hide_render for t in twins.values())
 
@@ -30,8 +32,8 @@ def test_restore_removes_the_twins(registered):
     compared(obj)
     assert run("bake", obj) == {"FINISHED"}
     assert run("restore_keys", obj) == {"FINISHED"}
-    assert compare.twins_of(obj.name) == {}
-    assert bpy.data.collections.get(compare.COLLECTION) is None
+    assert twin_lib.twins_of(obj.name) == {}
+    assert bpy.data.collections.get(twin_marks.COLLECTION) is None
     assert not [a for a in bpy.data.actions if a.get("qflight_twin_action")]
 
 
@@ -42,12 +44,12 @@ def test_remove_comparison_keeps_other_objects_twins_and_is_undoable(registered)
     bpy.ops.ed.undo_push(message="compared")
     with bpy.context.temp_override(active_object=a, object=a):
         assert bpy.ops.qflight.remove_comparison("EXEC_DEFAULT", only_active=True) == {"FINISHED"}
-    assert compare.twins_of("A") == {} and len(compare.twins_of("B")) == 4
+    assert twin_lib.twins_of("A") == {} and len(twin_lib.twins_of("B")) == 4
     bpy.ops.ed.undo_push(message="removed")
     bpy.ops.ed.undo()
-    assert len(compare.twins_of("A")) == 4
+    assert len(twin_lib.twins_of("A")) == 4
     assert run("remove_comparison", bpy.data.objects["B"]) == {"FINISHED"}
-    assert not compare.twins_in() and "A" in bpy.data.objects and "B" in bpy.data.objects
+    assert not twin_marks.twins_in() and "A" in bpy.data.objects and "B" in bpy.data.objects
 
 
 def test_compare_a_baked_object_copies_its_original(registered):
@@ -88,7 +90,7 @@ def test_slerp_and_squad_twins_key_every_sample_whatever_the_bake_default(regist
     frames = [k.frame for k in obj.qflight.keys]
     want = [frames[0] + i / 2 for i in range(int(round((frames[-1] - frames[0]) * 2)) + 1)]
     for kind in ("SLERP", "SQUAD"):
-        curves = [fc for fc in fcurves.object_fcurves(twins[kind]) if fc.data_path == "rotation_quaternion"]
+        curves = [fc for fc in actions.object_fcurves(twins[kind]) if fc.data_path == "rotation_quaternion"]
         assert len(curves) == 4
         for fc in curves:
             assert [kp.co[0] for kp in fc.keyframe_points] == want

@@ -26,7 +26,7 @@ def _camera_keyed_in_euler():
 
 
 def test_report_page_shows_every_plot_the_export_wrote(registered, tmp_path):
-    from addon import commands
+    from addon.cli import commands
     cam = _camera_keyed_in_euler()
     assert run("capture_keys", cam) == {"FINISHED"}
     assert run("compare", cam) == {"FINISHED"}
@@ -40,7 +40,7 @@ def test_report_page_shows_every_plot_the_export_wrote(registered, tmp_path):
 
 
 def test_compare_help_names_every_file_the_export_writes(registered, tmp_path, capsys):
-    from addon import cli
+    from addon.cli import arguments as cli
     cam = _camera_keyed_in_euler()
     run("capture_keys", cam)
     run("compare", cam)
@@ -116,7 +116,7 @@ def _readme_cli_options():
 
 
 def test_every_cli_option_the_readme_shows_exists(capsys):
-    from addon import cli
+    from addon.cli import arguments as cli
     shown = _readme_cli_options()
     assert len({c for c, _ in shown}) == len(COMMANDS) and len(shown) > 30     # the parse found them
     for command in COMMANDS:
@@ -143,7 +143,10 @@ def _said_edited(warnings, action_name):
 def test_keys_set_by_hand_in_the_flight_action_are_warned_about(registered):
     """After a bake the flight action is the active one, so an animator's next keyframe_insert
     lands there; Capture does not read it and Bake replaces it: both say so."""
-    from addon.blender import flight, keys
+    from addon.operation_options import BakeOptions
+    from addon.blender.bake import bake as bake_lib
+    from addon.blender.animation.target import Target
+    from addon.blender.poses import capture
     sc = bpy.context.scene
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     sc.collection.objects.link(cam)
@@ -152,33 +155,36 @@ def test_keys_set_by_hand_in_the_flight_action_are_warned_about(registered):
         cam.rotation_euler = [math.radians(a) for a in rot]
         cam.keyframe_insert("rotation_euler", frame=f)
     warnings = []
-    keys.capture(cam, warnings)
-    result = flight.bake(cam, flight.BakeRequest())
+    capture.capture(Target(cam), warnings)
+    result = bake_lib.bake(Target(cam), BakeOptions())
     assert not _said_edited(warnings + result.warnings, "Cam Flight")
     warnings = []
-    keys.capture(cam, warnings)                                  # nothing edited: nothing said
+    capture.capture(Target(cam), warnings)                                  # nothing edited: nothing said
     assert not _said_edited(warnings, "Cam Flight")
-    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+    assert not _said_edited(bake_lib.bake(Target(cam), BakeOptions()).warnings, "Cam Flight")
 
     assert cam.animation_data.action.name == "Cam Flight"
     cam.rotation_quaternion = (0.9, 0.0, 0.43, 0.0)
     cam.keyframe_insert("rotation_quaternion", frame=20)         # the animator keys on
     warnings = []
-    assert keys.capture(cam, warnings) == 2                      # the hand key is not a pose ...
+    assert capture.capture(Target(cam), warnings) == 2                      # the hand key is not a pose ...
     assert _said_edited(warnings, "Cam Flight")                  # ... and Capture says so
-    assert _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
-    assert not _said_edited(flight.bake(cam, flight.BakeRequest()).warnings, "Cam Flight")
+    assert _said_edited(bake_lib.bake(Target(cam), BakeOptions()).warnings, "Cam Flight")
+    assert not _said_edited(bake_lib.bake(Target(cam), BakeOptions()).warnings, "Cam Flight")
 
 
 def test_long_turn_warning_says_how_far_apart_the_poses_are(registered):
     """The gimbal dive's Euler curves turn 253° between keys 2 and 3 whose poses are far
     closer: the warning gives both angles, so the user can tell a detour from a meant turn."""
     from mathutils import Quaternion
-    from addon.blender import keys
+    from addon.operation_options import BakeOptions
+    from addon.blender.bake import bake as bake_lib
+    from addon.blender.animation.target import Target
+    from addon.blender.poses import capture
     from flight_scene import keyed_camera
     cam = keyed_camera()
     warnings = []
-    keys.capture(cam, warnings)
+    capture.capture(Target(cam), warnings)
     poses = {p.frame: Quaternion(p.rotation) for p in cam.qflight.keys}
     long_turns = [w for w in warnings if w.startswith("the animation turns")]
     assert long_turns

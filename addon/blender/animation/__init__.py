@@ -1,0 +1,1 @@
+"""Reading and writing animation: actions and F-curves, the depsgraph, the target, the twin marker."""

@@ -1,0 +1,84 @@
+"""The comparison twin marker: one home for how a twin is marked, recognized and removed.
+
+A twin is a copy of the user's object made by Compare (:mod:`..compare.twins`); it
+carries the ID properties ``qflight_twin`` (its kind) and ``qflight_twin_of`` (its
+source's name), and the actions made for it carry ``qflight_twin_action``. Every layer
+that must tell a twin from the user's own object asks here.
+"""
+
+from contextlib import contextmanager
+
+import bpy
+
+__all__ = ["COLLECTION", "TWIN_ACTION", "mark_twin", "is_twin", "twin_kind", "source_name", "source_of",
+           "twins_in", "remove_comparison", "render_only"]
+
+COLLECTION = "Flight Comparison"
+TWIN_ACTION = "qflight_twin_action"          # ID property marking actions made for twins
+_KIND, _OF = "qflight_twin", "qflight_twin_of"
+
+
+def mark_twin(twin, source, kind):
+    """Mark the object ``twin`` as the ``kind`` twin of ``source`` (an object)."""
+    twin[_OF], twin[_KIND] = source.name, kind
+
+
+def is_twin(idb):
+    """Whether ``idb`` (any ID, or None) is a comparison twin."""
+    return idb is not None and bool(idb.get(_KIND))
+
+
+def twin_kind(obj):
+    """The kind (``'EULER'`` …) of the twin ``obj``, or None."""
+    return obj.get(_KIND) if obj is not None else None
+
+
+def source_name(obj):
+    """The name of the object ``obj`` is a twin of, or None."""
+    return obj.get(_OF) if obj is not None else None
+
+
+def source_of(obj):
+    """The flight's own object for ``obj`` (itself, or the source of a twin)."""
+    name = source_name(obj)
+    return bpy.data.objects.get(name) if name else obj
+
+
+def twins_in(source=None):
+    """Twin objects in the comparison collection (of the object named ``source`` only, when given)."""
+    coll = bpy.data.collections.get(COLLECTION)
+    return [o for o in (coll.objects if coll else ()) if is_twin(o)
+            and (source is None or o.get(_OF) == source)]
+
+
+def remove_comparison(source=None):
+    """Remove the comparison twins (of the object named ``source`` only, when given) and their actions;
+    the collection goes with its last twin. The user's own actions are never removed."""
+    coll = bpy.data.collections.get(COLLECTION)
+    if coll is None:
+        return
+    doomed = twins_in(source)
+    actions = set()
+    for o in doomed:
+        ad, s = o.animation_data, o.qflight
+        actions |= {a for a in (ad.action if ad else None, s.flight_action, s.original_action) if a is not None}
+        bpy.data.objects.remove(o)
+    for a in actions:
+        if a.get(TWIN_ACTION) and a.users - int(a.use_fake_user) <= 0:
+            bpy.data.actions.remove(a)
+    if not coll.objects and not coll.children:
+        bpy.data.collections.remove(coll)
+
+
+@contextmanager
+def render_only(twin):
+    """While in the block, ``twin`` is the one comparison twin that renders (for a clip panel)."""
+    others = twins_in()
+    keep = {o.name: o.hide_render for o in others}
+    try:
+        for o in others:
+            o.hide_render = o != twin
+        yield twin
+    finally:
+        for o in others:
+            o.hide_render = keep[o.name]

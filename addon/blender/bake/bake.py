@@ -1,0 +1,121 @@
+"""The bake library: a target's key poses in, ordinary keyframes out (``qflight.bake``'s library).
+
+The operator is a thin adapter over :func:`bake` (as Blender's ``NLA_OT_bake`` over
+``bpy_extras.anim_utils``). What the rest of the transform stack needs (deltas, drivers,
+NLA, constraints, linked data) is decided by :func:`..stack.planner.plan_bake`: the bake
+writes ``rotation_quaternion`` (the delta carried over as ``delta_rotation_quaternion``)
+and a location path only where the user's action keys location or the key poses move.
+"""
+
+import time
+
+import numpy as np
+
+from ... import core
+from ...operation_options import MAX_SAMPLES
+from ...core.paths import interpolate_locations
+from ...core.sparse import location_span_errors, reduce_keys
+from ...core.timing import constant_speed_times
+from ...problems import raise_refusals
+from ..animation.keyframes import write_channels
+from ..animation.actions import remove_fcurves
+from ..poses.fingerprint import flight_fingerprint, hand_edit_warning
+from ..poses.key_list import key_poses
+from ..stack import checks, planner, sources
+from .flight_action import ensure_flight_action
+from .location_path import key_poses_path, write_key_pose_path
+from .rotation_keys import bake_rotation
+
+__all__ = ["BakeResult", "bake"]
+
+
+class BakeResult:
+    """What a bake wrote: sample and key counts, the measured error, the time and the warnings."""
+
+    def __init__(self):
+        self.samples = 0
+        self.rotation_keys = 0
+        self.location_keys = 0
+        self.max_error_deg = 0.0
+        self.seconds = 0.0
+        self.warnings = []
+
+
+def _location(target, plan, frames, locs, t, curve_t, options):
+    """``(key pose path or None, sampled path (n, 3) or None, sample indices to key)``."""
+    loc_keys = p = None
+    if not plan.write_location:
+        pass                                 # location is the user's stack's, left alone
+    elif options.timing == "KEYED" and len(frames) > 1:
+        # On the keys' own timing the location path needs keys at the key poses only:
+        # LINEAR keys for straight segments, Bezier keys with handles a third of the way
+        # along the spline's velocity for SMOOTH (exactly its cubic), at any frame or subframe.
+        loc_keys = key_poses_path(frames, locs, options.location_interpolation)
+    else:
+        p = interpolate_locations(locs, frames, curve_t, options.location_interpolation)
+    loc_idx = np.arange(len(t))
+    if options.tolerance_deg > 0 and len(t) > 2 and p is not None:
+        keyed = np.searchsorted(t, frames) if options.timing == "KEYED" else ()
+        loc_idx = reduce_keys(len(t), location_span_errors(t, p), max(options.location_tolerance, 1e-6), keyed)
+    return loc_keys, p, loc_idx
+
+
+def bake(target, options, progress=None):
+    """Bake ``target``'s key poses into its flight action with ``options``
+    (:class:`addon.operation_options.BakeOptions`). Returns a :class:`BakeResult`.
+
+    Raises ``ValueError`` (``Refused`` for the stack's refusals) with the reason, before
+    changing anything, when the target cannot be baked.
+    """
+    say = progress or (lambda msg: None)
+    t_start = time.perf_counter()
+    raise_refusals([checks.editable_problem(target)])          # before reading anything else
+    frames, locs, quats, notes = key_poses(target)
+    if len(frames) == 0:
+        raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
+                         "or add them first")
+    result = BakeResult()
+    result.warnings += notes
+    span = frames[-1] - frames[0]
+    n = int(round(span * options.subframes)) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"the key range spans {span:g} frames; at {options.subframes} sample(s) per frame "
+                         f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
+    if len(frames) == 1:
+        result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
+    plan = planner.plan_bake(target, locs)
+    result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
+    # Key poses are local transforms, deltas included: the channels get them without the
+    # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
+    quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
+    locs = locs - sources.delta_locations(target, frames)
+
+    t = core.sample_grid(frames, options.subframes)      # every key time is a sample
+    n = len(t)
+    say(f"sampling {n} times with {options.method}")
+    curve_t = t
+    if options.timing == "CONSTANT_SPEED" and len(frames) > 1:
+        curve_t = constant_speed_times(quats, frames, t, options.method, options.ease_in, options.ease_out,
+                                       options.clamp)
+    loc_keys, p, loc_idx = _location(target, plan, frames, locs, t, curve_t, options)
+    n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
+    edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
+    if edited:
+        result.warnings.append(edited)
+    say("choosing and writing the rotation keys")
+    ensure_flight_action(target, plan.delta)
+    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options)
+    location = target.path("location")
+    if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
+        remove_fcurves(target.id, (location,))
+    if loc_keys is not None:
+        write_key_pose_path(target, loc_keys)
+    elif p is not None:
+        write_channels(target.id, location, t[loc_idx], p[loc_idx])
+    else:                                    # the user's action keys no location: none of ours either
+        remove_fcurves(target.id, (location,))
+        target.owner.location = tuple(target.settings.original_location)
+    target.settings.flight_fingerprint = flight_fingerprint(target)
+    result.samples, result.rotation_keys, result.location_keys = n, len(rotation.keys.x), n_loc
+    result.seconds = time.perf_counter() - t_start
+    return result

@@ -1,0 +1,70 @@
+"""The flight action a bake writes into, and Restore, which puts the user's animation back.
+
+Non-destructive: the bake goes into its own action, a copy of the user's (so channels
+other than rotation and location keep animating); the user's action is kept with a fake
+user and remembered in the target's settings.
+"""
+
+import bpy
+
+from ...problems import raise_refusals
+from ..animation.actions import assign_action, remove_fcurves
+from ..animation.twin_marks import remove_comparison
+from ..stack import checks
+
+__all__ = ["ensure_flight_action", "restore"]
+
+
+def ensure_flight_action(target, delta):
+    """Assign the target's flight action (created from its current action if needed) in
+    quaternion mode, with the delta rotation carried over as the quaternion ``delta``."""
+    s, o = target.settings, target.owner
+    if not s.is_baked:
+        s.original_delta_quaternion = tuple(o.delta_rotation_quaternion)
+        s.original_rotation_quaternion = tuple(o.rotation_quaternion)
+        s.original_location = tuple(o.location)
+        original = target.action
+        s.original_action = original
+        s.original_slot = target.slot_identifier() or ""
+        s.original_rotation_mode = target.rotation_mode
+        s.original_fake_user = bool(original and original.use_fake_user)
+        flight = original.copy() if original else bpy.data.actions.new(f"{target.name} Flight")
+        flight.name = f"{target.name} Flight"
+        if original is not None:
+            original.use_fake_user = True          # kept in the .blend while unassigned
+        s.flight_action = flight
+        s.is_baked = True
+        assign_action(target.id, flight, s.original_slot or None)
+    elif target.action != s.flight_action:
+        assign_action(target.id, s.flight_action, s.original_slot or None)
+    # rotation_quaternion and location curves are rewritten in place; the user's other
+    # rotation channels would only confuse whoever opens the flight action.
+    remove_fcurves(target.id, tuple(target.path(p) for p in ("rotation_euler", "rotation_axis_angle", "rotation_mode")))
+    o.delta_rotation_quaternion = tuple(delta)
+    target.set_rotation_mode("QUATERNION")
+
+
+def restore(target):
+    """Put back the animation, rotation mode, static rotation values, quaternion delta and
+    fake-user state the first bake replaced; the target's comparison twins are removed."""
+    s, o = target.settings, target.owner
+    if not s.is_baked:
+        raise ValueError(f"'{target.name}' has no bake to restore")
+    raise_refusals([checks.editable_problem(target)])
+    original, flight = s.original_action, s.flight_action
+    assign_action(target.id, original, s.original_slot or None)
+    if original is None and target.animation_data is not None:
+        target.animation_data.action = None
+    if original is not None:
+        original.use_fake_user = s.original_fake_user
+    target.set_rotation_mode(s.original_rotation_mode or target.rotation_mode)
+    o.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+    o.rotation_quaternion = tuple(s.original_rotation_quaternion)
+    o.location = tuple(s.original_location)
+    s.is_baked = False
+    s.flight_fingerprint = ""
+    s.flight_action = None
+    s.original_action = None
+    if flight is not None and flight.users == 0:
+        bpy.data.actions.remove(flight)
+    remove_comparison(target.name)

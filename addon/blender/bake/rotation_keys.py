@@ -1,0 +1,180 @@
+"""The rotation part of a bake: exact curve → Bezier keys → F-curves → measured error.
+
+Keys are Bezier with handles a third of the neighbouring interval along the exact
+``dq/dt`` (one-sided at the ends), so Blender's own per-channel cubic, normalized,
+follows the curve between keys: ALIGNED where the curve is C1 (SQUAD everywhere,
+SLERP inside its arcs), FREE where its velocity jumps (SLERP at its key poses).
+Tolerance 0 keys every sample; above 0 the fewest key frames shared by the four
+channels that keep Blender's evaluation within the tolerance at every check time
+(:data:`CHECK_PER_FRAME` a frame), the key poses always among them
+(:mod:`addon.core.bezier_fit`). The error reported is measured afterwards from the
+written F-curves with Blender's own ``fcurve.evaluate`` on that check grid.
+"""
+
+import time
+
+import numpy as np
+
+from ... import core
+from ...core.bezier_fit import ExactCurve, fit_keys
+from ...core.derivatives import sample_with_derivative
+from ...core.hermite import bezier_keys
+from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
+from ..animation.curves import sample_curves
+from ..animation.keyframes import write_bezier_keys
+
+__all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
+           "plan_keys", "write_keys", "measure_error_deg", "bake_rotation"]
+
+# Check times per frame at which a bake is held to its tolerance and measured (a power
+# of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
+CHECK_PER_FRAME = 8
+
+
+def check_per_frame(subframes):
+    """Check times per frame for a bake at ``subframes`` samples a frame: a power of two, ≥ 8."""
+    return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
+# Margin kept below the tolerance by the fit (float32 rounding and Blender's own solve).
+_MARGIN = 0.98
+_PATH = "rotation_quaternion"
+# Samples closer than this to a key pose or corner give way to it: Blender merges keys
+# less than 0.01 frames apart (BEZT_BINARYSEARCH_THRESH, in fcurve.update()).
+_SAME_FRAME = 0.02
+
+
+class RotationKeys:
+    """What is written: ``keys`` (:class:`addon.core.hermite.BezierKeys`), ``aligned`` (k,)
+    bool, the check times ``tc`` (m,) with exact values ``qc`` (m, 4), and timings."""
+
+    def __init__(self, keys, aligned, tc, qc, seconds):
+        self.keys, self.aligned, self.tc, self.qc, self.seconds = keys, aligned, tc, qc, seconds
+        self.count = len(keys.x)
+
+
+def _separate(t, anchors):
+    """``t`` without the samples closer than :data:`_SAME_FRAME` to one of ``anchors`` (which
+    are added): ``fcurve.update`` merges keys less than 0.01 frames apart."""
+    if len(anchors) == 0:
+        return t
+    i = np.clip(np.searchsorted(anchors, t), 1, len(anchors)) - 1
+    gap = np.minimum(np.abs(t - anchors[i]), np.abs(t - anchors[np.minimum(i + 1, len(anchors) - 1)]))
+    return np.union1d(t[(gap >= _SAME_FRAME) | np.isin(t, anchors)], anchors)
+
+
+def _key_times(quats, frames, t, request):
+    """The rotation key candidates: the samples, kept apart from the key poses (Keyed) or,
+    for SLERP re-timed to constant speed, with the frames where the flight passes its
+    inner key poses (its corners) added, to be keys with FREE handles."""
+    if request.timing != "CONSTANT_SPEED":
+        return _separate(t, frames)
+    if request.method != "SLERP" or len(frames) < 3:
+        return t
+    corners = passing_times(quats, frames, "SLERP", request.ease_in, request.ease_out, request.clamp)[1:-1]
+    return _separate(t, corners)
+
+
+def _exact(quats, frames, times, request):
+    """Exact values, left and right slopes (per frame) at ``times``, and the corners mask."""
+    method, clamp = request.method, request.clamp
+    corners = np.zeros(len(times), bool)
+    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
+        args = (quats, frames, times, method, request.ease_in, request.ease_out, clamp)
+        curve_t, right = constant_speed_velocity(*args)
+        left = right
+        if method == "SLERP" and len(frames) > 2:
+            passing = passing_times(quats, frames, method, request.ease_in, request.ease_out, clamp)
+            corners = np.isin(times, passing[1:-1])
+            curve_t[corners] = frames[1:-1][np.searchsorted(passing[1:-1], times[corners])]
+            _, right = constant_speed_velocity(*args, side="right", curve_times=curve_t)
+            _, left = constant_speed_velocity(*args, side="left", curve_times=curve_t)
+        return core.sample(quats, frames, curve_t, method, clamp), left, right, corners
+    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right")
+    left = right
+    if method == "SLERP" and len(frames) > 2:
+        # SQUAD is C1; SLERP's velocity jumps at its inner key poses, and only there.
+        corners = np.isin(times, frames[1:-1])
+        left = right.copy()
+        left[corners] = core.derivative(quats, frames, times[corners], method, side="left")
+    return q, left, right, corners
+
+
+def _exact_values(quats, frames, times, request):
+    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
+        times = constant_speed_times(quats, frames, times, request.method, request.ease_in,
+                                     request.ease_out, request.clamp)
+    return core.sample(quats, frames, times, request.method, request.clamp)
+
+
+def check_values(quats, frames, t, request):
+    """The check grid (:func:`check_per_frame` a frame, the samples ``t`` and the key times)
+    and the exact curve there: ``(tc (m,), qc (m, 4))``."""
+    tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
+    return tc, _exact_values(quats, frames, tc, request)
+
+
+def exact_curve(quats, frames, t, request):
+    """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`."""
+    q, left, right, corners = _exact(quats, frames, t, request)
+    curve = ExactCurve(t, q, left, right, *check_values(quats, frames, t, request))
+    curve.corners = corners
+    return curve
+
+
+def plan_keys(quats, frames, t, request):
+    """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
+
+    A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
+    :func:`bake_rotation` measures it.
+    """
+    t0 = time.perf_counter()
+    t = _key_times(quats, frames, t, request)
+    n = len(t)
+    if request.tolerance_deg > 0 and n > 2:
+        curve = exact_curve(quats, frames, t, request)
+        q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
+                                           curve.tc, curve.qc)
+        keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
+        tol = _MARGIN * request.tolerance_deg - 1e-5
+        keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
+    else:
+        q, left, right, corners = _exact(quats, frames, t, request)
+        tc = qc = None
+        keep, lam_l, lam_r = slice(None), 1.0, 1.0
+    keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
+    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0)
+
+
+def write_keys(target, plan):
+    """Write the planned keys into ``target``'s rotation_quaternion F-curves."""
+    write_bezier_keys(target.id, target.path(_PATH), plan.keys, plan.aligned)
+
+
+def measure_error_deg(target, tc, qc, per_frame=CHECK_PER_FRAME):
+    """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
+    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``.
+
+    Times on the ``1/per_frame`` lattice are evaluated in bulk by Blender
+    (:func:`..animation.curves.sample_curves`, the same numbers as ``fcurve.evaluate``), the
+    others (key times between steps) one by one with ``fcurve.evaluate``.
+    """
+    found = {fc.array_index: fc for fc in target.own(target.curves(), _PATH)}
+    curves = [found[i] for i in range(4)]
+    k = tc * per_frame
+    on = k == np.round(k)
+    held = np.empty((len(tc), 4))
+    if on.any():
+        steps, values = sample_curves(curves, per_frame, tc[on][0], tc[on][-1])
+        held[on] = values[(np.round(k[on]) - np.round(steps[0] * per_frame)).astype(int)]
+    off = tc[~on].tolist()
+    for i, fc in enumerate(curves):
+        held[~on, i] = list(map(fc.evaluate, off))
+    return float(np.degrees(core.angle_between(held, qc).max()))
+
+
+def bake_rotation(target, quats, frames, t, request):
+    """Plan, write and measure the rotation keys. Returns ``(plan, max_error_deg)``."""
+    plan = plan_keys(quats, frames, t, request)
+    write_keys(target, plan)
+    if plan.tc is None:
+        plan.tc, plan.qc = check_values(quats, frames, t, request)
+    return plan, measure_error_deg(target, plan.tc, plan.qc, check_per_frame(request.subframes))

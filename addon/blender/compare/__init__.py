@@ -1,0 +1,1 @@
+"""Compare: twins that differ only in rotation interpolation, and their figures."""

@@ -1,0 +1,36 @@
+"""Measure Flight: angular-speed figures of an object's keyed rotation, re-interpolated
+by Quaternion Flight's SLERP or SQUAD (the library behind ``qflight.measure``)."""
+
+import numpy as np
+
+from ... import core
+from ...core.metrics import speed_figures
+from ..animation.curves import keyed_rotations
+
+__all__ = ["measure_flight"]
+
+
+def measure_flight(target, method, subframes, clamp=None):
+    """Angular-speed figures of ``target``'s keyed rotation re-interpolated by ``method``.
+
+    Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
+    interior key is the difference of the curve's analytic one-sided angular
+    velocities there (``core.angular_velocity``, sides 'left' and 'right').
+    ``clamp`` (default: the target's Clamp Overshoot setting) as in the bake.
+    Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
+    object's animation cannot be measured.
+    """
+    frames, quats = keyed_rotations(target)
+    if len(frames) < 2:
+        raise ValueError(f"'{target.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
+                         "key its rotation at two or more frames first")
+    clamp = target.settings.clamp if clamp is None else bool(clamp)
+    times = core.sample_grid(frames, subframes)
+    fig = speed_figures(core.sample(quats, frames, times, method, clamp), times)
+    inner = frames[1:-1]
+    left, right = (core.angular_velocity(quats, frames, inner, method, clamp, side=side) for side in ("left", "right"))
+    fig["max_key_jump"] = float(np.degrees(np.linalg.norm(right - left, axis=-1)).max()) if len(inner) else 0.0
+    message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
+               f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
+               f"largest speed jump at a key {fig['max_key_jump']:.3f}°/frame")
+    return fig, message

@@ -1,0 +1,120 @@
+"""Comparison twins as true copies of the user's object, and their clean-up.
+
+A twin is ``Object.copy()`` of the user's object: the same data, parent and parent
+inverse, constraints, deltas, static channels, NLA tracks and drivers (those on a
+rotation channel left out, since the twin's rotation is what is compared), with its
+own copy of the user's original action. Only the rotation interpolation differs.
+Twins are hidden from render, so they never change the user's render; the clip
+code shows one at a time with :func:`render_only`.
+"""
+
+import bpy
+import numpy as np
+
+from ... import core
+from ..animation.actions import assign_action
+from ..animation.target import Target
+from ..animation.twin_marks import COLLECTION, TWIN_ACTION, mark_twin, source_name, twin_kind
+from ..stack import checks, sources
+from ..stack.original import delta_quaternion, user_action, user_rotation_mode
+from ..stack.readers import CHANGED
+from ...problems import warning
+
+__all__ = ["TWINS", "twins_of", "copy_object", "set_delta", "comparison_notes"]
+
+# kind -> label; the order is the order of panels and rows everywhere.
+TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD": "SQUAD"}
+_ROTATION_DRIVEN = sources.ROTATION_PATHS + sources.DELTA_ROTATION_PATHS + ("rotation_mode",)
+
+
+def twins_of(source):
+    """The comparison twins of the object named ``source``: dict kind -> object, in :data:`TWINS` order."""
+    coll = bpy.data.collections.get(COLLECTION)
+    found = {twin_kind(o): o for o in (coll.objects if coll else ())
+             if source_name(o) == source and twin_kind(o) in TWINS}
+    return {k: found[k] for k in TWINS if k in found}
+
+
+def _own_action(action, name):
+    """A copy of ``action`` (or a new empty action) marked as the twin's own."""
+    own = action.copy() if action is not None else bpy.data.actions.new(name)
+    own.name = name
+    own.use_fake_user = False
+    own[TWIN_ACTION] = True
+    return own
+
+
+def copy_object(target, kind, label, coll):
+    """A twin of ``target``'s object named ``"<name> <label>"`` in ``coll``, in the user's original
+    state: a :class:`~..animation.target.Target`.
+
+    A baked target is copied as it was before its bake (original action and slot,
+    rotation mode, quaternion delta, static quaternion). The key poses are copied.
+    """
+    obj, s = target.id, target.settings
+    twin = obj.copy()
+    twin.name = f"{obj.name} {label}"
+    coll.objects.link(twin)
+    mark_twin(twin, obj, kind)
+    twin.hide_render = True
+    ad = twin.animation_data or twin.animation_data_create()
+    copied = ad.action
+    source, slot = user_action(target)
+    own = _own_action(source, f"{twin.name} Action")
+    assign_action(twin, own, slot)
+    if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
+        bpy.data.actions.remove(copied)           # an action Object.copy() duplicated
+    for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
+        ad.drivers.remove(d)
+    for d in ad.drivers:                         # copied drivers read the user's rotation, not the twin's
+        for t in (v.targets[0] for v in d.driver.variables if v.type == "SINGLE_PROP"):
+            if t.id == twin and t.data_path.startswith(CHANGED):
+                t.id = obj
+    ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
+    mode = user_rotation_mode(target)
+    if mode in core.ORDERS:                      # constraints keep the user's Euler order in any twin mode
+        for con in twin.constraints:
+            attr = checks.BORROWED_ORDER.get(con.type)
+            if attr and getattr(con, attr) == "AUTO":
+                setattr(con, attr, mode)
+    tt = Target(twin)
+    ts = tt.settings
+    if s.is_baked:
+        tt.set_rotation_mode(s.original_rotation_mode or twin.rotation_mode)
+        tt.owner.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+        tt.owner.rotation_quaternion = tuple(s.original_rotation_quaternion)
+    ts.is_baked, ts.flight_action, ts.original_action, ts.original_slot = False, None, None, ""
+    ts.comparison = ""
+    ts.keys.clear()
+    for pose in s.keys:
+        p = ts.keys.add()
+        p.frame, p.location, p.rotation, p.turn_deg = pose.frame, pose.location, pose.rotation, pose.turn_deg
+    return tt
+
+
+def set_delta(twin, delta, mode):
+    """Give the twin target ``twin`` the delta rotation ``delta`` (4,) in rotation ``mode``."""
+    if mode == "QUATERNION":
+        twin.owner.delta_rotation_quaternion = tuple(delta)
+    elif mode in core.ORDERS:
+        if not np.allclose(core.angle_between(delta_quaternion(twin, mode), delta), 0.0, atol=1e-9):
+            twin.owner.delta_rotation_euler = tuple(core.to_euler(delta, mode))
+
+
+def comparison_notes(target):
+    """What the twins of ``target`` cannot show, or show differently: a list of warnings
+    (:class:`~addon.problems.Problem`)."""
+    notes = []
+    constrained = sources.rotation_constraints(target)
+    if constrained:
+        notes.append(warning(f"constraints override the rotation of '{target.name}' ({', '.join(constrained)}): "
+                             "every twin turns alike, so the comparison shows no difference in rotation",
+                             *constrained))
+    driven = [f"{p}[{i}]" for p, i in sources.drivers(target) if p in _ROTATION_DRIVEN]
+    if driven:
+        notes.append(warning(f"the twins leave out the driver on {', '.join(driven)}: "
+                             "they interpolate the key poses instead", *driven))
+    nla = [f"{p}[{i}]" for p, i in sources.nla_channels(target) if p in sources.ROTATION_PATHS]
+    if nla:
+        notes.append(warning(f"the twins replace the NLA rotation ({', '.join(nla)}) between key poses", *nla))
+    return notes

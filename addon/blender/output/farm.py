@@ -1,0 +1,63 @@
+"""A prepared file's comparison clip, composed after a farm rendered its panels.
+
+``render --prepare`` saves one "QF Panel <twin>" scene per comparison twin
+(:func:`.clip.prepare_panels`); a farm renders their image sequences
+(``addon/farm/comparison_job.yaml``); :func:`compose_prepared`, in that file, reads
+what the panels were prepared with (twins, panel size, frame rate, the flight's
+labels and title) and calls :func:`.clip.compose`.
+"""
+
+import bpy
+
+from ... import options
+from ..animation.twin_marks import source_of
+from ..compare.twins import TWINS
+from . import clip
+from .report_inputs import clip_labels
+
+__all__ = ["prepared_panels", "prepared_job_values", "compose_prepared"]
+
+
+def prepared_panels():
+    """kind -> panel scene of the open file, in the comparison's twin order."""
+    found = {sc["qflight_panel"]: sc for sc in bpy.data.scenes if sc.get("qflight_panel") in TWINS}
+    return {k: found[k] for k in TWINS if k in found}
+
+
+def _source(scenes):
+    twin = next(iter(scenes.values())).camera
+    source = source_of(twin) if twin is not None else None
+    if source is None or source is twin:
+        raise ValueError("the panel scenes' cameras are not comparison twins of an object in this file")
+    home = next((s for s in source.users_scene if not s.get("qflight_panel")), None)
+    return source, home
+
+
+def prepared_job_values(output):
+    """Job parameter values for the open prepared file and the clip ``output``."""
+    scenes = prepared_panels()
+    if not scenes:
+        raise ValueError("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")
+    first = next(iter(scenes.values()))
+    return {"FrameStart": first.frame_start, "FrameEnd": first.frame_end, "Output": output}, \
+        [k.title() for k in scenes]
+
+
+def compose_prepared(output, frame_start=None, frame_end=None):
+    """Compose the rendered panels of the open prepared file into ``output`` (MP4).
+
+    The frame range defaults to the one the panels were prepared with. Raises
+    ``ValueError`` when the file has no panel scenes or a panel lacks frames.
+    """
+    scenes = prepared_panels()
+    if not scenes:
+        raise ValueError("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")
+    source, home = _source(scenes)
+    sc = next(iter(scenes.values()))
+    first = sc.frame_start if frame_start is None else int(frame_start)
+    last = sc.frame_end if frame_end is None else int(frame_end)
+    first, last = options.check_frame_range(first, last, "the frame range")
+    title = f"{home.name if home else sc.name}: {source.name}"
+    return clip.compose(bpy.path.abspath(output), list(scenes), clip_labels(source), first, last,
+                        sc.render.resolution_x, sc.render.resolution_y, sc.render.fps, title,
+                        fps_base=sc.render.fps_base)

@@ -1,0 +1,40 @@
+"""Quaternion Flight from the command line, in Blender background mode.
+
+With a real Blender::
+
+    blender -b [file.blend] --python-exit-code 1 --python addon/cli/__main__.py -- COMMAND ...
+
+With the bpy wheel's Python, from the repository root::
+
+    python -m addon.cli COMMAND ...
+
+Commands: ``samples`` (list, build), ``bake``, ``compare``, ``render``, ``report`` and
+``demo`` (all of it for one sample). Each calls the same operators the Flight tab
+calls. The command line is parsed and every input and output checked before bpy is
+imported or any work starts (:mod:`.arguments`: ranges from :mod:`addon.options`,
+files through :mod:`addon.files`). Errors are one line on stderr and a non-zero exit
+code (2 for a bad command line, 1 when the work fails); progress goes to stderr.
+"""
+
+import sys
+
+from .arguments import check_command_line, join_signed, parser
+from .errors import CliError
+
+__all__ = ["main", "CliError"]
+
+
+def main(argv=None):
+    if argv is None:
+        argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
+    try:
+        args = parser().parse_args(join_signed(list(argv)))
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        check_command_line(args)
+    except CliError as exc:
+        print(f"qflight {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    from .commands import run                           # imports bpy
+    return run(args)

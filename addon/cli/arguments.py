@@ -1,0 +1,189 @@
+"""The CLI's command line: the parser and the checks that need no bpy.
+
+Every option's range comes from :mod:`addon.options` (``--help`` shows them); an
+option given twice is refused; argparse's errors are one line.
+"""
+
+import argparse
+import os
+import re
+
+from .. import options
+from ..samples.flights import FLIGHTS
+from .errors import CliError
+
+__all__ = ["parser", "check_command_line", "join_signed"]
+
+
+def _first_time(action, namespace, option_string):
+    """Refuse an option given twice (argparse would keep the last one silently)."""
+    given = namespace.__dict__.setdefault("_given", set())
+    if action.dest in given:
+        raise argparse.ArgumentError(action, f"{option_string} is given more than once; give it once")
+    given.add(action.dest)
+
+
+class _Once(argparse._StoreAction):
+    def __call__(self, parser, namespace, values, option_string=None):
+        _first_time(self, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
+class _OnceTrue(argparse._StoreTrueAction):
+    def __call__(self, parser, namespace, values, option_string=None):
+        _first_time(self, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage block): ``qflight CMD: error: ...``, exit 2;
+    an option given twice is refused."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.register("action", None, _Once)
+        self.register("action", "store", _Once)
+        self.register("action", "store_true", _OnceTrue)
+
+    def error(self, message):
+        m = re.match(r"argument ([^:]+): (.*)$", message, re.S)
+        if m and m.group(2).startswith(m.group(1).split("/")[-1] + " "):
+            message = m.group(2)                     # the option is named in the message already
+        message = re.sub(r"\s*\n\s*", " ", message.strip())     # one line; the value's own spaces kept
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _typed(parse, option):
+    def convert(text):
+        try:
+            return parse(text, option)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    convert.__name__ = option.lstrip("-")
+    return convert
+
+
+def _path(option):
+    """A path option's word: not empty or blank (an unset shell variable), not ``-`` (no stdin/stdout here)."""
+    def check(text, name):
+        if not text.strip():
+            raise ValueError(f"{name} {text!r}: an empty path is no file name")
+        if text.strip() == "-":
+            raise ValueError(f"{name} '-': standard input/output is not supported; give a file name "
+                             "(./- for a file named '-')")
+        return text
+    return _typed(check, option)
+
+
+def _range(r, option):
+    return _typed(r.parse, option)
+
+
+# Options whose value may start with '-' (a negative number or frame range): argparse
+# would take "--frames -20..10" for two options, so they are joined as "--frames=-20..10".
+_SIGNED = {"--frames", "--tolerance", "--fps", "--subframes", "--panel-size"}
+
+
+def join_signed(argv):
+    out, i = [], 0
+    while i < len(argv):
+        if argv[i] in _SIGNED and i + 1 < len(argv) and re.match(r"^-[\d.]", argv[i + 1]):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
+def parser():
+    o = options
+    p = _Parser(prog="qflight", description="Quaternion Flight in Blender background mode. "
+                "Every value is checked against its documented range before anything runs; "
+                "outputs are written atomically and never replace a folder.")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("samples", help="list or build the sample scenes")
+    s.add_argument("action", choices=["list", "build"])
+    s.add_argument("name", nargs="?", choices=list(FLIGHTS), help="sample to build (with build)")
+    s.add_argument("--output", type=_path("--output"), metavar="FILE.blend", help="save the built scene as this .blend")
+
+    def common(sp):
+        sp.add_argument("--blend", type=_path("--blend"), metavar="FILE.blend",
+                        help="open this .blend first (a real Blender can take it before --python)")
+        sp.add_argument("--object", help="the flight's object (default: the scene camera)")
+    b = sub.add_parser("bake", help="bake SLERP/SQUAD into keyframes")
+    common(b)
+    b.add_argument("--method", choices=["SLERP", "SQUAD"])
+    b.add_argument("--timing", choices=["KEYED", "CONSTANT_SPEED"])
+    b.add_argument("--tolerance", type=_range(o.TOLERANCE, "--tolerance"), metavar="DEG",
+                   help=o.TOLERANCE.help(f"default {o.TOLERANCE.default:g}: the fewest keys within that angle; "
+                                         "0 keys every sample"))
+    b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
+                   help=o.BAKE_SUBFRAMES.help("samples per frame"))
+    b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
+    c = sub.add_parser("compare", help="build the comparison twins and measure them")
+    common(c)
+    c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
+    c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
+    c.add_argument("--metrics", type=_path("--metrics"), metavar="FILE.json|DIR",
+                   help="also write the metrics: FILE.json, FILE.csv and FILE_speed.png, FILE_roll.png, "
+                        "FILE_trace.png beside it; an existing folder (or a path ending in /) gets metrics.json "
+                        "etc. inside")
+    c.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
+    r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
+    common(r)
+    r.add_argument("--output", type=_path("--output"), default="comparison.mp4", metavar="FILE.mp4",
+                   help="the clip (default comparison.mp4); never a folder")
+    r.add_argument("--engine", default="BLENDER_WORKBENCH", choices=["BLENDER_WORKBENCH", "EEVEE", "CYCLES"])
+    r.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
+                   metavar="WxH", help=f"size of one panel, default 480x270; {o.PANEL_SIZE.accepted}")
+    r.add_argument("--fps", type=_range(o.FPS, "--fps"), metavar="FPS",
+                   help=o.FPS.help("default: the scene's frame rate"))
+    r.add_argument("--frames", type=_typed(o.parse_frames, "--frames"), metavar="A..B",
+                   help="frame range, e.g. 1..50 or -20..10 (also --frames=-20..10; A-B for A, B >= 0); "
+                        f"frames from {o.FRAME.lo} to {o.FRAME.hi}; default: the key range")
+    mode = r.add_mutually_exclusive_group()
+    mode.add_argument("--panel", choices=list(o.PANEL_NAMES), help="render only this panel's frames (a farm chunk)")
+    mode.add_argument("--compose", action="store_true", help="only compose already rendered panels")
+    mode.add_argument("--prepare", type=_path("--prepare"), metavar="FILE.blend", help="save FILE with one scene per panel, for a farm")
+    r.add_argument("--job", type=_path("--job"), metavar="FILE.yaml", help="with --prepare: also write FILE, an Open Job Description "
+                   "job that renders the prepared file's clip on a farm (openjd run FILE)")
+    r.add_argument("--keep-panels", action="store_true", help="keep the panel images of a one-shot render "
+                   "in OUTPUT_panels/ (refused if that would replace frames already there)")
+    r.add_argument("--panels", type=_typed(o.parse_panels, "--panels"), metavar="LIST",
+                   help=f"2 to 4 of {','.join(o.PANEL_NAMES)} (default: all; one-shot render only)")
+    r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel (one-shot only)")
+    rp = sub.add_parser("report", help="write the HTML report folder")
+    common(rp)
+    rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
+    rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
+    d = sub.add_parser("demo", help="build a sample, compare, render the clip and write the report")
+    d.add_argument("--sample", default=next(iter(FLIGHTS)), choices=list(FLIGHTS))
+    d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
+    d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
+                   metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
+    return p
+
+
+def check_command_line(args):
+    """Refuse contradictory or incomplete command lines (no bpy needed). Raises ``CliError``."""
+    if args.command == "samples":
+        if args.action == "build" and not args.name:
+            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(FLIGHTS)}")
+        if args.action == "list" and (args.name or args.output):
+            raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
+    if args.command == "render":
+        farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None
+        one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels),
+                                               ("--speed", args.speed)) if on]
+        if farm and one_shot_only:
+            raise CliError(f"{one_shot_only[0]} is for a one-shot render and cannot go with {farm}")
+        if args.job and not args.prepare:
+            raise CliError("--job needs --prepare FILE.blend: the job renders that prepared file")
+        if args.prepare and args.blend and _same(args.prepare, args.blend):
+            raise CliError(f"--prepare {args.prepare}: is the --blend file itself; prepare into another file "
+                           "(the farm's copy), so the original stays as it is")
+
+
+def _same(a, b):
+    return os.path.realpath(os.path.expanduser(a)) == os.path.realpath(os.path.expanduser(b))

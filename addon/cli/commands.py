@@ -1,0 +1,163 @@
+"""The CLI's commands (:mod:`addon.cli` parses; this runs them, with bpy).
+
+Order of every command: check each output (:func:`addon.files.check_output`) and
+input, then open the file and do the work, then write the outputs atomically. A
+refusal or failure is one line on stderr and exit status 1; the folders the command
+created for its outputs are removed again when it fails.
+"""
+
+import json
+import os
+import sys
+
+import bpy
+
+import addon
+from .. import files
+from ..blender.compare.twins import twins_of
+from ..samples.flights import FLIGHTS
+from .errors import CliError
+from .render import cmd_render
+from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
+
+__all__ = ["run", "write_report"]
+
+
+def cmd_samples(args, folders):
+    if args.action == "list":
+        for name, fn in FLIGHTS.items():
+            print(f"{name:12s} {fn().description}")
+        return
+    from ..samples.scenes import build_sample
+    out = output(args.output, "--output")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene, cam = build_sample(args.name, bpy.context.scene)
+    scene.name = args.name
+    say(f"built sample {args.name}: camera '{cam.name}' with {len(cam.qflight.keys)} key poses")
+    if out:
+        save_blend(out, folders)
+
+
+def cmd_bake(args, folders):
+    save = output(args.save, "--save")
+    obj = flight_object(args)
+    kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
+                                subframes=args.subframes).items() if v is not None}
+    op("bake", obj, **kw)
+    say(f"baked '{obj.name}': {obj.qflight.last_keys} rotation keys, max error {obj.qflight.last_error_deg:.4f}°")
+    if save:
+        save_blend(save, folders)
+
+
+def cmd_compare(args, folders):
+    save = output(args.save, "--save")
+    metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
+    obj = flight_object(args)
+    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
+    _print_verdicts(obj)
+    if metrics:
+        folders.make_parent(metrics[0])
+        op("export_metrics", obj, filepath=metrics[0])
+    if save:
+        save_blend(save, folders)
+
+
+def _print_verdicts(obj):
+    for m in json.loads(obj.qflight.comparison)["twins"].values():
+        print(m["verdict"])
+
+
+def check_report_outputs(folder, clip_path=None, option="--output"):
+    """Every file the report writes into ``folder``, checked before any work (no partial report)."""
+    checked(files.metrics_outputs, os.path.join(folder, "metrics.json"), option)
+    checked(files.check_output, os.path.join(folder, "index.html"), option)
+    if clip_path and os.path.abspath(os.path.dirname(clip_path)) != os.path.abspath(folder):
+        checked(files.check_output, os.path.join(folder, os.path.basename(clip_path)), option)
+
+
+def write_report(obj, folder, clip_path=None, clip_frames=None):
+    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
+
+    ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
+    from ..blender.output import metrics_files, report_inputs
+    from ..blender.animation.target import Target
+    from ..render.report_html import write_report as write_html
+    if not obj.qflight.comparison:
+        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    folder = checked(files.check_output, folder, "--output", folder=True)
+    check_report_outputs(folder, clip_path)
+    base = os.path.join(folder, "metrics.json")
+    op("export_metrics", obj, filepath=base)
+    with open(base) as f:
+        doc = json.load(f)
+    plots = [os.path.join(folder, f"metrics_{n}.png") for n in metrics_files.PLOTS]
+    extras = report_inputs.report_inputs(Target(obj), twins_of(obj.name), *(clip_frames or ()))
+    return write_html(folder, doc, clip_path, plots, title=f"Quaternion Flight: {bpy.context.scene.name}", **extras)
+
+
+def cmd_report(args, folders):
+    folder = output(args.output, "--output", folder=True)
+    clip_path = checked(files.check_input, args.clip, "--clip") if args.clip is not None else None
+    if clip_path and not clip_path.lower().endswith(".mp4"):
+        raise CliError(f"--clip {clip_path}: must be the comparison clip, an .mp4")
+    if clip_path:
+        with open(clip_path, "rb") as f:
+            head = f.read(12)
+        if head[4:8] != b"ftyp":                   # every MP4 starts with its ftyp box
+            raise CliError(f"--clip {clip_path}: is {'empty' if not head else 'not an MP4 video'}; "
+                           "give the comparison clip that render wrote")
+    check_report_outputs(folder, clip_path)
+    open_blend(args)
+    obj = object_of(args)
+    if not obj.qflight.comparison:
+        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    folders.make(folder)
+    print(write_report(obj, folder, clip_path))
+
+
+def cmd_demo(args, folders):
+    from ..samples.scenes import build_sample
+    out = output(args.out or os.path.join("out", args.sample), "--out", folder=True)
+    for name in ("comparison.mp4", f"{args.sample}.blend"):
+        output(os.path.join(out, name), "--out", ())
+    check_report_outputs(os.path.join(out, "report"), os.path.join(out, "comparison.mp4"), "--out")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene, cam = build_sample(args.sample, bpy.context.scene)
+    scene.name = args.sample
+    say(f"built sample {args.sample}")
+    op("compare", cam)
+    _print_verdicts(cam)
+    clip_path = os.path.join(out, "comparison.mp4")
+    w, h = args.panel_size
+    folders.make(out)
+    op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h)
+    folders.make(os.path.join(out, "report"))
+    report_path = write_report(cam, os.path.join(out, "report"), clip_path)
+    save_blend(os.path.join(out, f"{args.sample}.blend"), folders)
+    print(f"\nclip:   {clip_path}\nreport: {report_path}")
+
+
+_COMMANDS = {"samples": cmd_samples, "bake": cmd_bake, "compare": cmd_compare, "render": cmd_render,
+             "report": cmd_report, "demo": cmd_demo}
+
+
+def run(args):
+    """Run the parsed command; returns the exit status (0, or 1 after a one-line error)."""
+    addon.register()
+    try:
+        with files.Folders() as folders:
+            _COMMANDS[args.command](args, folders)
+        return 0
+    except CliError as exc:
+        msg = str(exc)
+    except (ValueError, RuntimeError) as exc:           # a library refusal or a Blender failure
+        msg = str(exc).strip().splitlines()[0].removeprefix("Error: ") if str(exc).strip() else type(exc).__name__
+    except OSError as exc:
+        msg = f"{exc.strerror or exc}: {exc.filename}" if exc.filename else str(exc)
+    except KeyboardInterrupt:                           # Ctrl-C: temporaries and new folders are gone
+        print(f"qflight {args.command}: cancelled; no output was replaced", file=sys.stderr)
+        return 130
+    finally:
+        addon.unregister()
+    print(f"qflight {args.command}: error: {msg}", file=sys.stderr)
+    return 1

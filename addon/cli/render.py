@@ -1,0 +1,89 @@
+"""The CLI's ``render`` command: a one-shot comparison clip, or one farm step (``--panel``,
+``--compose``, ``--prepare [--job]``). Shared helpers in :mod:`.session`."""
+
+import bpy
+
+from .. import files, options
+from ..blender.compare.twins import twins_of
+from ..blender.output import clip
+from ..blender.output.clip import clip_request
+from ..blender.output.report_inputs import clip_labels
+from .errors import CliError
+from .session import checked, object_of, op, open_blend, output, save_blend, say
+
+__all__ = ["cmd_render"]
+
+
+def _render_request(args, obj, twins):
+    frames = args.frames
+    if frames is None:
+        keys = sorted(p.frame for p in obj.qflight.keys)
+        if not keys:
+            raise CliError(f"'{obj.name}' has no key poses: pass --frames A..B")
+        frames = options.check_frame_range(int(keys[0]), int(keys[-1]))
+    w, h = args.panel_size
+    sc = bpy.context.scene
+    return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, args.fps,
+                        f"{sc.name}: {obj.name}", None, False, sc)
+
+
+def cmd_render(args, folders):
+    out = output(args.output, "--output", (".mp4",))
+    prepare = output(args.prepare, "--prepare")
+    job = output(getattr(args, "job", None), "--job", (".yaml", ".yml"))
+    open_blend(args)
+    obj = object_of(args)
+    twins = twins_of(obj.name)
+    if not twins:
+        raise CliError(f"'{obj.name}' has no comparison twins: run `compare` first")
+    if not (args.panel or args.compose or args.prepare):
+        w, h = args.panel_size
+        kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
+              "keep_panels": args.keep_panels, "show_speed": args.speed}
+        if args.fps is not None:
+            kw["fps"] = args.fps
+        if args.frames is not None:
+            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
+        if args.panels:
+            kw["panels"] = args.panels
+        folders.make_parent(out)
+        op("render_comparison", obj, **kw)
+        print(out)
+        return
+    req = checked(_render_request, args, obj, twins)
+    checked(req.validate, twins)
+    checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
+    first, last = req.frame_start, req.frame_end
+    try:
+        if args.panel:
+            kind = args.panel.upper()
+            if kind not in twins:
+                raise CliError(f"--panel {args.panel}: no such twin; accepted: {', '.join(k.lower() for k in twins)}")
+            scenes = clip.prepare_panels(bpy.context.scene, {kind: twins[kind]}, req)
+            say(f"rendering panel {args.panel} frames {first}..{last}")
+            folders.make(clip.panel_dir(req.output, kind))
+            clip.render_chunk(scenes[kind], first, last)
+            clip.remove_panels()
+        elif args.prepare:
+            clip.prepare_panels(bpy.context.scene, twins, req)
+            save_blend(prepare, folders)
+            if job:
+                _write_job(job, prepare, req.output)
+            say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
+        else:
+            say("composing")
+            folders.make_parent(req.output)
+            clip.compose(req.output, list(twins), clip_labels(obj), first, last, req.panel_width,
+                         req.panel_height, req.fps, req.title, fps_base=req.fps_base)
+            print(req.output)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
+def _write_job(path, prepared, output):
+    """The farm job (addon/farm/comparison_job.yaml) filled in for the file just prepared."""
+    from ..blender.output.farm import prepared_job_values
+    from ..farm.job import write_job
+    values, panels = prepared_job_values(output)
+    values["PreparedBlend"] = prepared
+    say(f"wrote the farm job {checked(write_job, path, values, panels)}: openjd run it, or submit it to a farm")

@@ -1,0 +1,123 @@
+"""What every CLI command shares (with bpy): the one helper that opens and saves .blend files,
+the object the command works on, running an operator headless, and one-line messages."""
+
+import re
+import sys
+
+import bpy
+
+from .. import files
+from ..blender.animation.twin_marks import is_twin, source_name
+from ..console import blender_reports
+from .errors import CliError
+
+__all__ = ["save_blend", "check_blend", "say", "op", "open_blend", "flight_object", "output", "checked",
+           "object_of"]
+
+_BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")     # plain, gzip, zstd
+# The file's Blender version in its header: "BLENDER-v405" (up to 4.x) or "BLENDER17-01v0500" (5.0 on).
+# Compressed files often keep the header's bytes as a literal near the start.
+_BLEND_VERSION = re.compile(rb"BLENDER(?:[_-][vV](\d)(\d\d)|\d\d-\d\d[vV](\d\d)(\d\d))")
+
+
+def say(msg):
+    print(f"qflight: {msg}", file=sys.stderr, flush=True)
+
+
+def checked(fn, *a, **kw):
+    try:
+        return fn(*a, **kw)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
+def op(name, obj, **kw):
+    """Run ``qflight.<name>`` on ``obj`` headless; its ERROR report becomes a ``CliError``.
+    Blender's echo of the reports is sorted (addon.console): warnings on stderr, no Info echoes."""
+    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]), blender_reports():
+        try:
+            return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
+        except RuntimeError as exc:                  # an operator's ERROR report
+            lines = str(exc).strip().splitlines() or [type(exc).__name__]
+            if "Traceback" in lines[0]:              # the operator itself failed: its last line says why
+                raise CliError(f"qflight.{name} failed: {lines[-1].strip()}") from None
+            raise CliError(lines[0].removeprefix("Error: ")) from None
+
+
+def check_blend(path, option="--blend"):
+    """An existing, readable .blend file (by its first bytes, not its name); returns it absolute."""
+    path = checked(files.check_input, path, option)
+    with open(path, "rb") as f:
+        head = f.read(64)
+    if not head:
+        raise CliError(f"{option} {path}: is empty (0 bytes), not a .blend file")
+    if not head.startswith(_BLEND_MAGIC):
+        raise CliError(f"{option} {path}: is not a .blend file")
+    m = _BLEND_VERSION.search(head)
+    if m:
+        major, minor = (int(g) for g in (m.group(1, 2) if m.group(1) else m.group(3, 4)))
+        _refuse_newer(path, (major, minor), option)
+    return path
+
+
+def _refuse_newer(path, version, option):
+    if tuple(version) > tuple(bpy.app.version[:2]):
+        raise CliError(f"{option} {path}: was saved by Blender {version[0]}.{version[1]}, newer than this "
+                       f"Blender {bpy.app.version_string}: open it with Blender {version[0]}.{version[1]} or later")
+
+
+def open_blend(args):
+    """Open ``--blend`` if given: checked first, Blender's own failure as one line, a newer file refused."""
+    if getattr(args, "blend", None) is not None:
+        path = check_blend(args.blend)
+        try:
+            with blender_reports():
+                bpy.ops.wm.open_mainfile(filepath=path)
+        except RuntimeError as exc:
+            why = str(exc).strip().splitlines()[0].removeprefix("Error: ")
+            raise CliError(f"--blend {path}: cannot be opened by Blender {bpy.app.version_string}: {why}") from None
+        _refuse_newer(path, bpy.data.version[:2], "--blend")
+
+
+def object_of(args):
+    name = getattr(args, "object", None)
+    if name is not None:
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")
+        if is_twin(obj):
+            raise CliError(f"--object {name!r}: is a comparison twin of '{source_name(obj)}'; "
+                           f"give --object {source_name(obj)!r}")
+        return obj
+    sc = bpy.context.scene
+    for cand in (sc.camera, bpy.context.view_layer.objects.active):
+        if cand is not None and not is_twin(cand):
+            return cand
+    raise CliError("no object given and the scene has no camera: pass --object NAME")
+
+
+def save_blend(path, folders=None):
+    """Save the open file as ``path`` (checked), atomically; the open file keeps its own path."""
+    path = checked(files.check_output, path, "the .blend", (".blend",))
+    if folders is not None:
+        folders.make_parent(path)
+    # Blender's "Saved copy as <temporary name>" echo is dropped: the user reads the final name.
+    with files.atomic_path(path) as tmp, blender_reports():
+        bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, check_existing=False)
+    say(f"saved {path}")
+
+
+def output(path, option, suffixes=(".blend",), folder=False):
+    """``path`` checked as the output ``option`` (None when the option was not given)."""
+    return checked(files.check_output, path, option, suffixes, folder) if path is not None else None
+
+
+def flight_object(args):
+    """Open ``--blend``, pick the object, capture its key poses if it has none yet."""
+    open_blend(args)
+    obj = object_of(args)
+    if not obj.qflight.keys:
+        op("capture_keys", obj)
+    return obj
+
+

@@ -1,0 +1,1 @@
+"""The Blender UI: properties, operators, the Flight tab and registration (above the library)."""

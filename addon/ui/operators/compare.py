@@ -1,0 +1,144 @@
+"""qflight.compare and qflight.export_metrics."""
+
+import json
+
+import bpy
+from bpy_extras.io_utils import ExportHelper
+
+from ... import core, files, options
+from ...blender.animation.target import Target
+from ...blender.animation.twin_marks import is_twin, remove_comparison, source_name, twins_in
+from ...blender.compare import build, measure, twins as twin_lib
+from ...blender.output import metrics_files
+from ...blender.poses.key_list import key_poses
+from ...operation_options import CompareOptions
+from . import file_path_options, poll_active_object, report_error, report_problems
+
+__all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics", "QFLIGHT_OT_remove_comparison"]
+
+_ORDER_ITEMS = [(o, o, f"Euler order {o}") for o in core.ORDERS]
+
+
+def _run_comparison(target, request):
+    twins = build.build_twins(target, request)
+    frames = [p.frame for p in sorted(target.settings.keys, key=lambda p: p.frame)]
+    metrics, times, evaluated = measure.measure_twins(twins, frames, request)
+    _, _, quats, _ = key_poses(target)
+    doc = metrics_files.comparison_document(target.name, request, frames, quats, metrics)
+    target.settings.comparison = json.dumps(doc)
+    return doc, times, evaluated
+
+
+class QFLIGHT_OT_compare(bpy.types.Operator):
+    """Build twin cameras that differ only in rotation interpolation (Blender Euler, Blender quaternion, SLERP, SQUAD) and measure them"""
+    bl_idname = "qflight.compare"
+    bl_label = "Compare"
+    bl_options = {"REGISTER", "UNDO"}
+
+    euler_order: bpy.props.EnumProperty(name="Euler Order", items=_ORDER_ITEMS, default="XYZ",
+                                        description="Rotation order of the Euler twin (default: the object's own)")
+    subframes: bpy.props.IntProperty(**options.COMPARE_SUBFRAMES.op_prop(
+        name="Samples per Frame", default=4,
+        description=f"Samples per frame of the measurements; {options.COMPARE_SUBFRAMES.accepted}"))
+    margin_deg: bpy.props.FloatProperty(**options.GIMBAL_MARGIN.op_prop(
+        name="Gimbal Margin (°)", default=5.0,
+        description=f"Euler middle angle this close to ±90° counts as gimbal lock; {options.GIMBAL_MARGIN.accepted}"))
+    euler_filter: bpy.props.BoolProperty(
+        name="Euler Filter", default=False,
+        description="Run Blender's Discontinuity (Euler) Filter on the Euler twin, as an animator might")
+
+    poll = classmethod(poll_active_object)
+
+    def invoke(self, context, event):
+        obj = context.active_object
+        mode = obj.qflight.original_rotation_mode if obj.qflight.is_baked else obj.rotation_mode
+        if mode in core.ORDERS:
+            self.euler_order = mode
+        return self.execute(context)
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or is_twin(obj):
+            self.report({"ERROR"}, "Select the flight's own object, not a comparison twin")
+            return {"CANCELLED"}
+        target = Target(obj)
+        try:
+            request = CompareOptions(self.euler_order, target.settings.location_interpolation,
+                                     self.subframes, self.margin_deg, self.euler_filter)
+            doc, _, _ = _run_comparison(target, request)
+        except ValueError as exc:
+            return report_error(self, exc)
+        report_problems(self, twin_lib.comparison_notes(target))
+        for m in doc["twins"].values():
+            self.report({"INFO"}, m["verdict"])
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_remove_comparison(bpy.types.Operator):
+    """Remove the comparison twins (all of them, or the active object's) and the actions made for them"""
+    bl_idname = "qflight.remove_comparison"
+    bl_label = "Remove Comparison"
+    bl_options = {"REGISTER", "UNDO"}
+
+    only_active: bpy.props.BoolProperty(
+        name="Only the Active Object's", default=False,
+        description="Remove only the twins of the active object, not every comparison")
+
+    def execute(self, context):
+        obj = context.active_object
+        if self.only_active and obj is None:
+            self.report({"ERROR"}, "No active object: select the object whose twins to remove")
+            return {"CANCELLED"}
+        name = (source_name(obj) or obj.name) if self.only_active else None
+        n = len(twins_in(name))
+        remove_comparison(name)
+        self.report({"INFO"}, f"Removed {n} comparison twin{'s' if n != 1 else ''}")
+        return {"FINISHED"}
+
+
+class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
+    """Write the comparison metrics as JSON and CSV, with PNG plots of angular speed and view direction"""
+    bl_idname = "qflight.export_metrics"
+    bl_label = "Export Metrics"
+    bl_options = {"REGISTER"}
+
+    # ExportHelper: the file browser with a *.json filter and Blender's overwrite warning;
+    # headless callers pass filepath= with EXEC_DEFAULT. NAME.csv and NAME_*.png go beside it.
+    filename_ext = ".json"
+    filepath: bpy.props.StringProperty(
+        name="File Path", maxlen=1024, subtype="FILE_PATH", options=file_path_options(),
+        description="The .json file to write (NAME.csv and NAME_*.png go beside it), or a folder for metrics.*")
+    filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"}, maxlen=255)
+    plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or not obj.qflight.comparison:
+            cls.poll_message_set("Run Compare on the active object first")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            path = files.blend_relative(self.filepath, bpy.data.filepath, "File Path")
+            files.metrics_outputs(path, "File Path", self.plots)
+        except ValueError as exc:
+            return report_error(self, exc)
+        stored = json.loads(obj.qflight.comparison)
+        twins = twin_lib.twins_of(obj.name)
+        if set(twins) != set(stored["twins"]):
+            self.report({"ERROR"}, "The comparison twins are gone: run Compare again")
+            return {"CANCELLED"}
+        request = CompareOptions(stored["euler_order"], obj.qflight.location_interpolation,
+                                 stored["samples_per_frame"], stored["gimbal_margin_deg"])
+        metrics, times, evaluated = measure.measure_twins(twins, stored["key_frames"], request)
+        doc = metrics_files.remeasured_document(stored, metrics)
+        try:
+            paths = metrics_files.write_metrics(doc, evaluated, times, path, self.plots)
+        except (ValueError, OSError) as exc:
+            return report_error(self, exc)
+        obj.qflight.comparison = json.dumps(doc)          # the panel shows what the files say
+        self.report({"INFO"}, "Wrote " + ", ".join(paths))
+        return {"FINISHED"}

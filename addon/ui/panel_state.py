@@ -1,0 +1,134 @@
+"""What the Flight tab shows, worked out once per change and never per redraw.
+
+A panel redraws on every mouse move over the sidebar, so :mod:`.ui` reads only
+simple properties and these caches. Each cache entry is keyed by a cheap
+fingerprint of what it depends on (the comparison record's text; the action, its
+blending, the rotation mode, the bake state, the key poses, the counts of drivers,
+NLA tracks and constraints), so the JSON is parsed and the F-curves are read again
+only when one of those changed.
+"""
+
+import json
+
+import numpy as np
+
+from ..blender.animation.target import Target
+from ..blender.compare.gimbal import near_gimbal_lock
+from ..blender.poses.key_list import key_poses
+from ..blender.stack.planner import plan_bake
+
+__all__ = ["ComparisonView", "StackView", "comparison_view", "stack_view", "gimbal_warning", "clear"]
+
+_comparisons = {}       # object pointer -> (record text, ComparisonView)
+_stacks = {}            # object pointer -> (fingerprint, StackView)
+
+
+class ComparisonView:
+    """The comparison record as the tab shows it: table rows, verdicts, messages."""
+
+    HEAD = ("Twin", "Peak °/fr", "Key jump", "Gimbal fr")
+
+    def __init__(self, rows=(), verdicts=(), warnings=(), problem=None):
+        self.rows = tuple(rows)                    # (twin, peak, key jump, gimbal frames) as text
+        self.verdicts = tuple(verdicts)
+        self.warnings = tuple(warnings)            # the record's own warnings, when it has any
+        self.problem = problem                     # the record could not be read: why
+
+
+def _number(m, key, fmt="{:.2f}"):
+    value = m.get(key)
+    return fmt.format(value) if isinstance(value, (int, float)) else "–"
+
+
+def _parse(text):
+    try:
+        doc = json.loads(text)
+        twins = doc["twins"]
+        rows, verdicts = [], []
+        for kind, m in twins.items():
+            name = kind if kind in ("SLERP", "SQUAD") else kind.title()
+            gimbal = _number(m, "gimbal_frame_count", "{:d}") if kind == "EULER" else "–"
+            rows.append((name, _number(m, "peak_speed_deg_per_frame"),
+                         _number(m, "max_key_velocity_jump_deg_per_frame"), gimbal))
+            if m.get("verdict"):
+                verdicts.append(str(m["verdict"]))
+        warnings = [str(w) for w in doc.get("warnings", ())]
+        return ComparisonView(rows, verdicts, warnings)
+    except (ValueError, KeyError, TypeError, AttributeError) as exc:
+        return ComparisonView(problem=f"The stored comparison cannot be read ({exc.__class__.__name__}): "
+                                      "run Compare again")
+
+
+def comparison_view(obj):
+    """The parsed comparison of ``obj`` (None when it has none), parsed once per record."""
+    text = obj.qflight.comparison
+    if not text:
+        return None
+    key = obj.as_pointer()
+    hit = _comparisons.get(key)
+    if hit is None or hit[0] != text:
+        hit = _comparisons[key] = (text, _parse(text))
+    return hit[1]
+
+
+class StackView:
+    """What the object's animation means for a bake: gimbal warning, and the planner's problems
+    (:class:`~addon.problems.Problem`, refusals first) as sentences."""
+
+    def __init__(self, gimbal=None, refusal=None, warnings=()):
+        self.gimbal, self.refusal, self.warnings = gimbal, refusal, tuple(warnings)
+
+
+def _pointer(idblock):
+    return idblock.as_pointer() if idblock is not None else 0
+
+
+def _fingerprint(obj):
+    s = obj.qflight
+    ad = obj.animation_data
+    n = len(s.keys)
+    poses = np.empty(0, dtype=np.float32)
+    if n:
+        frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
+        s.keys.foreach_get("frame", frames)
+        s.keys.foreach_get("location", loc)
+        s.keys.foreach_get("rotation", rot)
+        poses = np.concatenate([frames, loc, rot])
+    anim = () if ad is None else (
+        _pointer(ad.action), ad.use_tweak_mode, ad.action_blend_type, ad.action_influence, len(ad.drivers),
+        tuple((t.mute, t.is_solo, len(t.strips)) for t in ad.nla_tracks))
+    return (anim, obj.rotation_mode, tuple(obj.delta_rotation_euler), tuple(obj.delta_rotation_quaternion),
+            tuple(obj.location), tuple(obj.delta_location), _pointer(obj.library), _pointer(obj.override_library),
+            tuple((c.type, c.mute, c.influence) for c in obj.constraints),
+            s.is_baked, _pointer(s.original_action), s.original_rotation_mode, poses.tobytes())
+
+
+def _stack_of(obj):
+    target = Target(obj)
+    gimbal = near_gimbal_lock(target)
+    try:
+        _, locs, _, notes = key_poses(target)
+    except ValueError as exc:                          # a NaN or zero key pose: what the bake would say
+        return StackView(gimbal, str(exc))
+    plan = plan_bake(target, locs)                     # the same list the bake reports
+    return StackView(gimbal, plan.refusal, list(notes) + list(plan.warnings))
+
+
+def stack_view(obj):
+    """The :class:`StackView` of ``obj``, read again only when its fingerprint changes."""
+    key, fp = obj.as_pointer(), _fingerprint(obj)
+    hit = _stacks.get(key)
+    if hit is None or hit[0] != fp:
+        hit = _stacks[key] = (fp, _stack_of(obj))
+    return hit[1]
+
+
+def gimbal_warning(obj):
+    """:func:`addon.blender.compare.gimbal.near_gimbal_lock` of ``obj`` (cached with :func:`stack_view`)."""
+    return stack_view(obj).gimbal
+
+
+def clear():
+    """Forget every cached entry (on unregister, and when a file is loaded)."""
+    _comparisons.clear()
+    _stacks.clear()
