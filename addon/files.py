@@ -14,6 +14,7 @@ this module:
   folder and ``os.replace`` it onto the target at the end: the target is either the
   old file or the complete new one, never half written, and a failed writer leaves
   the old file untouched. A directory is never replaced.
+- Every refusal is one line of at most :data:`LIMIT` characters, long paths cut in the middle.
 """
 
 import contextlib
@@ -21,32 +22,47 @@ import os
 import shutil
 import tempfile
 
-__all__ = ["METRICS_PLOTS", "blend_relative", "check_output", "check_input", "missing_folders", "Folders",
-           "atomic_path", "atomic_open",
-           "write_text", "copy_file", "is_temporary", "metrics_outputs"]
+from .names import shorten_path
+
+__all__ = ["LIMIT", "FILE_SUFFIXES", "METRICS_PLOTS", "blend_relative", "check_output", "check_input",
+           "missing_folders", "Folders", "atomic_path", "atomic_open", "write_text", "copy_file", "is_temporary",
+           "metrics_outputs"]
 
 _TMP_MARK = ".qflight-tmp-"
+LIMIT = 176          # characters in a refusal: with the CLI's "qflight compare: error: " (24) at most 200
+FILE_SUFFIXES = (".json", ".mp4", ".blend", ".yaml", ".csv", ".png", ".html")    # a folder named so: refused
+
+
+def _fail(option, template, *paths):
+    """``ValueError("OPTION " + template.format(*paths))``, the longest path cut first until it fits LIMIT."""
+    lead, src = f"{option} " if option else "", [str(p) for p in paths]
+    out = list(src)
+    while out:
+        i = max(range(len(out)), key=lambda k: len(out[k]))
+        excess = len(lead + template.format(*out)) - LIMIT
+        if excess <= 0 or len(out[i]) <= 24:
+            break
+        out[i] = shorten_path(src[i], max(24, len(out[i]) - excess))
+    return ValueError(lead + template.format(*out))
+
+
+def _file_like(path):
+    """The file extension ``path`` ends with, of :data:`FILE_SUFFIXES` (``""`` for none)."""
+    return next((x for x in FILE_SUFFIXES if str(path).lower().endswith(x)), "")
 
 
 def _nearest_existing(path):
-    probe = path
-    while not os.path.lexists(probe):
-        parent = os.path.dirname(probe)
-        if parent == probe:
-            break
-        probe = parent
-    return probe
+    while not os.path.lexists(path) and os.path.dirname(path) != path:
+        path = os.path.dirname(path)
+    return path
 
 
 def missing_folders(path):
     """The folders above ``path`` that do not exist yet, outermost first."""
     out, folder = [], os.path.dirname(os.path.abspath(path))
-    while folder and not os.path.lexists(folder):
+    while folder and not os.path.lexists(folder) and folder not in out:      # not in: a missing root
         out.append(folder)
-        parent = os.path.dirname(folder)
-        if parent == folder:
-            break
-        folder = parent
+        folder = os.path.dirname(folder)
     return out[::-1]
 
 
@@ -60,8 +76,8 @@ def blend_relative(path, blend_file, option="output"):
     if not path.startswith("//"):
         return path
     if not blend_file:
-        raise ValueError(f"{option} {path!r}: '//' means the .blend file's folder, and this file is not saved "
-                         "yet; save it first or give an absolute path")
+        raise _fail(option, "{}: '//' means the .blend file's folder, and this file is not saved yet; "
+                    "save it first or give an absolute path", repr(path))
     return os.path.join(os.path.dirname(os.path.abspath(blend_file)), path[2:])
 
 
@@ -74,38 +90,39 @@ def check_output(path, option="output", suffixes=(), folder=False):
     """
     if not path or not str(path).strip():
         raise ValueError(f"{option}: an empty path is no file name")
+    slash = str(path).endswith(("/", os.sep))                 # written as a folder
     path = os.path.abspath(os.path.expanduser(str(path)))
     _check_name(path, option)
-    what = "folder" if folder else "file"
     if os.path.islink(path) and not os.path.exists(path):
-        raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)}); "
-                         "remove it or give another name")
+        raise _fail(option, "{}: is a dangling link (to {}); remove it or give another name", path, os.readlink(path))
     if not folder and os.path.islink(path) and os.path.isfile(path):
         path = os.path.realpath(path)           # written through the link: the link stays, its file is replaced
     if os.path.lexists(path):
         if folder and not os.path.isdir(path):
-            raise ValueError(f"{option} {path}: is a file, not a folder")
+            raise _fail(option, "{}: is a file, not a folder", path)
+        if folder and _file_like(path) and not slash:
+            raise _fail(option, f"{{}}: is a folder named like a {_file_like(path)} file; accepted: a folder name "
+                        "without a file extension, or this one written with a final /", path)
         if not folder and os.path.isdir(path):
-            raise ValueError(f"{option} {path}: is a folder; give a file name inside it")
+            raise _fail(option, "{}: is a folder; give a file name inside it", path)
         if not folder and not os.path.isfile(path):
-            raise ValueError(f"{option} {path}: is not a regular file")
+            raise _fail(option, "{}: is not a regular file", path)
         if not folder and not os.access(path, os.W_OK):
-            raise ValueError(f"{option} {path}: the file is read-only")
+            raise _fail(option, "{}: the file is read-only", path)
+    elif slash and not folder:
+        raise _fail(option, "{}: ends in a slash, so it names a folder; give a file name inside it", path + os.sep)
     if suffixes and not folder and not path.lower().endswith(tuple(suffixes)):
-        raise ValueError(f"{option} {path}: must end in {' or '.join(suffixes)}")
+        raise _fail(option, f"{{}}: must end in {' or '.join(suffixes)}", path)
     base = path if folder and os.path.isdir(path) else _nearest_existing(os.path.dirname(path))
     if not os.path.isdir(base):
-        raise ValueError(f"{option} {path}: cannot make the {what}'s folder, {base} is a file")
+        what = "folder" if folder else "file"
+        raise _fail(option, f"{{}}: cannot make the {what}'s folder, {{}} is a file", path, base)
     if not _writable(base):
-        raise ValueError(f"{option} {path}: the folder {base} is not writable")
+        raise _fail(option, "{}: the folder {} is not writable", path, base)
     return path
 
 
 _NAME_MAX, _PATH_MAX = 255, 4095          # bytes, as Linux and macOS file systems allow
-
-
-def _short(path):
-    return path if len(path) <= 120 else f"{path[:60]}…{path[-50:]}"
 
 
 def _check_name(path, option):
@@ -113,16 +130,15 @@ def _check_name(path, option):
     one with control characters (a line break in a file name breaks every one-line message)."""
     bad = sorted({c for c in path if ord(c) < 32 or ord(c) == 127})
     if bad:
-        raise ValueError(f"{option} {path!r}: contains the control character {bad[0]!r}; "
-                         "accepted: names without control characters")
+        raise _fail(option, f"{{}}: contains the control character {bad[0]!r}; accepted: names without control "
+                    "characters", repr(path))
     size = len(os.fsencode(path))
     if size > _PATH_MAX:
-        raise ValueError(f"{option} {_short(path)}: the path is {size} bytes long; accepted: at most {_PATH_MAX}")
+        raise _fail(option, f"{{}}: the path is {size} bytes long; accepted: at most {_PATH_MAX}", path)
     for name in path.split(os.sep):
         n = len(os.fsencode(name))
         if n > _NAME_MAX:
-            raise ValueError(f"{option} {_short(path)}: the name {_short(name)} is {n} bytes long; "
-                             f"accepted: at most {_NAME_MAX}")
+            raise _fail(option, f"{{}}: the name {{}} is {n} bytes long; accepted: at most {_NAME_MAX}", path, name)
 
 
 def _writable(folder):
@@ -144,15 +160,15 @@ def check_input(path, option="input", kind="file"):
         raise ValueError(f"{option}: an empty path is no {kind} name")
     path = os.path.abspath(os.path.expanduser(str(path)))
     if not os.path.lexists(path):
-        raise ValueError(f"{option} {path}: no such {kind}")
+        raise _fail(option, f"{{}}: no such {kind}", path)
     if os.path.islink(path) and not os.path.exists(path):
-        raise ValueError(f"{option} {path}: is a dangling link (to {os.readlink(path)})")
+        raise _fail(option, "{}: is a dangling link (to {})", path, os.readlink(path))
     if kind == "file" and os.path.isdir(path):
-        raise ValueError(f"{option} {path}: is a folder, not a file")
+        raise _fail(option, "{}: is a folder, not a file", path)
     if kind == "file" and not os.path.isfile(path):
-        raise ValueError(f"{option} {path}: is not a regular file")
+        raise _fail(option, "{}: is not a regular file", path)
     if not os.access(path, os.R_OK):
-        raise ValueError(f"{option} {path}: cannot be read (permission denied)")
+        raise _fail(option, "{}: cannot be read (permission denied)", path)
     return path
 
 
@@ -165,12 +181,17 @@ def metrics_outputs(path, option="filepath", plots=True):
 
     ``path`` is ``NAME.json`` (the others go beside it as ``NAME.csv``, ``NAME_speed.png``,
     ``NAME_roll.png``, ``NAME_trace.png``) or a folder (an existing one, or a path ending in a separator):
-    then ``metrics.json`` and the others go inside it.
+    then ``metrics.json`` and the others go inside it. An existing folder named like a file
+    (``tables.json``, see :data:`FILE_SUFFIXES`) is refused: written ``tables.json/`` it is a folder.
     """
     if not path or not str(path).strip():
         raise ValueError(f"{option}: an empty path is no file name")
     text = os.path.expanduser(str(path))
-    if os.path.isdir(text) or text.endswith((os.sep, "/")):
+    slash = text.endswith((os.sep, "/"))
+    if os.path.isdir(text) and not slash and _file_like(text):
+        raise _fail(option, f"{{}}: is a folder, not a {_file_like(text)} file; accepted: NAME.json, or this "
+                    "folder written with a final / (metrics.json goes inside)", os.path.abspath(text))
+    if os.path.isdir(text) or slash:
         check_output(text, option, folder=True)
         text = os.path.join(text, "metrics.json")
     base = os.path.splitext(check_output(text, option, (".json",)))[0]
@@ -223,13 +244,12 @@ def atomic_path(path, allow_empty=False):
 
     The temporary name keeps ``path``'s extension (writers that pick the format by it
     still work). If the block raises, or writes nothing (an empty file counts as nothing
-    unless ``allow_empty``), the temporary file is removed
-    and ``path`` is left as it was. ``path`` must not be a directory; missing folders
-    above it are created.
+    unless ``allow_empty``), the temporary file is removed and ``path`` is left as it was.
+    ``path`` must not be a directory; missing folders above it are created.
     """
     path = os.path.abspath(path)
     if os.path.isdir(path):
-        raise ValueError(f"{path} is a folder; not replacing it with a file")
+        raise _fail("", "{} is a folder; not replacing it with a file", path)
     if os.path.islink(path) and os.path.isfile(path):
         path = os.path.realpath(path)           # replace the linked file, keep the link
     folder, name = os.path.split(path)
@@ -241,7 +261,7 @@ def atomic_path(path, allow_empty=False):
     try:
         yield tmp
         if not os.path.isfile(tmp) or (os.path.getsize(tmp) == 0 and not allow_empty):
-            raise OSError(f"nothing was written to {path}")
+            raise OSError(f"nothing was written to {shorten_path(path, LIMIT - 23)}")
         if os.path.lexists(path):
             with contextlib.suppress(OSError):
                 shutil.copymode(path, tmp)      # keep the replaced file's permissions

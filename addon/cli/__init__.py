@@ -18,10 +18,11 @@ code (2 for a bad command line, 1 when the work fails); progress goes to stderr.
 
 import sys
 
+from .. import console
 from .arguments import check_command_line, join_signed, parser
-from .errors import CliError
+from .errors import CliError, error_line
 
-__all__ = ["main", "CliError"]
+__all__ = ["main", "CliError", "error_line"]
 
 
 def main(argv=None):
@@ -33,8 +34,10 @@ def main(argv=None):
         return int(exc.code or 0)
     try:
         check_command_line(args)
-    except CliError as exc:
-        print(f"qflight {args.command}: error: {exc}", file=sys.stderr)
+        console.configure(verbose=args.verbose, log=args.log)
+    except (CliError, ValueError) as exc:
+        print(error_line(args.command, exc), file=sys.stderr)
         return 2
     from .commands import run                           # imports bpy
     return run(args)
+

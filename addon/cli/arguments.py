@@ -162,6 +162,11 @@ def parser():
     d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
     d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
                    metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
+    for sp in sub.choices.values():                  # every command: Blender's own log held back or shown
+        sp.add_argument("--verbose", action="store_true",
+                        help="show Blender's own log (a line per rendered frame, saved file, ...)")
+        sp.add_argument("--log", type=_path("--log"), metavar="FILE",
+                        help="write Blender's own log to FILE instead (the terminal stays quiet)")
     return p
 
 

@@ -13,10 +13,10 @@ import sys
 import bpy
 
 import addon
-from .. import files
+from .. import console, files, progress
 from ..blender.compare.twins import twins_of
 from ..samples.flights import FLIGHTS
-from .errors import CliError
+from .errors import CliError, error_line
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
 
@@ -124,7 +124,7 @@ def cmd_demo(args, folders):
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.sample, bpy.context.scene)
     scene.name = args.sample
-    say(f"built sample {args.sample}")
+    say(f"built sample {args.sample}; comparing: four twins, measured on Blender's evaluation")
     op("compare", cam)
     _print_verdicts(cam)
     clip_path = os.path.join(out, "comparison.mp4")
@@ -132,6 +132,7 @@ def cmd_demo(args, folders):
     folders.make(out)
     op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h)
     folders.make(os.path.join(out, "report"))
+    say("writing the report")
     report_path = write_report(cam, os.path.join(out, "report"), clip_path)
     save_blend(os.path.join(out, f"{args.sample}.blend"), folders)
     print(f"\nclip:   {clip_path}\nreport: {report_path}")
@@ -159,5 +160,7 @@ def run(args):
         return 130
     finally:
         addon.unregister()
-    print(f"qflight {args.command}: error: {msg}", file=sys.stderr)
+    progress.clear_line()
+    for line in console.failure_lines(error_line(args.command, msg)):
+        print(line, file=sys.stderr)
     return 1

@@ -6,7 +6,7 @@ import sys
 
 import bpy
 
-from .. import files
+from .. import files, names
 from ..blender.animation.twin_marks import is_twin, source_name
 from ..console import blender_reports
 from .errors import CliError
@@ -74,9 +74,20 @@ def open_blend(args):
             with blender_reports():
                 bpy.ops.wm.open_mainfile(filepath=path)
         except RuntimeError as exc:
-            why = str(exc).strip().splitlines()[0].removeprefix("Error: ")
-            raise CliError(f"--blend {path}: cannot be opened by Blender {bpy.app.version_string}: {why}") from None
+            raise CliError(f"--blend {names.shorten_path(path, 80)}: Blender {bpy.app.version_string} cannot open it: "
+                           f"{_reason(exc, path)}") from None
         _refuse_newer(path, bpy.data.version[:2], "--blend")
+
+
+def _reason(exc, path):
+    """Blender's reason for failing to open ``path``, without the path it repeats."""
+    why = str(exc).strip().splitlines()[0].removeprefix("Error: ") if str(exc).strip() else type(exc).__name__
+    for quote in ("'", '"', ""):                 # Blender nests "... '<path>': <reason>": keep the innermost reason
+        mark = f"{quote}{path}{quote}: "
+        if mark in why:
+            why = why.rsplit(mark, 1)[1]
+            break
+    return names.shorten(why, 80)
 
 
 def object_of(args):
@@ -84,7 +95,8 @@ def object_of(args):
     if name is not None:
         obj = bpy.data.objects.get(name)
         if obj is None:
-            raise CliError(f"--object {name!r}: no such object (objects: {', '.join(o.name for o in bpy.data.objects)})")
+            raise CliError(names.unknown_name("object", "--object", name, [o.name for o in bpy.data.objects
+                                                                           if not is_twin(o)], limit=170))
         if is_twin(obj):
             raise CliError(f"--object {name!r}: is a comparison twin of '{source_name(obj)}'; "
                            f"give --object {source_name(obj)!r}")

@@ -12,7 +12,7 @@ from .algebra import hamilton
 from .euler import to_euler
 from .rotation import angle_between
 
-__all__ = ["angular_velocity", "speed_figures", "flight_metrics", "gimbal_frames",
+__all__ = ["angular_velocity", "speed_figures", "peak_index", "PEAK_PLATEAU", "flight_metrics", "gimbal_frames",
            "KEY_PROBE_OFFSETS", "key_probe_times", "key_velocity_jumps"]
 
 # Offsets (frames) of the one-sided samples either side of a key that the velocity
@@ -64,13 +64,25 @@ def _deg_between(a, b):
     return np.degrees(angle_between(a, b))
 
 
+# Speeds within this fraction of the peak are the peak's plateau (SLERP turns at one rate for a
+# whole segment): its first interval is the peak's, whoever sampled it (float32 curves or float64).
+PEAK_PLATEAU = 1e-4
+
+
+def peak_index(speed):
+    """Index of the peak of ``speed`` (n,): the first interval within :data:`PEAK_PLATEAU` of the maximum."""
+    speed = np.asarray(speed, dtype=np.float64)
+    return int(np.argmax(speed >= speed.max() * (1.0 - PEAK_PLATEAU)))
+
+
 def speed_figures(qs, times):
     """Angular-speed summary of a sampled flight, in degrees per frame.
 
     Returns
     -------
     dict with ``peak`` and ``mean`` speed (°/frame), ``peak_frame`` (the time where the
-    peak interval starts), ``speed_cv`` (standard deviation over mean: 0 is perfectly
+    peak interval starts: the first within :data:`PEAK_PLATEAU` of the peak), ``speed_cv``
+    (standard deviation over mean: 0 is perfectly
     even) and ``max_jump``, the largest change of angular velocity between consecutive
     intervals (°/frame): where it spikes, the motion jerks. (It is not the jump at a
     key, which is :func:`key_velocity_jumps`.)
@@ -79,7 +91,7 @@ def speed_figures(qs, times):
     w = angular_velocity(qs, t)
     speed = np.degrees(np.linalg.norm(w, axis=1))
     jumps = np.degrees(np.linalg.norm(np.diff(w, axis=0), axis=1))
-    k = int(np.argmax(speed))
+    k = peak_index(speed)
     mean = float(speed.mean())
     return {"peak": float(speed[k]), "peak_frame": float(t[k]), "mean": mean,
             "speed_cv": float(speed.std() / mean) if mean > 0 else 0.0,
@@ -188,7 +200,7 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         jumps = []
     geodesic = float(_deg_between(q[ki[:-1]], q[ki[1:]]).sum())
     travelled = float(_deg_between(q[:-1], q[1:]).sum())
-    k_peak = int(np.argmax(speed))
+    k_peak = peak_index(speed)
     out = {
         "peak_speed_deg_per_frame": float(speed[k_peak]),
         "peak_speed_frame": float(t[k_peak]),

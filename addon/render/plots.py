@@ -10,7 +10,7 @@ import numpy as np
 from .. import core
 from .raster import Canvas
 
-__all__ = ["COLORS", "speed_chart", "roll_chart", "trace_chart", "horizon_tilt_deg", "mini_trace"]
+__all__ = ["COLORS", "speed_chart", "roll_chart", "horizon_tilt_deg", "mini_trace"]
 
 # One colour per twin, the same in every picture, in the clip and in the report.
 COLORS = {"EULER": (0.85, 0.20, 0.15, 1.0), "QUATERNION": (0.95, 0.60, 0.05, 1.0),
@@ -183,92 +183,6 @@ def roll_chart(times, tilts, labels, key_frames=(), title="Horizon tilt (roll): 
     c.text(14 * scale, 19 * scale, "0° level, +90° picture turned clockwise on its side; "
            "gaps: looking straight up or down", _KEY, scale)
     _legend_row(c, labels, ax.left, c.height - 13 * scale, scale)
-    return c
-
-
-def _key_indices(times, key_frames):
-    t = np.asarray(times, dtype=np.float64)
-    return [int(np.argmin(np.abs(t - f))) for f in key_frames]
-
-
-def trace_chart(directions, labels, times=None, key_frames=(),
-                title="Where the camera looks: its view direction on a globe", size=640, scale=2):
-    """Each twin's view direction as a path on the unit sphere, seen from the front right
-    and above (orthographic): world axes, the horizon, start, end, numbered key poses and
-    arrows for the direction of travel. The far side of the globe is drawn faint.
-
-    ``directions``: dict kind -> (n, 3) unit vectors sampled at ``times`` (n,).
-    """
-    c = Canvas(size, size + 30 * scale)
-    cx, cy, rad = size / 2, size / 2 + 32 * scale, size * 0.38
-    eye = np.array([1.0, -1.0, 0.8]) / np.linalg.norm([1.0, -1.0, 0.8])
-    right = np.cross([0.0, 0.0, 1.0], eye)
-    right /= np.linalg.norm(right)
-    up = np.cross(eye, right)
-
-    def px(p):
-        p = np.asarray(p, dtype=np.float64)
-        return cx + rad * (p @ right), cy - rad * (p @ up)
-
-    ang = np.linspace(0, 2 * np.pi, 361)
-    c.polyline(cx + rad * np.cos(ang), cy - rad * np.sin(ang), _INK, 2)           # the globe's rim
-    for lat in np.radians([-60, -30, 0, 30, 60]):                                   # parallels, near half
-        p = np.stack([np.cos(lat) * np.cos(ang), np.cos(lat) * np.sin(ang), np.full_like(ang, np.sin(lat))], 1)
-        p[p @ eye < 0] = np.nan
-        c.polyline(*px(p), _KEY if lat == 0 else _GRID, 2 if lat == 0 else 1)
-    lon = np.radians(np.arange(0, 360, 15))
-    cand = np.stack([np.cos(lon), np.sin(lon), np.zeros_like(lon)], 1)
-    cand = cand[cand @ eye > 0.15]
-    seen = np.concatenate([np.asarray(d, dtype=np.float64) for d in directions.values()])
-    far = cand[np.argmax(np.min(np.linalg.norm(cand[:, None] - seen[None], axis=2), axis=1))]
-    hx, hy = px(far)
-    c.text(int(hx), int(hy) + 3 * scale, "horizon", _KEY, scale, "center", halo=_WHITE)
-    for axis, name in (((1, 0, 0), "+X"), ((0, 1, 0), "+Y"), ((0, 0, 1), "+Z up")):
-        ex, ey = px(np.array(axis) * 1.18)
-        c.polyline([cx, ex], [cy, ey], _KEY, 1)
-        c.arrowhead(ex, ey, ex - cx, ey - cy, 5 * scale, _KEY)
-        c.text(int(ex) + 4 * scale, int(ey) - 4 * scale, name, _INK, scale, halo=_WHITE)
-    for kind, d in directions.items():
-        d = np.asarray(d, dtype=np.float64)
-        front = d @ eye >= 0
-        col = np.array(COLORS.get(kind, _INK))
-        faint = tuple(0.35 * col[:3] + 0.65) + (1.0,)
-        for mask, colour, w in ((~front, faint, 1), (front, tuple(col), 3)):
-            c.polyline(*px(np.where(mask[:, None], d, np.nan)), colour, w)
-        xs, ys = px(d)
-        seg = np.hypot(np.diff(xs), np.diff(ys))
-        along = np.concatenate([[0], np.cumsum(seg)])
-        for s in np.linspace(0, along[-1], 7)[1:-1]:                 # direction of travel
-            i = int(np.searchsorted(along, s))
-            j = max(i - 2, 0)
-            if i < len(xs) and along[i] > along[j]:
-                c.arrowhead(xs[i], ys[i], xs[i] - xs[j], ys[i] - ys[j], 7 * scale,
-                            tuple(col) if front[i] else faint)
-    first = next(iter(directions.values()))
-    d0 = np.asarray(first, dtype=np.float64)
-    if times is not None and len(key_frames):
-        for n, i in enumerate(_key_indices(times, key_frames)):
-            if n == 0 or n == len(key_frames) - 1:
-                continue                                     # start and end are marked below
-            x, y = px(d0[i])
-            c.disc(x, y, 4 * scale, _INK)
-            c.disc(x, y, 2 * scale, _WHITE)
-            c.text(int(x) + 6 * scale, int(y) - 10 * scale, str(n + 1), _INK, scale, halo=_WHITE)
-    (sx, sy), (ex, ey) = px(d0[0]), px(d0[-1])
-    n_keys = max(len(key_frames), 2)
-
-    def tag(x, y, text):                       # beside the mark, on the side towards the middle
-        right = x > cx
-        c.text(int(x) + (-9 if right else 9) * scale, int(y) + 5 * scale, text, _INK, scale,
-               "right" if right else "left", halo=_WHITE)
-    c.disc(sx, sy, 6 * scale, _INK)
-    tag(sx, sy, "Start (key 1)")
-    c.rect(ex - 5 * scale, ey - 5 * scale, ex + 5 * scale, ey + 5 * scale, _INK)
-    tag(ex, ey, f"End (key {n_keys})" if len(key_frames) else "End")
-    c.text(14 * scale, 8 * scale, title, _INK, scale)
-    c.text(14 * scale, 19 * scale, "numbers: key poses; arrows: direction of travel", _KEY, scale)
-    c.text(14 * scale, 30 * scale, "seen from front right, above; faint: far side", _KEY, scale)
-    _legend(c, labels, 14 * scale, c.height - len(labels) * 11 * scale - 6 * scale, scale)
     return c
 
 

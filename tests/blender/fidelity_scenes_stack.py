@@ -459,6 +459,11 @@ STACK_CASES = {
     "copy_rotation_partial_zxy": case_constraint("COPY_ROTATION", "Copy Rotation", mode="ZXY", refuse=True, use_y=False,
                                                  mix_mode="ADD"),
     "copy_transforms": case_constraint("COPY_TRANSFORMS", "Copy Transforms"),
+    # Default order on a ZXY object where the order cannot matter: kept, not refused
+    "copy_rotation_whole_zxy": case_constraint("COPY_ROTATION", "Copy Rotation", mode="ZXY"),
+    "limit_rotation_unlimited_zxy": case_constraint("LIMIT_ROTATION", "Limit Rotation", mode="ZXY"),
+    "transform_to_location_zxy": case_constraint("TRANSFORM", "Transformation", mode="ZXY", map_from="ROTATION",
+                                                 map_to="LOCATION", to_max_x=1.0),
     "limit_rotation": case_constraint("LIMIT_ROTATION", "Limit Rotation", use_limit_x=True, max_x=0.5),
     "limit_rotation_zxy": case_constraint("LIMIT_ROTATION", "Limit Rotation", mode="ZXY", refuse=True, use_limit_x=True,
                                           max_x=0.5, use_limit_z=True, min_z=0.3, max_z=1.5),

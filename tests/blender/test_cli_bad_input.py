@@ -151,6 +151,7 @@ FILES = [
     ("text as clip", ["report", "--blend", "{d}/" + COMPARED, "--output", "{d}/rep", "--clip", "{d}/notes.txt"],
      "qflight report: error: --clip {d}/notes.txt: must be the comparison clip, an .mp4", None),
     ("no such object", ["compare", "--blend", "{d}/" + ORBIT, "--object", "Nope"], None, None),
+    ("wrong letter case", ["compare", "--blend", "{d}/" + ORBIT, "--object", "camera"], None, None),
     ("render before compare", ["render", "--blend", "{d}/" + ORBIT, "--frames=-20..10", "--output", "{d}/new/c.mp4"],
      "qflight render: error: 'Camera' has no comparison twins: run `compare` first", None),
     ("report before compare", ["report", "--blend", "{d}/" + ORBIT, "--output", "{d}/rep"],
@@ -167,14 +168,18 @@ FILES = [
 @pytest.mark.parametrize("name, args, message, where", FILES, ids=[c[0] for c in FILES])
 def test_bad_files_and_wrong_order_are_refused_and_change_nothing(scratch, name, args, message, where):
     if message is None:                  # messages that name Blender's own words or the object list
-        message = {"corrupt blend": "qflight compare: error: --blend {d}/corrupt.blend: cannot be opened by "
-                                    f"Blender {bpy.app.version_string}: ",
-                   "no such object": "qflight compare: error: --object 'Nope': no such object (objects: "}[name]
+        message = {"corrupt blend": "qflight compare: error: --blend {d}/corrupt.blend: Blender "
+                                    f"{bpy.app.version_string} cannot open it: ",
+                   "no such object": "qflight compare: error: --object 'Nope': no such object; ",
+                   "wrong letter case": "qflight compare: error: --object 'camera': no such object; "
+                                        "did you mean 'Camera'?"}[name]
         d, user = scratch
         before = listing(str(d))
         r = cli(*[a.format(d=d) for a in args], user=user)
         assert r.returncode == 1 and "Traceback" not in r.stderr
-        assert r.stderr.strip().splitlines()[-1].startswith(message.format(d=d))
+        last = r.stderr.strip().splitlines()[-1]
+        assert last.startswith(message.format(d=d)) and len(last) <= 200
+        assert os.path.join(str(d), "corrupt.blend") not in last[len(message.format(d=d)):]   # the path said once
         assert listing(str(d)) == before
         return
     refused(scratch, args, 1, message, where)

@@ -154,8 +154,8 @@ REFUSED = [
     (["report", "--blend", "{d}/compared.blend", "--output", "{d}/rep", "--clip", "{d}/none.mp4"], 1,
      "qflight report: error: --clip {d}/none.mp4: is empty; give the comparison clip that render wrote"),
     (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/new/" + "n" * 250 + ".blend"], 1,
-     "qflight bake: error: --save {short}: the name " + "n" * 60 + "…" + "n" * 44 + ".blend is 256 bytes long; "
-     "accepted: at most 255"),
+     re.compile(r"qflight bake: error: --save /.*…n*\.blend: the name n+…n+\.blend is 256 bytes long; "
+                r"accepted: at most 255")),
     (["bake", "--blend", "{d}/orbit.blend", "--save", "{d}/a\nb.blend"], 1,
      "qflight bake: error: --save '{d}/a\\nb.blend': contains the control character '\\n'; accepted: names "
      "without control characters"),
@@ -195,13 +195,16 @@ REFUSED = [
 def test_odd_command_lines_are_refused_in_one_line_and_change_nothing(scratch):
     d, user = scratch
     newer = f"{bpy.app.version[0]}.{bpy.app.version[1] + 1}"
-    long = f"{d}/new/" + "n" * 250 + ".blend"
-    fill = {"d": d, "newer": newer, "V": bpy.app.version_string, "short": f"{long[:60]}…{long[-50:]}"}
+    fill = {"d": d, "newer": newer, "V": bpy.app.version_string}
     before = listing(d)
     results = batch([[a.format(**fill) for a in args] for args, _, _ in REFUSED], user)
+    assert all(len(line) <= 200 for r in results for line in r["stderr"].splitlines()), "an error line over 200"
     for (args, status, message), r in zip(REFUSED, results):
         err = [line for line in r["stderr"].splitlines() if line.strip()]
         assert "Traceback" not in r["stderr"] + r["stdout"], (args, r["stderr"][-2000:])
+        if isinstance(message, re.Pattern):               # a long path: shortened, the line within 200 characters
+            assert r["rc"] == status and len(err) == 1 and message.fullmatch(err[0]) and len(err[0]) <= 200, err
+            continue
         assert (r["rc"], err) == (status, [message.format(**fill)]), args
     assert listing(d) == before
 

@@ -236,3 +236,25 @@ def test_optional_euler_filter_is_blenders_own(registered):
     assert np.degrees(zf.keyframe_points[2].co[1]) == pytest.approx(190, abs=1e-3)
     assert other.select_get() and not cam.select_get()                 # selection put back
     assert [a.type for a in bpy.context.window.screen.areas][0] != "GRAPH_EDITOR"
+
+
+def test_a_constraint_that_decides_the_rotation_hides_the_curves_shrink_from_the_verdict(registered):
+    """With a Track To at full influence the W/X/Y/Z curves' |q| shrink has no effect on the camera:
+    the Quaternion verdict does not report it (muted, it does)."""
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = "QUATERNION"
+    q1 = core.from_axis_angle([0, 0, 1], np.radians(200))
+    keyframes.key_property(cam, "rotation_quaternion", [1, 41], [[1, 0, 0, 0], q1])
+    aim = bpy.data.objects.new("Aim", None)
+    bpy.context.scene.collection.objects.link(aim)
+    aim.location = (0.0, 5.0, 0.0)
+    con = cam.constraints.new("TRACK_TO")
+    con.target = aim
+    doc, _ = compared(cam)
+    q = doc["twins"]["QUATERNION"]
+    assert "min_quaternion_norm" not in q and "shrinks" not in q["verdict"]
+    con.mute = True
+    doc, _ = compared(cam)
+    assert doc["twins"]["QUATERNION"]["min_quaternion_norm"] < 0.7
+    assert "shrinks" in doc["twins"]["QUATERNION"]["verdict"]

@@ -60,3 +60,25 @@ def test_demo_table(capsys):
     # Blender's locked-key split sends the Euler curves on a detour: the camera whips round
     assert by["Euler"]["peak"] >= 2 * by["SQUAD"]["peak"]
     assert by["Euler"]["mean"] > 1.2 * by["SQUAD"]["mean"]           # it travels farther
+
+
+def test_the_slerp_peak_is_one_frame_in_compare_measure_and_the_demo(registered):
+    """SLERP turns at one rate for a whole segment: Compare (Blender's float32 evaluation of its twin),
+    Measure (the key poses re-interpolated) and the demo's table name the same peak frame: the first
+    of the fastest segment's plateau, which the test finds in its own numpy from the key poses."""
+    from addon.samples.scenes import build_sample
+    scene, cam = build_sample("gimbal_dive", bpy.context.scene)
+    with bpy.context.temp_override(active_object=cam, object=cam, selected_objects=[cam]):
+        assert bpy.ops.qflight.compare("EXEC_DEFAULT", subframes=4) == {"FINISHED"}
+        assert bpy.ops.qflight.measure("EXEC_DEFAULT", method="SLERP", samples_per_frame=4) == {"FINISHED"}
+    import json
+    import re
+    compared = json.loads(cam.qflight.comparison)["twins"]["SLERP"]["peak_speed_frame"]
+    measured = float(re.search(r"at frame ([\d.]+)", cam.qflight.last_report).group(1))
+    _, rows = demo.measure()
+    table = next(r for r in rows if r["method"].startswith("SLERP"))["peak_frame"]
+    flight = gimbal_dive()                          # own numpy: each arc's rate, angle over duration
+    q, kf = flight.quaternions, flight.frames
+    arc = np.degrees(2 * np.arccos(np.clip(np.abs(np.sum(q[1:] * q[:-1], axis=1)), 0, 1))) / np.diff(kf)
+    fastest = int(np.argmax(arc))
+    assert compared == measured == table == kf[fastest]

@@ -128,3 +128,20 @@ def test_key_pose_edits_undo(registered):
     bpy.ops.ed.redo()
     bpy.ops.ed.redo()
     assert len(bpy.data.objects["Cam"].qflight.keys) == 4
+
+
+def test_a_scale_of_zero_at_a_key_is_refused_in_one_line_naming_the_frame(registered):
+    """A flattened object has no rotation to read at that key: one line naming the frame, no poses."""
+    obj = bpy.data.objects.new("Flat", None)
+    bpy.context.scene.collection.objects.link(obj)
+    for f, z, s in ((1, 0.0, 1.0), (10, 1.0, 0.0), (20, 2.0, 1.0)):
+        obj.rotation_euler, obj.scale = (0.0, 0.0, z), (s, s, s)
+        obj.keyframe_insert("rotation_euler", frame=f)
+        obj.keyframe_insert("scale", frame=f)
+    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]):
+        with pytest.raises(RuntimeError) as err:
+            bpy.ops.qflight.capture_keys("EXEC_DEFAULT")
+    line = str(err.value).strip().splitlines()[0]
+    assert line == ("Error: the scale of 'Flat' is 0 at frame 10, so its rotation there cannot be read: key a "
+                    "scale that is not 0 (e.g. 0.001) at that key first")
+    assert len(obj.qflight.keys) == 0

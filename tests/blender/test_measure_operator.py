@@ -73,7 +73,27 @@ def test_slerp_figures_against_mathutils(registered):
     # at a key is the change of that angular velocity (world frame).
     obj = keyed_object("XYZ")
     assert run_measure(obj, method="SLERP", samples_per_frame=2) == {"FINISHED"}
-    q = keyed_quaternions(obj)
+    check_slerp_report(obj, keyed_quaternions(obj))
+
+
+def test_measure_reads_what_blender_evaluates_at_the_keys(registered):
+    """A driver turns the Z angle too: Measure reads the rotation Blender evaluates at each
+    rotation key (the whole stack), not the keyed curves alone."""
+    obj = keyed_object("XYZ")
+    drv = obj.driver_add("rotation_euler", 2).driver
+    drv.type, drv.expression = "SCRIPTED", "frame * 0.05"
+    assert run_measure(obj, method="SLERP", samples_per_frame=2) == {"FINISHED"}
+    sc = bpy.context.scene
+    evaluated = []
+    for f in KEY_FRAMES:                                   # mathutils on the depsgraph's own local matrix
+        sc.frame_set(f)
+        evaluated.append(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_basis.to_quaternion())
+    assert max(a.rotation_difference(b).angle for a, b in zip(evaluated, keyed_quaternions(obj))) > 0.5
+    check_slerp_report(obj, evaluated)
+
+
+def check_slerp_report(obj, q):
+    """The operator's SLERP figures equal the segment rates of the key rotations ``q`` (mathutils)."""
     dt = np.diff(KEY_FRAMES)
     omega = []
     for a, b, d in zip(q[:-1], q[1:], dt):

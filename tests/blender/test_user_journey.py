@@ -60,15 +60,25 @@ def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
     assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
     baked = cli("bake", "--blend", blend, "--tolerance", "0.1", tmp=tmp_path)
     assert baked.returncode == 0, baked.stderr
-    assert "qflight.bake: " in baked.stderr                      # the bake's progress is shown ...
-    assert "qflight.bake: " not in baked.stdout                  # ... on stderr only
+    assert re.search(r"^qflight: \[1/2\] sampling \d+ times", baked.stderr, re.M)   # the bake's progress ...
+    assert "qflight: [" not in baked.stdout                                      # ... on stderr only
     assert cli("compare", "--blend", blend, "--save", compared, tmp=tmp_path).returncode == 0
-    out = cli("render", "--blend", compared, "--frames", "1..2", "--panel-size", "32x18",
-              "--panels", "euler,squad", "--output", clip_path, tmp=tmp_path)
+    args = ["render", "--blend", compared, "--frames", "1..2", "--panel-size", "32x18", "--panels", "euler,squad",
+            "--output", clip_path]
+    out = cli(*args, tmp=tmp_path)
     assert out.returncode == 0, out.stderr
-    assert re.search(r"qflight\.render_comparison: \[1/\d+\]", out.stderr)
-    assert "qflight.render_comparison: [" not in out.stdout
+    steps = re.findall(r"^qflight: \[(\d+)/(\d+)\] .* · (\d+)/(\d+) frames", out.stderr, re.M)
+    assert steps and steps[0][:2] == ("1", "3") and steps[-1][2] == steps[-1][3] == "6"   # 2 panels + compose
+    assert "qflight: [" not in out.stdout
     assert out.stdout.strip().splitlines()[-1] == clip_path
+    per_frame = re.compile(r"^(Saved: |Fra:|(Video )?[Aa]ppend frame|\S+\s+render\s+\|)", re.M)
+    assert not per_frame.search(out.stdout + out.stderr)         # Blender's per-frame log is held back ...
+    loud = cli(*args, "--verbose", tmp=tmp_path)
+    assert loud.returncode == 0 and per_frame.search(loud.stdout)   # ... unless asked for
+    log = tmp_path / "blender.log"
+    logged = cli(*args, "--log", str(log), tmp=tmp_path)
+    assert logged.returncode == 0 and not per_frame.search(logged.stdout + logged.stderr)
+    assert per_frame.search(log.read_text())                     # ... or written where the user said
 
 
 def test_report_refuses_a_clip_that_is_not_an_mp4(tmp_path):

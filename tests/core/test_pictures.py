@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from addon.render import font, plots
+from addon.render import font, globe, plots
 from addon.render.raster import Canvas
 
 
@@ -84,8 +84,20 @@ def test_trace_marks_start_end_and_keys():
     t = np.linspace(0, 10, 101)
     a = np.radians(t * 9)
     d = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], 1)   # a turn along the horizon
-    c = plots.trace_chart({"SQUAD": d}, {"SQUAD": "SQUAD"}, t, [0, 5, 10])
-    bare = plots.trace_chart({"SQUAD": d}, {"SQUAD": "SQUAD"}, t, ())
+    c = globe.trace_chart({"SQUAD": d}, {"SQUAD": "SQUAD"}, t, [0, 5, 10])
+    bare = globe.trace_chart({"SQUAD": d}, {"SQUAD": "SQUAD"}, t, ())
     changed = np.abs(c.pixels - bare.pixels).max(axis=2) > 0.1
     assert changed.any()                                        # key 2 is drawn, and labelled
     assert isinstance(c, Canvas) and c.pixels[..., :3].std() > 0.1
+
+
+def test_a_key_label_moves_off_an_axis_label():
+    """A key whose usual label spot (up right of its mark) would cover an axis label gets another corner."""
+    c = Canvas(200, 200)
+    x, y, s = 100, 100, 2
+    usual = globe._box(c, x + 6 * s, y - 10 * s, "4", s)
+    taken = [usual]                                             # an axis label right where key 4's would go
+    lx, ly = globe._clear_spot(c, x, y, "4", s, taken)
+    a = globe._box(c, lx, ly, "4", s)
+    assert min(a[2], usual[2]) <= max(a[0], usual[0]) or min(a[3], usual[3]) <= max(a[1], usual[1])
+    assert globe._clear_spot(c, x, y, "4", s, []) == (x + 6 * s, y - 10 * s)    # free: the usual corner

@@ -63,7 +63,13 @@ def evaluated_rotations(targets, times):
             reader.read(i)
     mats, chans = reader.result()                                   # (m, n, 4, 4), path -> (m, n, L)
     rot = mats[:, :, :3, :3]
-    rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)          # columns: M = R S
+    scale = np.linalg.norm(rot, axis=-2, keepdims=True)
+    flat = (scale < 1e-12).any(axis=(-2, -1))
+    if flat.any():                                                    # a scale of 0: no rotation to read
+        j, i = np.argwhere(flat)[0]
+        raise ValueError(f"the world scale of '{targets[j].name}' is 0 at frame {t[i]:g}, so its rotation there "
+                         "cannot be measured: key a scale that is not 0 (e.g. 0.001) there first")
+    rot = rot / scale                                                 # columns: M = R S
     rot[..., :, 0] *= np.where(np.linalg.det(rot) < 0, -1.0, 1.0)[..., None]   # mirrored: S has a -1
     quats = core.make_continuous(core.from_matrix(rot)) if len(t) else np.empty((len(targets), 0, 4))
     return [(quats[j], chans[p][j], p) for j, p in enumerate(paths)]

@@ -26,7 +26,9 @@ from .flight_action import ensure_flight_action
 from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
 
-__all__ = ["BakeResult", "bake"]
+__all__ = ["BakeResult", "bake", "STEPS"]
+
+STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
 
 class BakeResult:

@@ -1,17 +1,22 @@
-"""Measure Flight: angular-speed figures of an object's keyed rotation, re-interpolated
-by Quaternion Flight's SLERP or SQUAD (the library behind ``qflight.measure``)."""
+"""Measure Flight: angular-speed figures of a target's rotation at its rotation keys, as Blender
+evaluates it there (the whole stack: action, NLA, drivers, deltas), re-interpolated by Quaternion
+Flight's SLERP or SQUAD (the library behind ``qflight.measure``)."""
 
 import numpy as np
 
 from ... import core
 from ...core.metrics import speed_figures
 from ..animation.curves import keyed_rotations
+from ..poses.capture import matrix_poses
+from ..stack import checks, sources
+from ...problems import raise_refusals
 
 __all__ = ["measure_flight"]
 
 
 def measure_flight(target, method, subframes, clamp=None):
-    """Angular-speed figures of ``target``'s keyed rotation re-interpolated by ``method``.
+    """Angular-speed figures of ``target``'s rotation, as Blender evaluates it at its rotation keys'
+    frames, re-interpolated by ``method``.
 
     Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
     interior key is the difference of the curve's analytic one-sided angular
@@ -20,10 +25,15 @@ def measure_flight(target, method, subframes, clamp=None):
     Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
     object's animation cannot be measured.
     """
-    frames, quats = keyed_rotations(target)
+    frames, _ = keyed_rotations(target)
     if len(frames) < 2:
         raise ValueError(f"'{target.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
                          "key its rotation at two or more frames first")
+    raise_refusals([checks.evaluation_problem(target)])
+    scaled = sources.animated(target, ("scale", "delta_scale"))
+    _, quats = matrix_poses(sources.evaluated_basis(target, frames),
+                            sources.signed_columns(target, frames if scaled else None))
+    quats = core.make_continuous(quats)
     clamp = target.settings.clamp if clamp is None else bool(clamp)
     times = core.sample_grid(frames, subframes)
     fig = speed_figures(core.sample(quats, frames, times, method, clamp), times)

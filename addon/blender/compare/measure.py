@@ -6,6 +6,7 @@ from ... import core
 from ...core.metrics import flight_metrics, key_probe_times
 from ..animation import depsgraph
 from ..animation.target import target_of
+from ..stack import sources
 
 __all__ = ["evaluate_twin", "evaluate_twins", "measure_twins"]
 
@@ -54,8 +55,10 @@ def measure_twins(twins, key_frames, options):
     reference = evaluated["SQUAD"][0] if "SQUAD" in evaluated else None
     out = {}
     for kind, (q, euler, norms) in evaluated.items():
+        # |q| shrinking between keys is only seen where the curves decide the rotation
+        shrink = kind == "QUATERNION" and not sources.overriding_constraints(target_of(twins[kind]))
         m = flight_metrics(q, t, kf, reference, options.euler_order, options.margin_deg, euler,
-                           norms if kind == "QUATERNION" else None,
+                           norms if shrink else None,
                            key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
         m["name"] = twins[kind].name
         out[kind] = m

@@ -30,7 +30,7 @@ from ..animation.twin_marks import render_only
 from .captions import compose_strips, frame_file, timecode
 from .vse import eevee_id, set_mp4, set_png
 
-__all__ = ["ClipRequest", "clip_request", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
+__all__ = ["ClipRequest", "clip_request", "render_chunks", "step_frames", "PANEL_PREFIX", "panel_dir", "panel_file", "frame_file", "prepare_panels",
            "remove_panels", "compose", "render_steps", "Session", "grid", "timecode", "Layout"]
 
 PANEL_PREFIX = "QF Panel "
@@ -257,6 +257,18 @@ class Session:
                 shutil.rmtree(d, ignore_errors=True)
 
 
+def render_chunks(req, kinds):
+    """The chunks a one-shot render renders, in order: ``(kind, first, last)``; composing follows."""
+    return [(k, f, min(f + req.chunk - 1, req.frame_end))
+            for k in kinds for f in range(req.frame_start, req.frame_end + 1, req.chunk)]
+
+
+def step_frames(req, twins):
+    """Frames of each step of :func:`render_steps` (each chunk's, then the composed clip's): a list."""
+    kinds = [k for k in twins if req.panels is None or k in req.panels]
+    return [last - first + 1 for _, first, last in render_chunks(req, kinds)] + [req.frame_end - req.frame_start + 1]
+
+
 def render_steps(source, twins, labels, req):
     """Generator of (done, total, message): prepare, render every chunk of every panel, compose."""
     req.validate(twins)
@@ -268,8 +280,7 @@ def render_steps(source, twins, labels, req):
     else:
         req.panel_root, req.temporary_root = tempfile.mkdtemp(prefix="qflight_panels_"), True
     scenes = prepare_panels(source, {k: twins[k] for k in kinds}, req)
-    chunks = [(k, f, min(f + req.chunk - 1, req.frame_end))
-              for k in kinds for f in range(req.frame_start, req.frame_end + 1, req.chunk)]
+    chunks = render_chunks(req, kinds)
     total = len(chunks) + 1
     for i, (kind, first, last) in enumerate(chunks):
         yield i, total, f"rendering {labels[kind]} frames {first}-{last}"

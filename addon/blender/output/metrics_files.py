@@ -9,7 +9,8 @@ from ... import core, files
 from ...core.claims import gimbal_claim, seed_claims
 from ...core.verdicts import with_verdicts
 from ...render.images import save_png
-from ...render.plots import horizon_tilt_deg, roll_chart, speed_chart, trace_chart
+from ...render.globe import trace_chart
+from ...render.plots import horizon_tilt_deg, roll_chart, speed_chart
 from ..compare.twins import TWINS
 
 __all__ = ["comparison_document", "remeasured_document", "write_metrics", "check_metrics_path", "CSV_FIELDS",

@@ -8,7 +8,7 @@ mode (a baked target is read as its user's original animation).
 import numpy as np
 
 from ... import core
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 from ..animation.actions import ROTATION_PATHS
 from ..animation.curves import evaluate_channel, rotations_to_quaternions
 from ..stack import checks, planner, sources
@@ -41,6 +41,24 @@ def _key_frames(target, curves, path):
     return frames
 
 
+def _readable(target, frames, times, basis, signs):
+    """The samples whose local matrix has a rotation: a scale of 0 flattens it. Refused at a key
+    time (its pose cannot be read); between keys those samples are left out of the turn sweep."""
+    flat = (np.linalg.norm(basis[:, :3, :3], axis=1) < 1e-12).any(axis=1)
+    if not flat.any():
+        return times, basis, signs
+    at_keys = flat[np.searchsorted(times, frames)]
+    if at_keys.any():
+        bad = frames[at_keys]
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise Refused([refusal(f"the scale of '{target.name}' is 0 at frame {bad[0]:g}{more}, so its rotation "
+                               "there cannot be read: key a scale that is not 0 (e.g. 0.001) at that key first",
+                               *(f"{f:g}" for f in bad))])
+    keep = ~flat
+    signs = np.asarray(signs)
+    return times[keep], basis[keep], signs[keep] if signs.ndim == 2 else signs
+
+
 def capture(target, warnings=None):
     """Replace ``target``'s key poses by one per frame that holds a rotation or location key
     (in the active action; without one, in the NLA strips beneath).
@@ -64,7 +82,9 @@ def capture(target, warnings=None):
     with evaluating_original(target):
         scaled = sources.animated(target, ("scale", "delta_scale"))
         signs = sources.signed_columns(target, times if scaled else None)
-        locs, quats = matrix_poses(sources.evaluated_basis(target, times), signs)
+        basis = sources.evaluated_basis(target, times)
+    times, basis, signs = _readable(target, frames, times, basis, signs)
+    locs, quats = matrix_poses(basis, signs)
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])

@@ -45,13 +45,26 @@ def editable_problem(target):
     return None
 
 
+def _order_matters(c):
+    """Whether constraint ``c``'s result depends on its Euler order: not when a Limit Rotation limits no
+    axis, a Copy Rotation copies every axis uninverted (replacing), or a Transformation maps to no rotation."""
+    if c.type == "LIMIT_ROTATION":
+        return c.use_limit_x or c.use_limit_y or c.use_limit_z
+    if c.type == "COPY_ROTATION":
+        whole = c.use_x and c.use_y and c.use_z and not (c.invert_x or c.invert_y or c.invert_z)
+        return not (whole and getattr(c, "mix_mode", "REPLACE") == "REPLACE")
+    if c.type == "TRANSFORM":
+        return c.map_to == "ROTATION"
+    return True
+
+
 def borrowed_order_problem(target, mode, action="a bake"):
     """A refusal when ``action`` cannot keep a constraint that reads ``target``'s Euler order (its
     'Default' order in Euler ``mode`` other than XYZ, which quaternion mode changes to XYZ)."""
     if mode not in core.ORDERS or mode == "XYZ":
         return None
     names = [c.name for c in target.owner.constraints if not c.mute and c.influence > 0
-             and getattr(c, BORROWED_ORDER.get(c.type, ""), None) == "AUTO"]
+             and getattr(c, BORROWED_ORDER.get(c.type, ""), None) == "AUTO" and _order_matters(c)]
     if not names:
         return None
     return refusal(f"constraint {', '.join(repr(n) for n in names)} of '{target.name}' uses the object's Euler "

@@ -16,7 +16,8 @@ from ..animation.actions import action_fcurves
 from .checks import refuse_unevaluated
 from .original import evaluating_original, user_curves
 
-__all__ = ["ROTATION_PATHS", "DELTA_ROTATION_PATHS", "ROTATION_CONSTRAINTS", "rotation_constraints", "drivers",
+__all__ = ["ROTATION_PATHS", "DELTA_ROTATION_PATHS", "ROTATION_CONSTRAINTS", "OVERRIDING_CONSTRAINTS", "rotation_constraints",
+           "overriding_constraints", "drivers",
            "nla_channels", "nla_key_times", "user_channels", "animated", "delta_locations", "key_delta_locations",
            "signed_columns", "evaluated_basis"]
 
@@ -32,6 +33,24 @@ def rotation_constraints(target):
     """Names of enabled constraints that override or change the rotation."""
     return [c.name for c in target.owner.constraints if c.type in ROTATION_CONSTRAINTS and not c.mute
             and c.influence > 0]
+
+
+# Constraints that, at full influence, set the whole rotation outright (whatever the curves say);
+# Copy Rotation only when it copies every axis, uninverted, replacing.
+OVERRIDING_CONSTRAINTS = {"TRACK_TO", "COPY_TRANSFORMS", "COPY_ROTATION"}
+
+
+def _overrides(c):
+    if c.type == "COPY_ROTATION":
+        return (c.use_x and c.use_y and c.use_z and not (c.invert_x or c.invert_y or c.invert_z)
+                and getattr(c, "mix_mode", "REPLACE") == "REPLACE")
+    return True
+
+
+def overriding_constraints(target):
+    """Names of enabled constraints at full influence that decide the whole rotation outright."""
+    return [c.name for c in target.owner.constraints if c.type in OVERRIDING_CONSTRAINTS and not c.mute
+            and c.influence >= 1.0 and c.target is not None and _overrides(c)]
 
 
 def drivers(target):

@@ -1,11 +1,10 @@
 """qflight.bake and qflight.restore_keys."""
 
-import sys
-
 import bpy
 
 from ...blender.bake import bake, flight_action
 from ...operation_options import BakeOptions
+from ...progress import Progress
 from . import active_target, poll_active_object, report_error, report_problems
 from ..properties import BAKE_SETTINGS, bake_setting
 
@@ -52,13 +51,14 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
         except ValueError as exc:
             return report_error(self, exc)
         wm = context.window_manager
-        wm.progress_begin(0, 4)
-        steps = iter(range(1, 5))
+        wm.progress_begin(0, bake.STEPS)
+        steps = iter(range(1, bake.STEPS + 1))
+        shown = Progress(bake.STEPS) if bpy.app.background else None     # the bar is a no-op headless
 
         def progress(message):
-            wm.progress_update(next(steps, 4))
-            if bpy.app.background:           # the progress bar is a no-op headless
-                print(f"qflight.bake: {message}", file=sys.stderr, flush=True)
+            wm.progress_update(next(steps, bake.STEPS))
+            if shown is not None:
+                shown.step(message)
         try:
             result = bake.bake(target, request, progress)
         except ValueError as exc:

@@ -1,10 +1,9 @@
 """qflight.render_comparison: the side-by-side clip of the comparison twins."""
 
-import sys
-
 import bpy
 
 from ... import options
+from ...progress import Progress
 from ...blender.animation.twin_marks import source_of
 from ...blender.compare.twins import TWINS, twins_of
 from ...blender.output import clip
@@ -99,13 +98,15 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         session = clip.Session(context)
         wm = context.window_manager
         ok = False
+        # headless, the window manager's progress prints nothing: our own line (one updating line on a terminal)
+        shown = Progress(weights=clip.step_frames(req, twins)) if bpy.app.background else None
         try:
             for done, total, message in clip.render_steps(context.scene, twins, clip_labels(src), req):
                 if done == 0:
                     wm.progress_begin(0, total)
                 wm.progress_update(done)
-                if bpy.app.background:
-                    print(f"qflight.render_comparison: [{done}/{total}] {message}", file=sys.stderr, flush=True)
+                if shown is not None:
+                    shown(done, total, message)
             ok = True
         except (ValueError, RuntimeError, OSError) as exc:
             self.report({"ERROR"}, f"Rendering failed: {exc}")
