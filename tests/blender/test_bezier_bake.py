@@ -192,15 +192,12 @@ def test_fractional_key_frames_and_subframes(registered):
 
 
 @pytest.mark.parametrize("tol", [0.0, 0.05])
-def test_bulk_sampling_is_blenders_own_evaluation(cam, tol):
-    # The measurement reads Blender's evaluation in bulk: the very numbers fcurve.evaluate gives.
+def test_bulk_evaluation_is_blenders_own_evaluation(cam, tol):
+    # The measurement reads Blender's evaluation in bulk: the very numbers fcurve.evaluate gives,
+    # at every check time of the bake (8 a frame) and in between.
     run("bake", cam, tolerance_deg=tol)
     fcs = [curves(cam)[i] for i in range(4)]
-    actions = len(bpy.data.actions)
-    t, values = anim_curves.sample_curves(fcs, 8, 1.0, 97.0)
-    assert len(t) == 96 * 8 + 1 and t[0] == 1.0 and t[-1] == 97.0
+    t = np.union1d(np.arange(1.0, 97.0 + 1e-9, 1 / 8), np.random.default_rng(1).uniform(-3, 100, 500))
+    values = anim_curves.evaluate_bulk(fcs, t)
     direct = np.array([list(map(fc.evaluate, t.tolist())) for fc in fcs]).T
     assert np.array_equal(values, direct)
-    assert len(bpy.data.actions) == actions                       # the scratch action is gone
-    with pytest.raises(ValueError, match="power of two"):
-        anim_curves.sample_curves(fcs, 6, 1.0, 97.0)

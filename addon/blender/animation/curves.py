@@ -4,15 +4,18 @@ Read-only companion of :mod:`.keyframes`: the values Blender's own interpolation
 gives, read in bulk where it can be.
 """
 
-import bpy
 import numpy as np
 
 from ... import core
-from .actions import SLOTTED, rotation_path
-from .keyframes import HANDLE_TYPES, KEY_FIELDS
+from ...core import fcurve_eval
+from .actions import rotation_path
+from .keyframes import INTERPOLATION_VALUES
 
-__all__ = ["read_keys", "evaluate_curves", "evaluate_channel", "rotations_to_quaternions", "keyed_rotations",
-           "sample_curves"]
+# Blender's interpolation enum values the numpy evaluator models (CONSTANT, LINEAR, BEZIER)
+_NUMPY_IPO = [INTERPOLATION_VALUES[name] for name in fcurve_eval.INTERPOLATIONS]
+
+__all__ = ["read_keys", "curve_keys", "evaluate_bulk", "evaluate_curves", "evaluate_channel",
+           "rotations_to_quaternions", "keyed_rotations"]
 
 
 def read_keys(target, prop, length):
@@ -27,30 +30,64 @@ def read_keys(target, prop, length):
     return out
 
 
-def evaluate_curves(curves, length, frames, current):
-    """Values of F-curves (dict index -> fcurve) at ``frames``: array (n, length).
+def curve_keys(fc):
+    """``fc``'s keys as :class:`addon.core.fcurve_eval.CurveKeys` (read in bulk), or None where the
+    numpy evaluator does not model the curve: F-curve modifiers, easing interpolations, no keys."""
+    kp = fc.keyframe_points
+    n = len(kp)
+    if n == 0 or len(fc.modifiers) or fc.extrapolation not in fcurve_eval.EXTRAPOLATIONS:
+        return None
+    ipo = np.empty(n, dtype=np.int32)
+    kp.foreach_get("interpolation", ipo)
+    if not np.isin(ipo, _NUMPY_IPO).all():
+        return None
+    co, hl, hr = (np.empty(2 * n, dtype=np.float32) for _ in range(3))
+    kp.foreach_get("co", co)
+    kp.foreach_get("handle_left", hl)
+    kp.foreach_get("handle_right", hr)
+    return fcurve_eval.CurveKeys.from_flat(co, hl, hr, ipo, fc.extrapolation)
 
-    ``fc.evaluate`` costs about 0.3 µs a call and has no bulk form; this is Blender's
-    own interpolation, which is what is being measured or read.
+
+def evaluate_bulk(curves, times):
+    """Blender's own evaluation (``fcurve.evaluate``, bit for bit) of each of ``curves`` at ``times``.
+
+    Curves the numpy evaluator models (:func:`curve_keys`) are evaluated in bulk, once for all
+    curves when they share key and handle frames (the channels of a bake); others one call a time.
+
+    Returns
+    -------
+    ndarray, shape (len(times), len(curves))
     """
+    t = np.asarray(times, dtype=np.float64)
+    keys = [curve_keys(fc) for fc in curves]
+    out = np.empty((len(t), len(curves)))
+    if keys and all(k is not None for k in keys) and _shared(keys):
+        k0 = keys[0]
+        stack = lambda name: np.stack([getattr(k, name) for k in keys], axis=1)   # noqa: E731
+        out[:] = fcurve_eval.evaluate_shared(k0.x, k0.lx, k0.rx, stack("y"), stack("ly"), stack("ry"),
+                                             k0.interpolation, k0.extrapolation, t)
+        return out
+    for c, (fc, k) in enumerate(zip(curves, keys)):
+        out[:, c] = fcurve_eval.evaluate(k, t) if k is not None else list(map(fc.evaluate, t.tolist()))
+    return out
+
+
+def _shared(keys):
+    k0 = keys[0]
+    return all(len(k.x) == len(k0.x) and k.extrapolation == k0.extrapolation and np.array_equal(k.x, k0.x)
+               and np.array_equal(k.lx, k0.lx) and np.array_equal(k.rx, k0.rx)
+               and np.array_equal(k.interpolation, k0.interpolation) for k in keys[1:])
+
+
+def evaluate_curves(curves, length, frames, current):
+    """Values of F-curves (dict index -> fcurve) at ``frames``: array (n, length), Blender's own
+    interpolation (:func:`evaluate_bulk`); ``current[i]`` where component ``i`` has no curve."""
     out = np.empty((len(frames), length))
-    times = np.asarray(frames, dtype=np.float64)
-    for i in range(length):
-        fc = curves.get(i)
-        if fc is None:
-            out[:, i] = current[i]
-            continue
-        n = len(fc.keyframe_points)
-        if n == len(times) and n > 1:
-            # A curve keyed at exactly these times (a dense bake): evaluate() at a key
-            # returns the key, so read them in bulk.
-            co = np.empty(2 * n, dtype=np.float32)
-            fc.keyframe_points.foreach_get("co", co)
-            if (np.array_equal(co[0::2], times.astype(np.float32)) and fc.extrapolation == "CONSTANT"
-                    and len(fc.modifiers) == 0):
-                out[:, i] = co[1::2]
-                continue
-        out[:, i] = list(map(fc.evaluate, frames))
+    keyed = sorted(curves)
+    if keyed:
+        out[:, keyed] = evaluate_bulk([curves[i] for i in keyed], frames)
+    for i in set(range(length)) - set(keyed):
+        out[:, i] = current[i]
     return out
 
 
@@ -101,58 +138,3 @@ def keyed_rotations(target, curves=None, mode=None):
     values = evaluate_channel(target, path, length, frames, pool)
     frames = np.array(frames, dtype=np.float64)
     return frames, rotations_to_quaternions(path, mode, values, frames)
-
-
-def _scratch_collection(action):
-    """An F-curve collection of ``action`` owned by no object (a slot of its own on 4.4+)."""
-    if not SLOTTED:
-        return action.fcurves
-    slot = action.slots.new(id_type="OBJECT", name="Sampling")
-    strip = action.layers.new("Sampling").strips.new(type="KEYFRAME")
-    return strip.channelbag(slot, ensure=True).fcurves
-
-
-def sample_curves(curves, per_frame, start, end):
-    """Blender's own evaluation of ``curves`` at every ``1/per_frame`` frame in [start, end].
-
-    ``fcurve.evaluate`` costs about 0.4 µs a call and has no bulk form, but
-    ``convert_to_samples`` evaluates a curve at whole frames in C. So each curve's keys
-    and handles, read back as stored, are copied into a scratch action with their
-    frames multiplied by ``per_frame`` (a power of two: exact in float32), sampled at
-    whole frames there, and the scratch action is removed. Handle types are FREE in
-    the copy, so nothing is recalculated: the copy has the very control points.
-
-    Returns
-    -------
-    times : ndarray, shape (m,), the steps ``k / per_frame`` in [start, end]
-    values : ndarray, shape (m, len(curves))
-    """
-    if per_frame < 1 or per_frame & (per_frame - 1):
-        raise ValueError(f"per_frame must be a power of two, got {per_frame}")
-    lo, hi = int(np.ceil(start * per_frame)), int(np.floor(end * per_frame))
-    m = hi - lo + 1
-    out = np.empty((m, len(curves)))
-    action = bpy.data.actions.new("qflight sampling")
-    try:
-        scratch = _scratch_collection(action)
-        pts = np.empty(2 * m, dtype=np.float32)
-        for c, src in enumerate(curves):
-            n = len(src.keyframe_points)
-            dst = scratch.new("qflight_sampling", index=c)
-            dst.keyframe_points.add(n)
-            for name, width, dtype in KEY_FIELDS:
-                buf = np.empty(width * n, dtype=dtype)
-                src.keyframe_points.foreach_get(name, buf)
-                if width == 2:
-                    buf[0::2] *= per_frame
-                elif name.endswith("_type"):
-                    buf[:] = HANDLE_TYPES["FREE"].value
-                dst.keyframe_points.foreach_set(name, buf)
-            dst.extrapolation = src.extrapolation
-            dst.update()
-            dst.convert_to_samples(lo, hi + 1)          # the end is exclusive
-            dst.sampled_points.foreach_get("co", pts)
-            out[:, c] = pts[1::2]
-    finally:
-        bpy.data.actions.remove(action)
-    return np.arange(lo, hi + 1) / per_frame, out

@@ -10,10 +10,11 @@ import numpy as np
 from ...core.hermite import bezier_keys
 from .actions import ensure_fcurve
 
-__all__ = ["KEY_FIELDS", "HANDLE_TYPES", "write_channels", "write_bezier_channels", "write_bezier_keys",
+__all__ = ["KEY_FIELDS", "HANDLE_TYPES", "INTERPOLATION_VALUES", "write_channels", "write_bezier_channels", "write_bezier_keys",
            "copy_curves", "key_property"]
 
 _INTERP = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items
+INTERPOLATION_VALUES = {item.identifier: item.value for item in _INTERP}
 HANDLE_TYPES = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items
 
 

@@ -8,7 +8,8 @@ Tolerance 0 keys every sample; above 0 the fewest key frames shared by the four
 channels that keep Blender's evaluation within the tolerance at every check time
 (:data:`CHECK_PER_FRAME` a frame), the key poses always among them
 (:mod:`addon.core.bezier_fit`). The error reported is measured afterwards from the
-written F-curves with Blender's own ``fcurve.evaluate`` on that check grid.
+written F-curves, read back as stored and evaluated as ``fcurve.evaluate`` does (bit for bit,
+in bulk: :func:`..animation.curves.evaluate_bulk`), on that check grid.
 """
 
 import time
@@ -20,7 +21,7 @@ from ...core.bezier_fit import ExactCurve, fit_keys
 from ...core.derivatives import sample_with_derivative
 from ...core.hermite import bezier_keys
 from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
-from ..animation.curves import sample_curves
+from ..animation.curves import evaluate_bulk
 from ..animation.keyframes import write_bezier_keys
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
@@ -34,6 +35,8 @@ CHECK_PER_FRAME = 8
 def check_per_frame(subframes):
     """Check times per frame for a bake at ``subframes`` samples a frame: a power of two, ≥ 8."""
     return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
+# Candidates measured exactly after the cheap ranking of the error (ties in float64 |cos|).
+_WORST = 32
 # Margin kept below the tolerance by the fit (float32 rounding and Blender's own solve).
 _MARGIN = 0.98
 _PATH = "rotation_quaternion"
@@ -149,26 +152,20 @@ def write_keys(target, plan):
     write_bezier_keys(target.id, target.path(_PATH), plan.keys, plan.aligned)
 
 
-def measure_error_deg(target, tc, qc, per_frame=CHECK_PER_FRAME):
+def measure_error_deg(target, tc, qc):
     """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
     ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``.
 
-    Times on the ``1/per_frame`` lattice are evaluated in bulk by Blender
-    (:func:`..animation.curves.sample_curves`, the same numbers as ``fcurve.evaluate``), the
-    others (key times between steps) one by one with ``fcurve.evaluate``.
+    The curves are read back as Blender stores them and evaluated by
+    :func:`..animation.curves.evaluate_bulk`: bit for bit ``fcurve.evaluate``, in bulk, one
+    parameter solve for the four channels.
     """
     found = {fc.array_index: fc for fc in target.own(target.curves(), _PATH)}
-    curves = [found[i] for i in range(4)]
-    k = tc * per_frame
-    on = k == np.round(k)
-    held = np.empty((len(tc), 4))
-    if on.any():
-        steps, values = sample_curves(curves, per_frame, tc[on][0], tc[on][-1])
-        held[on] = values[(np.round(k[on]) - np.round(steps[0] * per_frame)).astype(int)]
-    off = tc[~on].tolist()
-    for i, fc in enumerate(curves):
-        held[~on, i] = list(map(fc.evaluate, off))
-    return float(np.degrees(core.angle_between(held, qc).max()))
+    held = evaluate_bulk([found[i] for i in range(4)], tc)
+    # The farthest samples by |cos| of the half angle (cheap), then their angles exactly (atan2).
+    closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.linalg.norm(held, axis=1)
+    worst = np.argpartition(closeness, min(_WORST, len(tc) - 1))[:_WORST + 1]
+    return float(np.degrees(core.angle_between(held[worst], qc[worst]).max()))
 
 
 def bake_rotation(target, quats, frames, t, request):
@@ -177,4 +174,4 @@ def bake_rotation(target, quats, frames, t, request):
     write_keys(target, plan)
     if plan.tc is None:
         plan.tc, plan.qc = check_values(quats, frames, t, request)
-    return plan, measure_error_deg(target, plan.tc, plan.qc, check_per_frame(request.subframes))
+    return plan, measure_error_deg(target, plan.tc, plan.qc)

@@ -1,0 +1,300 @@
+"""Blender's keyframe F-curve evaluation (``fcurve.evaluate``), bit for bit, in bulk (numpy only).
+
+As ``fcurve_eval_keyframes`` in ``blenkernel/intern/fcurve.cc`` (../shared/blender-api-notes.md
+section 13): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-4-frame threshold;
+extrapolation; the handle correction; the frame cubic built in float, solved in closed form in
+double (first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
+multiply-adds. CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
+double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked; numpy's own SIMD
+kernels on other CPUs may differ).
+"""
+
+import numpy as np
+
+__all__ = ["CurveKeys", "evaluate", "evaluate_shared", "INTERPOLATIONS", "EXTRAPOLATIONS"]
+
+INTERPOLATIONS = {"CONSTANT": 0, "LINEAR": 1, "BEZIER": 2}   # Blender's enum values (BEZT_IPO_*)
+EXTRAPOLATIONS = ("CONSTANT", "LINEAR")
+
+_F = np.float32
+_THRESH = _F(0.0001)                     # the key search's threshold, a C float
+_EPS = _F(np.finfo(np.float32).eps)      # FLT_EPSILON: the flat-segment shortcut
+_LO, _HI = _F(-1.0e-10), _F(1.000001)    # the roots solve_cubic accepts
+_TWO, _THREE = _F(2.0), _F(3.0)
+_CONST, _LIN, _BEZ = 0, 1, 2
+
+
+class CurveKeys:
+    """One F-curve's keys as Blender stores them (float32 arrays).
+
+    Parameters
+    ----------
+    x, y : array_like, shape (n,), key frames (non-decreasing) and values
+    lx, ly, rx, ry : array_like, shape (n,), left and right handles
+    interpolation : array_like, shape (n,), ints (0, 1, 2) or names ('CONSTANT', 'LINEAR',
+        'BEZIER'); a key's interpolation governs the segment after it
+    extrapolation : {'CONSTANT', 'LINEAR'}
+    """
+
+    def __init__(self, x, y, lx, ly, rx, ry, interpolation, extrapolation="CONSTANT"):
+        (self.x, self.lx, self.rx), (self.y, self.ly, self.ry) = _keys((x, lx, rx), (y, ly, ry), 1)
+        self.interpolation, self.extrapolation = _modes(interpolation, extrapolation, len(self.x))
+
+    @classmethod
+    def from_flat(cls, co, handle_left, handle_right, interpolation, extrapolation="CONSTANT"):
+        """From ``foreach_get`` buffers: ``co``, ``handle_left``, ``handle_right`` (2n,) [x0, y0, x1, ...]."""
+        co, hl, hr = (_f32(a, n).ravel() for a, n in zip((co, handle_left, handle_right), ("co", "handles", "handles")))
+        return cls(co[0::2], co[1::2], hl[0::2], hl[1::2], hr[0::2], hr[1::2], interpolation, extrapolation)
+
+
+def evaluate(keys, times):
+    """``fcurve.evaluate(t)`` for every ``t`` in ``times`` (array_like, shape (m,), frames).
+
+    Returns
+    -------
+    ndarray, shape (m,), float64 holding the float32 values
+    """
+    if not isinstance(keys, CurveKeys):
+        raise ValueError(f"keys must be a CurveKeys, got {type(keys).__name__}")
+    return _evaluate(keys.x, keys.lx, keys.rx, keys.y[None], keys.ly[None], keys.ry[None],
+                     keys.interpolation, keys.extrapolation, _times(times))[:, 0]
+
+
+def evaluate_shared(x, lx, rx, ys, lys, rys, interpolation, extrapolation, times):
+    """``fcurve.evaluate`` of C curves that share key frames, handle frames and interpolation.
+
+    The handle correction scales a handle by a factor of its frames alone, so the frame
+    cubic, and the parameter solved from it, is the same for every channel: one solve.
+
+    Parameters
+    ----------
+    x, lx, rx : array_like, shape (n,), key frames (non-decreasing), left and right handle frames
+    ys, lys, rys : array_like, shape (n, C), key values, left and right handle values
+    interpolation, extrapolation, times : as for :class:`CurveKeys` and :func:`evaluate`
+
+    Returns
+    -------
+    ndarray, shape (m, C), float64 holding the float32 values
+    """
+    (x, lx, rx), (ys, lys, rys) = _keys((x, lx, rx), (ys, lys, rys), 2)
+    ipo, ext = _modes(interpolation, extrapolation, len(x))
+    return _evaluate(x, lx, rx, ys.T, lys.T, rys.T, ipo, ext, _times(times))
+
+
+def _f32(a, name, dtype=np.float32):
+    try:
+        return np.asarray(a, dtype=dtype)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numbers: {exc}") from None
+
+
+def _keys(frames, values, ndim):
+    """Checked float32 frames (x, lx, rx), each (n,), and values, each (n,) or (n, C) by ``ndim``."""
+    names = ("x", "lx", "rx") + (("y", "ly", "ry") if ndim == 1 else ("ys", "lys", "rys"))
+    arrays = [_f32(a, name) for a, name in zip(frames + values, names)]
+    x, n = arrays[0], len(np.atleast_1d(arrays[0]))
+    cols = arrays[3].shape[1:2] if ndim == 2 else ()
+    for i, (a, name) in enumerate(zip(arrays, names)):
+        if a.shape != (n,) + (cols if i >= 3 else ()) or a.ndim != (ndim if i >= 3 else 1):
+            raise ValueError(f"{name} must have shape {'(n, C)' if i >= 3 and ndim == 2 else '(n,)'}, "
+                             f"n = {n} keys as in x, got {a.shape}")
+    bad = np.flatnonzero(~(x[1:] >= x[:-1])) + 1
+    if bad.size or np.isnan(x[:1]).any():
+        i = int(bad[0]) if bad.size else 0
+        raise ValueError(f"key frames must be sorted and not NaN, as fcurve.update() leaves them: "
+                         f"x[{i}] = {x[i]:g}" + (f" after x[{i - 1}] = {x[i - 1]:g}" if i else ""))
+    return arrays[:3], arrays[3:]
+
+
+def _modes(ipo, ext, n):
+    """Interpolation as enum ints (n,) and the extrapolation name, checked."""
+    if not isinstance(ext, str) or ext not in EXTRAPOLATIONS:
+        raise ValueError(f"extrapolation must be 'CONSTANT' or 'LINEAR', got {ext!r}")
+    raw = np.asarray(ipo)
+    if raw.shape != (n,):
+        raise ValueError(f"interpolation must have shape ({n},), one per key, got {raw.shape}")
+    if raw.dtype.kind in "USO":
+        a = np.array([INTERPOLATIONS.get(str(v), -1) for v in raw], dtype=np.int64)
+    elif raw.dtype.kind in "iu" or not raw.size:
+        a = raw.astype(np.int64)
+    else:
+        raise ValueError(f"interpolation must be enum ints or names, got dtype {raw.dtype}")
+    bad = np.flatnonzero(~np.isin(a, (_CONST, _LIN, _BEZ)))
+    if bad.size:
+        raise ValueError(f"interpolation[{int(bad[0])}] = {raw[bad[0]].item()!r} is not modelled: "
+                         f"only CONSTANT (0), LINEAR (1) and BEZIER (2)")
+    return a, ext
+
+
+def _times(times):
+    """float32 times, as ``fcurve.evaluate`` takes them: clamped to ±FLT_MAX (its RNA range), rounded."""
+    t = _f32(times, "times", np.float64)
+    if t.ndim > 1:
+        raise ValueError(f"times must be 1-D, got shape {t.shape}")
+    return np.clip(np.atleast_1d(t), -np.finfo(np.float32).max, np.finfo(np.float32).max).astype(np.float32)
+
+
+def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
+    """The work, channels first: ``Y``, ``LY``, ``RY`` (C, n) float32. Returns (m, C) float64."""
+    Y, LY, RY = (np.ascontiguousarray(a) for a in (Y, LY, RY))
+    n = len(x)
+    out = np.zeros((len(Y), len(t)), dtype=np.float32)
+    if n == 0:                                     # no keys: evaluate gives 0.0
+        return out.T.astype(np.float64)
+    with np.errstate(all="ignore"):
+        before = t <= x[0]
+        after = ~before & (x[-1] <= t)
+        inside = ~(before | after | np.isnan(t))
+        for mask, e, step in ((before, 0, 1), (after, n - 1, -1)):
+            if mask.any():
+                out[:, mask] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t[mask], e, step)
+        out[:, np.isnan(t)] = Y[:, :1]             # the C search ends on key 0, a zero-length segment
+        if inside.any():
+            out[:, inside] = _interpolate(x, lx, rx, Y, LY, RY, ipo, t[inside])
+    return out.T.astype(np.float64, order="C")
+
+
+def _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t, e, step):
+    """``fcurve_eval_keyframes_extrapolate`` from end key ``e``, its neighbour at ``e + step``."""
+    ye = Y[:, e:e + 1]
+    if ipo[e] == _CONST or ext == "CONSTANT" or (ipo[e] == _LIN and len(x) == 1):
+        return ye
+    if ipo[e] == _LIN:
+        fac, dy = x[e + step] - x[e], Y[:, e + step:e + step + 1] - ye
+    else:                                          # Bezier: the outer handle's slope
+        hx, hy = (lx[e], LY[:, e:e + 1]) if step > 0 else (rx[e], RY[:, e:e + 1])
+        fac, dy = x[e] - hx, ye - hy
+    return ye if fac == 0 else ye - (dy / fac) * (x[e] - t)
+
+
+def _search(x, t):
+    """``BKE_fcurve_bezt_binarysearch_index_ex(x, t, 0.0001)``, vectorized: (index, exact) per time."""
+    n = len(x)
+    hit = np.full(len(t), -1, dtype=np.int64)
+    hit[np.abs(t - x[0]) <= _THRESH] = 0
+    hit[(hit < 0) & (np.abs(t - x[-1]) <= _THRESH)] = n - 1
+    start, end = np.zeros(len(t), dtype=np.int64), np.full(len(t), n, dtype=np.int64)
+    out = (hit < 0) & ((t < x[0]) | (t > x[-1]))      # before or after the keys: 0 or n
+    start[out], end[out] = np.where(t[out] > x[-1], n, 0), -1
+    act = np.flatnonzero(hit < 0)
+    for _ in range(2 * n):                         # the C loop's loop breaker
+        act = act[start[act] <= end[act]]
+        if not act.size:
+            break
+        s, e, tt = start[act], end[act], t[act]
+        mid = s + (e - s) // 2
+        mf = x[np.minimum(mid, n - 1)]
+        eq = np.abs(tt - mf) <= _THRESH
+        hit[act[eq]] = mid[eq]
+        start[act], end[act] = np.where(tt > mf, mid + 1, s), np.where(tt < mf, mid - 1, e)
+        act = act[~eq]
+    return np.where(hit >= 0, hit, start), hit >= 0
+
+
+def _interpolate(x, lx, rx, Y, LY, RY, ipo, t):
+    """``fcurve_eval_keyframes_interpolate`` at times strictly inside the keys: (C, k) float32."""
+    if len(x) > 2 and np.diff(x.astype(np.float64)).min() > 3e-4:
+        # Keys > 2 thresholds apart: only the two around t can match; the C search visits both.
+        a = np.searchsorted(x, t, side="left")
+        at_next, at_prev = np.abs(t - x[a]) <= _THRESH, np.abs(t - x[a - 1]) <= _THRESH
+        exact = at_next | at_prev
+        a[at_prev & ~at_next] -= 1
+    else:
+        a, exact = _search(x, t)
+    out = np.empty((len(Y), len(t)), dtype=np.float32)
+    out[:, exact] = Y[:, a[exact]]
+    k = np.flatnonzero(~exact)
+    nx = a[k]
+    j = np.maximum(nx - 1, 0)                      # segment j .. nx (zero-length at key 0)
+    dur = x[nx] - x[j]
+    kind = np.where(dur == 0, _CONST, ipo[j])
+    i = np.flatnonzero(kind == _LIN)               # BLI_easing_linear_ease: c t / d + b
+    out[:, k[i]] = (Y[:, nx[i]] - Y[:, j[i]]) * (t[k[i]] - x[j[i]]) / dur[i] + Y[:, j[i]]
+    i = np.flatnonzero(kind == _CONST)
+    out[:, k[i]] = Y[:, j[i]]
+    i = np.flatnonzero(kind == _BEZ)
+    if i.size:
+        out[:, k[i]] = _bezier(_segments(x, lx, rx, Y, LY, RY), j[i], t[k[i]])
+    return out
+
+
+def _segments(x, lx, rx, Y, LY, RY):
+    """Every segment's flat test and float cubics after the handle correction, and the
+    parts of ``solve_cubic`` that do not depend on the time."""
+    v1x, v2x, v3x, v4x = x[:-1], rx[:-1], lx[1:], x[1:]
+    v1y, v2y, v3y, v4y = Y[:, :-1], RY[:, :-1], LY[:, 1:], Y[:, 1:]
+    flat = (np.abs(v1y - v4y) < _EPS) & (np.abs(v2y - v3y) < _EPS) & (np.abs(v3y - v4y) < _EPS)
+    # BKE_fcurve_correct_bezpart: a handle longer than the segment shrinks to its length.
+    h1x, h2x = v1x - v2x, v4x - v3x
+    span, len1, len2 = v4x - v1x, np.abs(h1x), np.abs(h2x)
+    long1, long2 = (len1 + len2 != 0) & (len1 > span), (len1 + len2 != 0) & (len2 > span)
+    f1, f2 = span / len1, span / len2
+    v2x, v3x = np.where(long1, v1x - f1 * h1x, v2x), np.where(long2, v4x - f2 * h2x, v3x)
+    v2y = np.where(long1, v1y - f1 * (v1y - v2y), v2y)
+    v3y = np.where(long2, v4y - f2 * (v4y - v3y), v3y)
+    d = np.stack([v1y, _THREE * (v2y - v1y), _THREE * (v1y - _TWO * v2y + v3y),
+                  v4y - v1y + _THREE * (v2y - v3y)])           # berekeny's, float: (4, C, n - 1)
+    c1 = (_THREE * (v2x - v1x)).astype(np.float64)             # findzero's: float, then double
+    c2 = (_THREE * (v1x - _TWO * v2x + v3x)).astype(np.float64)
+    c3 = (v4x - v1x + _THREE * (v2x - v3x)).astype(np.float64)
+    a, b = c2 / c3 / 3, c1 / c3                                # solve_cubic's a (after a /= 3), b
+    p = b / 3 - a * a
+    return dict(q0=v1x, flat=flat if flat.any() else None, d=d, c1=c1, c2=c2, c3=c3, a=a,
+                p3=p * p * p, k=2 * a * a * a - a * b, tp=np.sqrt(-p))
+
+
+def _bezier(seg, j, t):
+    """Bezier segments ``j`` at times ``t``: (C, k) float32."""
+    u, found = _findzero(seg, j, t)
+    d0, d1, d2, d3 = np.take(seg["d"], j, axis=2)
+    uu = u * u                                     # berekeny: c0 + t c1 + t t c2 + t t t c3, in float
+    val = d0 + u * d1 + uu * d2 + uu * u * d3
+    val[:, ~found] = 0.0
+    if seg["flat"] is not None:                    # the flat shortcut: y1
+        val = np.where(np.take(seg["flat"], j, axis=1), d0, val)
+    return val
+
+
+def _cbrt(v):
+    """Blender's ``sqrt3d``: ``exp(log|v| / 3)`` with the sign of ``v``, 0 at 0."""
+    return np.where(v == 0.0, 0.0, np.copysign(np.exp(np.log(np.abs(v)) / 3.0), v))
+
+
+def _findzero(seg, j, t):
+    """``findzero`` + ``solve_cubic``: the first accepted parameter per time, and whether there is one."""
+    c0, c3 = (seg["q0"][j] - t).astype(np.float64), seg["c3"][j]
+    r0, r1, r2 = (np.full(len(t), np.nan, dtype=np.float32) for _ in range(3))   # roots in C order; NaN: none
+    cub = c3 != 0.0
+    i = slice(None) if cub.all() else np.flatnonzero(cub)
+    jc, a = j[i], seg["a"][j[i]]
+    q = (seg["k"][jc] + c0[i] / c3[i]) / 2
+    d = q * q + seg["p3"][jc]
+    ic = np.arange(len(t))[i]
+    one = d > 0.0                                  # one real root (Cardano)
+    r = slice(None) if one.all() else np.flatnonzero(one)
+    s = np.sqrt(d[r])
+    r0[i if isinstance(r, slice) else ic[r]] = _cbrt(-q[r] + s) + _cbrt(-q[r] - s) - a[r]
+    r = np.flatnonzero(d == 0.0)
+    tz = _cbrt(-q[r])
+    r0[ic[r]], r1[ic[r]] = 2 * tz - a[r], -tz - a[r]
+    r = np.flatnonzero(~(d > 0.0) & ~(d == 0.0))   # three real roots (trigonometric)
+    phi = np.arccos(-q[r] / np.sqrt(-seg["p3"][jc[r]]))
+    tp, pc = seg["tp"][jc[r]], np.cos(phi / 3)
+    qc = np.sqrt(3 - 3 * pc * pc)
+    r0[ic[r]] = 2 * tp * pc - a[r]
+    r1[ic[r]], r2[ic[r]] = -tp * (pc + qc) - a[r], -tp * (pc - qc) - a[r]
+    i = np.flatnonzero(~cub)
+    c0, c1, c2 = c0[i], seg["c1"][j[i]], seg["c2"][j[i]]
+    disc = c1 * c1 - 4 * c2 * c0                   # quadratic
+    r, rz = (c2 != 0.0) & (disc > 0), (c2 != 0.0) & (disc == 0)
+    s = np.sqrt(disc[r])
+    r0[i[r]], r1[i[r]] = (-c1[r] - s) / (2 * c2[r]), (-c1[r] + s) / (2 * c2[r])
+    r0[i[rz]] = -c1[rz] / (2 * c2[rz])
+    r = (c2 == 0.0) & (c1 != 0.0)                  # linear, then constant
+    r0[i[r]] = -c0[r] / c1[r]
+    r0[i[(c2 == 0.0) & (c1 == 0.0) & (c0 == 0.0)]] = 0.0
+    u, found = r0, (r0 >= _LO) & (r0 <= _HI)
+    for r in (r1, r2):                             # the first accepted root wins
+        take = ~found & (r >= _LO) & (r <= _HI)
+        u[take], found = r[take], found | take
+    return u, found
