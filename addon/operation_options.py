@@ -40,6 +40,7 @@ class BakeOptions:
     ease_out: float = 0.0
     location_tolerance: float = 0.001
     clamp: bool = False
+    smooth_deg: float = options.SMOOTH.default
 
     def __post_init__(self):
         _choice(self.method, tuple(core.METHODS), "method")
@@ -53,6 +54,7 @@ class BakeOptions:
         self.subframes = int(checked["subframes"])
         self.ease_in, self.ease_out = float(checked["ease_in"]), float(checked["ease_out"])
         self.clamp = bool(self.clamp)
+        self.smooth_deg = float(options.check_values({"smooth_deg": self.smooth_deg})["smooth_deg"])
 
     @classmethod
     def names(cls):

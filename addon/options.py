@@ -12,7 +12,7 @@ import math
 import re
 
 __all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
-           "GIMBAL_MARGIN", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
+           "GIMBAL_MARGIN", "SMOOTH", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
            "check_values", "check_index", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
 
 
@@ -90,6 +90,8 @@ class Range:
 
 # The bake's default: the fewest Bezier keys within 0.01° of the exact curve (0 keys every sample).
 TOLERANCE = Range("Tolerance", float, 0.0, 10.0, 0.01, "degrees")
+# Smoothing a recording: the largest departure from it (0 = off, the flight passes through every pose).
+SMOOTH = Range("Smooth", float, 0.0, 10.0, 0.0, "degrees (0 = off)")
 BAKE_SUBFRAMES = Range("Subframes", int, 1, 16, 1, "samples per frame")
 EASE = Range("Ease", float, 0.0, 0.5, 0.0, "(fraction of the flight)")
 LOCATION_TOLERANCE = Range("Location Tolerance", float, 0.0, 1000.0, 0.001, "scene units")
@@ -105,7 +107,8 @@ PANEL_NAMES = ("euler", "quaternion", "slerp", "squad")
 
 # Operator/property identifier -> its range (what check_values knows).
 _BY_NAME = {"tolerance_deg": TOLERANCE, "subframes": BAKE_SUBFRAMES, "ease_in": EASE, "ease_out": EASE,
-            "location_tolerance": LOCATION_TOLERANCE, "margin_deg": GIMBAL_MARGIN,
+            "location_tolerance": LOCATION_TOLERANCE,
+            "smooth_deg": SMOOTH, "margin_deg": GIMBAL_MARGIN,
             "samples_per_frame": MEASURE_SAMPLES, "panel_width": PANEL_SIZE, "panel_height": PANEL_SIZE,
             "fps": FPS, "frame_start": FRAME, "frame_end": FRAME}
 

@@ -10,7 +10,8 @@ import numpy as np
 
 from .. import core
 
-__all__ = ["Flight", "FLIGHTS", "gimbal_dive", "barrel_roll", "flythrough", "orbit"]
+__all__ = ["Flight", "FLIGHTS", "gimbal_dive", "barrel_roll", "flythrough", "orbit", "RECORDINGS", "recording",
+           "recorded_camera"]
 
 
 class Flight:
@@ -92,5 +93,63 @@ def orbit():
     return Flight("orbit", frames, locations, q, "XYZ", orbit.__doc__.splitlines()[0])
 
 
+def _recorded_truth(kind, f):
+    """Euler 'XYZ' angles (degrees, (n, 3)) and locations (n, 3) of a smooth true path at frames ``f``."""
+    u = (f - f[0]) / max(f[-1] - f[0], 1.0)
+    if kind == "slow_pan":
+        e = np.stack([80 + 0 * u, 3 * np.sin(2 * np.pi * u), 60 * u], axis=1)
+    elif kind == "handheld":
+        e = np.stack([85 + 10 * np.sin(2 * np.pi * f / 60), 8 * np.sin(2 * np.pi * f / 45),
+                      120 * np.sin(np.pi * u) ** 2 + 20 * np.sin(2 * np.pi * f / 80)], axis=1)
+    elif kind == "gimbal":                   # the roll (the middle angle) passes 90°: gimbal lock
+        e = np.stack([90 - 30 * u, 60 + 60 * u, 200 * u], axis=1)
+    else:                                    # "shot": a slow pan, a bank to 86° of roll, a quick move
+        bank = 86 * np.exp(-((u - 0.5) / 0.12) ** 2)
+        quick = 1 / (1 + np.exp(-(u - 0.8) * 40))
+        e = np.stack([88 - 6 * np.sin(np.pi * u) + 10 * quick, bank, 50 * u + 70 * quick], axis=1)
+    loc = np.stack([30 * np.cos(np.pi * u) - 10, 25 * np.sin(np.pi * u) - 5, 4 + 2 * np.sin(2 * np.pi * u)], axis=1)
+    return e, loc
+
+
+RECORDINGS = ("slow_pan", "handheld", "gimbal", "shot")
+
+
+def recording(kind="shot", n_frames=240, seed=0, jitter_deg=0.15, jitter_location=0.01):
+    """A recorded camera: a known smooth path with jitter, one pose on every frame 1 … ``n_frames``.
+
+    The jitter is a small body-axis turn on each frame, white (``jitter_deg`` a axis, RMS)
+    plus a correlated part (AR(1), factor 0.6, half the size), as a hand, a drone or a
+    tracker shakes; locations get ``jitter_location`` (scene units a axis) of white noise.
+    The truth is kept: ``truth_quaternions`` (n, 4) and ``truth_locations`` (n, 3).
+    """
+    if kind not in RECORDINGS:
+        raise ValueError(f"unknown recording {kind!r}: use one of {', '.join(RECORDINGS)}")
+    rng = np.random.default_rng(seed)
+    f = np.arange(1, n_frames + 1, dtype=np.float64)
+    e, loc = _recorded_truth(kind, f)
+    truth = core.make_continuous(core.from_euler(np.radians(e), "XYZ"))
+    sigma = np.radians(jitter_deg)
+    shake = rng.normal(scale=0.5 * sigma, size=(n_frames, 3))
+    for i in range(1, n_frames):             # AR(1): a per-frame loop of 3 numbers, for a sample's size
+        shake[i] += 0.6 * shake[i - 1]
+    noise = rng.normal(scale=sigma, size=(n_frames, 3)) + shake
+    angle = np.linalg.norm(noise, axis=1)
+    axis = noise / np.where(angle > 0, angle, 1.0)[:, None]
+    recorded = core.multiply(truth, core.from_axis_angle(axis, angle))
+    flight = Flight(f"recorded_{kind}", f, loc + rng.normal(scale=jitter_location, size=loc.shape), recorded,
+                    "XYZ", f"A recorded camera ({kind.replace('_', ' ')}): a pose on every frame, with jitter")
+    flight.truth_quaternions, flight.truth_locations = truth, loc
+    return flight
+
+
+def recorded_camera():
+    """A recorded camera: 240 frames of jitter on a slow pan, a bank near gimbal lock and a quick move."""
+    f = recording("shot", 240, seed=7)
+    f.name, f.description = "recorded_camera", recorded_camera.__doc__.splitlines()[0]
+    f.smooth_deg, f.location_tolerance = 1.0, 0.05
+    return f
+
+
 # name -> builder; the first is the default sample.
-FLIGHTS = {"gimbal_dive": gimbal_dive, "barrel_roll": barrel_roll, "flythrough": flythrough, "orbit": orbit}
+FLIGHTS = {"gimbal_dive": gimbal_dive, "barrel_roll": barrel_roll, "flythrough": flythrough, "orbit": orbit,
+           "recorded_camera": recorded_camera}

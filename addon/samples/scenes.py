@@ -113,6 +113,8 @@ def build_sample(name, scene=None):
     finally:
         if window is not None and shown != scene:
             window.scene = shown
+    if getattr(flight, "smooth_deg", 0):     # a recorded camera: its bake smooths the recording
+        cam.qflight.smooth_deg, cam.qflight.location_tolerance = flight.smooth_deg, flight.location_tolerance
     scene.frame_start, scene.frame_end = int(flight.frames[0]), int(flight.frames[-1])
     scene.render.fps = 24
     scene["qflight_sample"] = name

@@ -101,7 +101,8 @@ def _draw_bake(layout, obj, view):
     col.prop(s, "location_interpolation")
     col.prop(s, "subframes")
     col.prop(s, "tolerance_deg")
-    if s.tolerance_deg > 0:
+    col.prop(s, "smooth_deg")
+    if s.tolerance_deg > 0 or s.smooth_deg > 0:
         col.prop(s, "location_tolerance")
     row = layout.row(align=True)
     row.scale_y = 1.3
@@ -115,6 +116,8 @@ def _draw_bake(layout, obj, view):
         box = layout.box()
         box.label(text=f"Baked: {s.last_keys} keys for {s.last_samples} samples", icon="KEYFRAME")
         box.label(text=f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms")
+        if s.last_jitter_before > 0:
+            box.label(text=f"Jitter {s.last_jitter_before:.4f} → {s.last_jitter_after:.4f}°/frame²")
     layout.operator("qflight.measure", icon="DRIVER_ROTATIONAL_DIFFERENCE")
     if s.last_report:
         box = layout.box()

@@ -62,6 +62,12 @@ BAKE_SETTINGS = {
     "location_interpolation": (bpy.props.EnumProperty, None, dict(
         name="Location", items=LOCATION_ITEMS, default="SMOOTH",
         description="How the location moves between key poses")),
+    "smooth_deg": (bpy.props.FloatProperty, options.SMOOTH, dict(
+        name="Smooth (°)", default=options.SMOOTH.default, precision=2,
+        description="For a recorded camera (a key pose on every frame, with jitter): bake a smooth curve "
+                    "that stays within this many degrees of the recording at every frame, as few keys, "
+                    "instead of passing through every pose (location within Location Tolerance); "
+                    f"0 is off ({options.SMOOTH.accepted})")),
 }
 
 
@@ -116,6 +122,7 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     location_tolerance: bake_setting("location_tolerance")
     subframes: bake_setting("subframes")
     location_interpolation: bake_setting("location_interpolation")
+    smooth_deg: bake_setting("smooth_deg")
 
     # What the bake changed, so that Restore can put it back exactly.
     flight_action: bpy.props.PointerProperty(type=bpy.types.Action, name="Flight Action",
@@ -151,6 +158,12 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
                                                         "evaluates it and the exact curve")
     last_time_ms: bpy.props.FloatProperty(name="Time (ms)", precision=1,
                                           description="How long the last bake took, in milliseconds")
+    last_jitter_before: bpy.props.FloatProperty(
+        name="Jitter Before (°/frame²)", precision=4,
+        description="Smooth: RMS angular acceleration of the recording, in degrees per frame squared")
+    last_jitter_after: bpy.props.FloatProperty(
+        name="Jitter After (°/frame²)", precision=4,
+        description="Smooth: RMS angular acceleration of the smoothed flight as Blender evaluates it")
     last_report: bpy.props.StringProperty(name="Last Measurement", default="",
                                           description="Figures of the last Measure")
     comparison: bpy.props.StringProperty(name="Comparison", default="",

@@ -25,6 +25,7 @@ from ..stack import checks, planner, sources
 from .flight_action import ensure_flight_action
 from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
+from .smoothed import bake_smoothed
 
 __all__ = ["BakeResult", "bake"]
 
@@ -39,6 +40,7 @@ class BakeResult:
         self.max_error_deg = 0.0
         self.seconds = 0.0
         self.warnings = []
+        self.smoothing = None                # Smooth above 0: the figures (smoothed.Smoothing)
 
 
 def _location(target, plan, frames, locs, t, curve_t, options):
@@ -84,11 +86,15 @@ def bake(target, options, progress=None):
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
     plan = planner.plan_bake(target, locs)
+    if options.smooth_deg > 0:
+        planner.plan_smoothing(target, plan, options, frames)
     result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
     # Key poses are local transforms, deltas included: the channels get them without the
     # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
     quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
     locs = locs - sources.delta_locations(target, frames)
+    if options.smooth_deg > 0:
+        return _bake_smoothed(target, plan, frames, locs, quats, options, result, say, t_start)
 
     t = core.sample_grid(frames, options.subframes)      # every key time is a sample
     n = len(t)
@@ -117,5 +123,20 @@ def bake(target, options, progress=None):
         target.owner.location = tuple(target.settings.original_location)
     target.settings.flight_fingerprint = flight_fingerprint(target)
     result.samples, result.rotation_keys, result.location_keys = n, len(rotation.keys.x), n_loc
+    result.seconds = time.perf_counter() - t_start
+    return result
+
+
+def _bake_smoothed(target, plan, frames, locs, quats, options, result, say, t_start):
+    """The rest of :func:`bake` with Smooth above 0 (:mod:`.smoothed`)."""
+    edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
+    if edited:
+        result.warnings.append(edited)
+    say(f"smoothing {len(frames)} recorded poses within {options.smooth_deg:g}°")
+    ensure_flight_action(target, plan.delta)
+    figures, result.samples, _ = bake_smoothed(target, plan, frames, locs, quats, options)
+    target.settings.flight_fingerprint = flight_fingerprint(target)
+    result.rotation_keys, result.location_keys = figures.rotation_keys, figures.location_keys
+    result.max_error_deg, result.smoothing = figures.max_departure_deg, figures
     result.seconds = time.perf_counter() - t_start
     return result

@@ -24,7 +24,7 @@ from ..animation.curves import sample_curves
 from ..animation.keyframes import write_bezier_keys
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
-           "plan_keys", "write_keys", "measure_error_deg", "bake_rotation"]
+           "plan_keys", "write_keys", "measure_error_deg", "held_values", "bake_rotation"]
 
 # Check times per frame at which a bake is held to its tolerance and measured (a power
 # of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
@@ -151,24 +151,31 @@ def write_keys(target, plan):
 
 def measure_error_deg(target, tc, qc, per_frame=CHECK_PER_FRAME):
     """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
-    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``.
+    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``."""
+    held = held_values(target, _PATH, 4, tc, per_frame)
+    return float(np.degrees(core.angle_between(held, qc).max()))
+
+
+def held_values(target, path, width, tc, per_frame=CHECK_PER_FRAME):
+    """What ``target``'s written F-curves of ``path`` (``width`` channels) hold at ``tc`` (m,):
+    (m, width), Blender's own evaluation, not normalized.
 
     Times on the ``1/per_frame`` lattice are evaluated in bulk by Blender
     (:func:`..animation.curves.sample_curves`, the same numbers as ``fcurve.evaluate``), the
     others (key times between steps) one by one with ``fcurve.evaluate``.
     """
-    found = {fc.array_index: fc for fc in target.own(target.curves(), _PATH)}
-    curves = [found[i] for i in range(4)]
+    found = {fc.array_index: fc for fc in target.own(target.curves(), path)}
+    curves = [found[i] for i in range(width)]
     k = tc * per_frame
     on = k == np.round(k)
-    held = np.empty((len(tc), 4))
+    held = np.empty((len(tc), width))
     if on.any():
         steps, values = sample_curves(curves, per_frame, tc[on][0], tc[on][-1])
         held[on] = values[(np.round(k[on]) - np.round(steps[0] * per_frame)).astype(int)]
     off = tc[~on].tolist()
     for i, fc in enumerate(curves):
         held[~on, i] = list(map(fc.evaluate, off))
-    return float(np.degrees(core.angle_between(held, qc).max()))
+    return held
 
 
 def bake_rotation(target, quats, frames, t, request):

@@ -10,10 +10,10 @@ refusals of Capture and Compare. Callers raise the refusals
 import numpy as np
 
 from ...problems import refusal, refusals, warning, warnings
-from . import checks, readers, sources
+from . import checks, readers, smoothing_checks, sources
 from .original import user_curves, user_delta, user_rotation_mode
 
-__all__ = ["Plan", "plan_bake", "capture_problems", "compare_problems"]
+__all__ = ["Plan", "plan_bake", "plan_smoothing", "capture_problems", "compare_problems"]
 
 
 def _names(channels):
@@ -117,6 +117,13 @@ def plan_bake(target, key_locations=None):
         return plan
     plan.problems += _replaced_warnings(target, plan, driven, nla, own)
     plan.problems += checks.curve_warnings(target, curves, plan.write_location)
+    return plan
+
+
+def plan_smoothing(target, plan, options, frames):
+    """Add to ``plan`` what smoothing the key poses at ``frames`` (a recording) with ``options``
+    (Smooth above 0) refuses or warns about (:mod:`.smoothing_checks`); returns ``plan``."""
+    plan.problems += smoothing_checks.smoothing_problems(target.name, options, frames, plan.write_location)
     return plan
 
 

@@ -31,6 +31,7 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     ease_in: bake_setting("ease_in", operator=True)
     ease_out: bake_setting("ease_out", operator=True)
     location_tolerance: bake_setting("location_tolerance", operator=True)
+    smooth_deg: bake_setting("smooth_deg", operator=True)
 
     poll = classmethod(poll_active_object)
 
@@ -67,7 +68,15 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
             wm.progress_end()
         settings.last_keys, settings.last_samples = result.rotation_keys, result.samples
         settings.last_error_deg, settings.last_time_ms = result.max_error_deg, result.seconds * 1e3
+        smoothing = result.smoothing
+        settings.last_jitter_before = smoothing.jitter_before if smoothing else 0.0
+        settings.last_jitter_after = smoothing.jitter_after if smoothing else 0.0
         report_problems(self, result.warnings)
+        if smoothing:
+            self.report({"INFO"}, f"Baked a smoothed recording into '{settings.flight_action.name}': "
+                                  f"{smoothing.sentence(request.smooth_deg)} (measured on the written curves), "
+                                  f"{result.location_keys} location keys, {result.seconds * 1e3:.0f} ms")
+            return {"FINISHED"}
         self.report({"INFO"}, f"Baked {request.method} into '{settings.flight_action.name}': "
                               f"{result.rotation_keys} rotation and {result.location_keys} location keys "
                               f"for {result.samples} samples, max error {result.max_error_deg:.4f}° "

@@ -1,0 +1,35 @@
+"""What a smoothed bake (Smooth above 0) keeps, warns about or refuses, as Problem values."""
+
+import numpy as np
+
+from ...problems import refusal, warning
+
+__all__ = ["MIN_RECORDED_POSES", "smoothing_problems"]
+
+# Fewer key poses than this are no recording to smooth.
+MIN_RECORDED_POSES = 3
+# Mean spacing (frames) of the key poses above which they are no longer one a frame.
+_RECORDING_SPACING = 2.0
+
+
+def smoothing_problems(name, options, frames, write_location):
+    """Problems of smoothing the key poses at ``frames`` (K,) of the object called ``name`` with
+    ``options`` (:class:`addon.operation_options.BakeOptions`, ``smooth_deg > 0``);
+    ``write_location``: the bake writes the location path."""
+    k = len(frames)
+    if k < MIN_RECORDED_POSES:
+        return [refusal(f"Smooth needs a recording (a key pose on every frame): '{name}' has {k} key pose(s); "
+                        "set Smooth to 0 or capture a recording", "smooth_deg")]
+    out = []
+    if options.timing == "CONSTANT_SPEED":
+        out.append(warning("Constant Speed timing (and its ease) does not apply with Smooth: the smoothed "
+                           "flight keeps the recording's own timing", "timing"))
+    spacing = float(np.diff(frames).mean())
+    if spacing > _RECORDING_SPACING:
+        out.append(warning(f"Smooth is meant for a recording: these {k} key poses are {spacing:.1f} frames apart "
+                           f"on average, so between them the recording is their {options.method} curve",
+                           "smooth_deg"))
+    where = f", its location within {options.location_tolerance:g} of the recorded locations" if write_location else ""
+    out.append(warning(f"Smooth {options.smooth_deg:g}°: the flight passes within {options.smooth_deg:g}° of each "
+                       f"of the {k} recorded key poses, not through them{where}", "key poses"))
+    return out
