@@ -81,7 +81,7 @@ def _range(r, option):
 
 # Options whose value may start with '-' (a negative number or frame range): argparse
 # would take "--frames -20..10" for two options, so they are joined as "--frames=-20..10".
-_SIGNED = {"--frames", "--tolerance", "--fps", "--subframes", "--panel-size"}
+_SIGNED = {"--frames", "--tolerance", "--fps", "--subframes", "--panel-size", "--smooth"}
 
 
 def join_signed(argv):
@@ -120,6 +120,8 @@ def parser():
                                          "0 keys every sample"))
     b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
                    help=o.BAKE_SUBFRAMES.help("samples per frame"))
+    b.add_argument("--smooth", type=_range(o.SMOOTH, "--smooth"), metavar="DEG",
+                   help=o.SMOOTH.help("a recorded camera: a smooth flight within DEG of the recording, as few keys"))
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)

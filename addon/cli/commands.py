@@ -26,7 +26,7 @@ __all__ = ["run", "write_report"]
 def cmd_samples(args, folders):
     if args.action == "list":
         for name, fn in FLIGHTS.items():
-            print(f"{name:12s} {fn().description}")
+            print(f"{name:15s} {fn().description}")
         return
     from ..samples.scenes import build_sample
     out = output(args.output, "--output")
@@ -42,9 +42,16 @@ def cmd_bake(args, folders):
     save = output(args.save, "--save")
     obj = flight_object(args)
     kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
-                                subframes=args.subframes).items() if v is not None}
+                                subframes=args.subframes, smooth_deg=args.smooth).items() if v is not None}
     op("bake", obj, **kw)
-    say(f"baked '{obj.name}': {obj.qflight.last_keys} rotation keys, max error {obj.qflight.last_error_deg:.4f}°")
+    s = obj.qflight
+    smooth = s.smooth_deg if args.smooth is None else args.smooth
+    if smooth > 0:
+        say(f"baked '{obj.name}' smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
+            f"from the recording {s.last_error_deg:.4f}°, jitter {s.last_jitter_before:.4f} → "
+            f"{s.last_jitter_after:.4f}°/frame²")
+    else:
+        say(f"baked '{obj.name}': {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°")
     if save:
         save_blend(save, folders)
 
