@@ -14,6 +14,7 @@ import bpy
 
 import addon
 from .. import files
+from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
 from ..samples.flights import FLIGHTS
 from .errors import CliError
@@ -70,8 +71,11 @@ def cmd_compare(args, folders):
 
 
 def _print_verdicts(obj):
-    for m in json.loads(obj.qflight.comparison)["twins"].values():
+    doc = json.loads(obj.qflight.comparison)
+    for m in doc["twins"].values():
         print(m["verdict"])
+    if "smoothing" in doc:
+        print(smoothing_sentence(doc["smoothing"]))
 
 
 def check_report_outputs(folder, clip_path=None, option="--output"):

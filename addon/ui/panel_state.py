@@ -14,6 +14,7 @@ import numpy as np
 
 from ..blender.animation.target import Target
 from ..blender.compare.gimbal import near_gimbal_lock
+from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.poses.key_list import key_poses
 from ..blender.stack.planner import plan_bake
 
@@ -52,6 +53,8 @@ def _parse(text):
                          _number(m, "max_key_velocity_jump_deg_per_frame"), gimbal))
             if m.get("verdict"):
                 verdicts.append(str(m["verdict"]))
+        if "smoothing" in doc:                   # a smoothed flight against the recording itself
+            verdicts.append(smoothing_sentence(doc["smoothing"]))
         warnings = [str(w) for w in doc.get("warnings", ())]
         return ComparisonView(rows, verdicts, warnings)
     except (ValueError, KeyError, TypeError, AttributeError) as exc:

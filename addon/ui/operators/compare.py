@@ -8,7 +8,7 @@ from bpy_extras.io_utils import ExportHelper
 from ... import core, files, options
 from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import is_twin, remove_comparison, source_name, twins_in
-from ...blender.compare import build, measure, twins as twin_lib
+from ...blender.compare import build, measure, smoothing, twins as twin_lib
 from ...blender.output import metrics_files
 from ...blender.poses.key_list import key_poses
 from ...operation_options import CompareOptions
@@ -25,6 +25,8 @@ def _run_comparison(target, request):
     metrics, times, evaluated = measure.measure_twins(twins, frames, request)
     _, _, quats, _ = key_poses(target)
     doc = metrics_files.comparison_document(target.name, request, frames, quats, metrics)
+    if target.settings.smooth_deg > 0 and len(frames) >= 3:    # the smoothed flight against the recording
+        doc["smoothing"] = smoothing.compare_smoothing(target, twins["SLERP"], request)
     target.settings.comparison = json.dumps(doc)
     return doc, times, evaluated
 
@@ -71,6 +73,8 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         report_problems(self, twin_lib.comparison_notes(target))
         for m in doc["twins"].values():
             self.report({"INFO"}, m["verdict"])
+        if "smoothing" in doc:
+            self.report({"INFO"}, smoothing.smoothing_sentence(doc["smoothing"]))
         return {"FINISHED"}
 
 
