@@ -155,7 +155,8 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
     last_samples: bpy.props.IntProperty(name="Samples", description="Samples the last bake evaluated")
     last_error_deg: bpy.props.FloatProperty(name="Max Error (°)", precision=5,
                                             description="Largest angle between the last bake as Blender "
-                                                        "evaluates it and the exact curve")
+                                                        "evaluates it and the exact curve (with Smooth: the "
+                                                        "recording)")
     last_time_ms: bpy.props.FloatProperty(name="Time (ms)", precision=1,
                                           description="How long the last bake took, in milliseconds")
     last_jitter_before: bpy.props.FloatProperty(

@@ -1,0 +1,207 @@
+"""Smoothing recorded cameras: ours against Blender's Graph Editor Smooth Keys and Butterworth Smooth.
+
+Run with any bpy Python (``.venvs/bpy-5.0.1/bin/python bench/bench_smooth.py``). All in one
+process, for each synthetic recording (``addon.samples.flights.recording``: a known smooth path
+plus jitter, one pose a frame, keyed in Euler XYZ as auto-keying records it):
+
+- ours: ``qflight.bake`` with Smooth :data:`DEG` (SLERP between the recorded frames);
+- Smooth Keys (``graph.smooth``) on the recorded Euler curves: the most passes (1, 2, 3, ...)
+  whose largest departure from the recording stays within ours;
+- Butterworth Smooth (``graph.butterworth_smooth``, 4.2+): the lowest cutoff frequency,
+  found by bisection, whose largest departure stays within ours.
+
+So all three are compared at the same largest departure from the recording (ours is the
+largest that any of them may have), measured alike: Blender's own evaluation of the curves
+(``convert_to_samples`` in bulk) at 8 check times a frame against the recording SLERPed
+between its frames. Figures: RMS distance to the truth at the frames, RMS angular
+acceleration at the frames (the jitter), keys per channel, and the time of the call(s).
+The Graph Editor operators run headless in a Graph Editor area (blender-api-notes.md § 12).
+"""
+
+import os
+import sys
+import time
+
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:0] = [os.path.join(HERE, "..")]
+import addon  # noqa: E402
+from addon import core  # noqa: E402
+from addon.blender.animation import actions, keyframes  # noqa: E402
+from addon.blender.animation.curves import sample_curves  # noqa: E402
+from addon.blender.compare.native import euler_keys  # noqa: E402
+from addon.core.smoothing import rms_angular_acceleration  # noqa: E402
+from addon.samples.flights import recording  # noqa: E402
+
+DEG = 1.0
+CHECK = 8
+RUNS = [(kind, seed) for kind in ("slow_pan", "handheld", "gimbal") for seed in (0, 1, 2)]
+_FIELDS = (("co", 2), ("handle_left", 2), ("handle_right", 2))
+
+
+def op(name, obj, **kw):
+    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]):
+        return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
+
+
+def curves(obj, path):
+    found = {fc.array_index: fc for fc in actions.object_fcurves(obj) if fc.data_path == path}
+    return [found[i] for i in sorted(found)]
+
+
+def held(obj, path, f):
+    _, v = sample_curves(curves(obj, path), CHECK, f[0], f[-1])
+    return core.normalize(v) if path == "rotation_quaternion" else core.from_euler(v, "XYZ")
+
+
+def snapshot(obj):
+    out = []
+    for fc in curves(obj, "rotation_euler"):
+        n = len(fc.keyframe_points)
+        bufs = {}
+        for name, width in _FIELDS:
+            bufs[name] = np.empty(width * n, np.float32)
+            fc.keyframe_points.foreach_get(name, bufs[name])
+        out.append(bufs)
+    return out
+
+
+def put_back(obj, snap):
+    for fc, bufs in zip(curves(obj, "rotation_euler"), snap):
+        for name, _ in _FIELDS:
+            fc.keyframe_points.foreach_set(name, bufs[name])
+        fc.update()
+
+
+def graph_op(obj, name, **kw):
+    """A Graph Editor operator on every key of obj's rotation_euler curves, headless; its time."""
+    ctx = bpy.context
+    area = ctx.window.screen.areas[0]
+    old = area.type
+    obj.select_set(True)
+    ctx.view_layer.objects.active = obj
+    for fc in actions.object_fcurves(obj):
+        fc.select = fc.data_path == "rotation_euler"
+        fc.hide = fc.data_path != "rotation_euler"
+    try:
+        area.type = "GRAPH_EDITOR"
+        region = next(r for r in area.regions if r.type == "WINDOW")
+        with ctx.temp_override(window=ctx.window, area=area, region=region, space_data=area.spaces.active,
+                               active_object=obj, selected_objects=[obj], selected_editable_objects=[obj]):
+            bpy.ops.graph.select_all(action="SELECT")
+            t0 = time.perf_counter()
+            getattr(bpy.ops.graph, name)(**kw)
+            return time.perf_counter() - t0
+    finally:
+        area.type = old
+
+
+def figures(q_tc, tc, rec, qc, seconds, keys):
+    f = rec.frames
+    at = np.searchsorted(tc, f)
+    to_truth = np.degrees(core.angle_between(q_tc[at], rec.truth_quaternions))
+    return dict(departure=float(np.degrees(core.angle_between(q_tc, qc)).max()),
+                truth=float(np.sqrt(np.mean(to_truth ** 2))), jitter=rms_angular_acceleration(q_tc[at], f),
+                keys=keys, ms=seconds * 1e3)
+
+
+def recorded_camera(rec):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.render.fps = 24
+    cam = bpy.data.objects.new("Rec", bpy.data.cameras.new("Rec"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = "XYZ"
+    keyframes.key_property(cam, "rotation_euler", rec.frames, euler_keys(rec.quaternions, "XYZ"))
+    op("capture_keys", cam)
+    return cam
+
+
+def smooth_keys(cam, snap, limit, tc, rec, qc):
+    best, seconds, passes = None, 0.0, 0
+    put_back(cam, snap)
+    while passes < 200:
+        seconds += graph_op(cam, "smooth")
+        passes += 1
+        fig = figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames))
+        if fig["departure"] > limit:
+            break
+        best = dict(fig, passes=passes)
+    return best
+
+
+def butterworth(cam, snap, limit, tc, rec, qc, steps=14):
+    lo, hi, best = 0.05, 12.0, None          # cutoff (Hz at 24 fps): low smooths more
+    for _ in range(steps):
+        mid = float(np.sqrt(lo * hi))
+        put_back(cam, snap)
+        seconds = graph_op(cam, "butterworth_smooth", cutoff_frequency=mid, filter_order=4, samples_per_frame=1,
+                           blend=1.0, blend_in_out=1)
+        fig = figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames))
+        if fig["departure"] <= limit:
+            best, hi = dict(fig, cutoff=mid), mid
+        else:
+            lo = mid
+    return best
+
+
+def long_bake(n=10_000):
+    """Ours on a 10,000-frame recording: the whole qflight.bake with Smooth (median of 3)."""
+    rec = recording("handheld", n, 0)
+    cam = recorded_camera(rec)
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        op("bake", cam, smooth_deg=DEG)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), cam.qflight.last_keys, cam.qflight.last_error_deg
+
+
+def main():
+    addon.register()
+    rows = []
+    for kind, seed in RUNS:
+        rec = recording(kind, 240, seed)
+        cam = recorded_camera(rec)
+        f = rec.frames
+        tc = core.sample_grid(f, CHECK)
+        qc = core.sample(rec.quaternions, f, tc, "SLERP")
+        recorded = figures(held(cam, "rotation_euler", f), tc, rec, qc, 0.0, len(f))
+        snap = snapshot(cam)
+        t0 = time.perf_counter()
+        op("bake", cam, smooth_deg=DEG, method="SLERP")
+        ours = figures(held(cam, "rotation_quaternion", f), tc, rec, qc, time.perf_counter() - t0, cam.qflight.last_keys)
+        op("restore_keys", cam)
+        limit = ours["departure"]
+        sk = smooth_keys(cam, snap, limit, tc, rec, qc)
+        bw = butterworth(cam, snap, limit, tc, rec, qc)
+        rows.append((kind, seed, recorded, ours, sk, bw))
+        print(f"{kind:9s} {seed}  recording {recorded['truth']:.3f}° from the truth, jitter {recorded['jitter']:.3f} | "
+              f"ours {ours['truth']:.3f}° {ours['jitter']:.4f} {ours['keys']} keys dep {ours['departure']:.3f}° | "
+              f"Smooth Keys {sk and sk['passes']} passes {sk and sk['truth']:.3f}° | "
+              f"Butterworth {bw and bw['cutoff']:.2f} Hz {bw and bw['truth']:.3f}°", flush=True)
+    print(f"\nBlender {bpy.app.version_string}, Smooth {DEG:g}°, 240 frames, each method at most ours' largest "
+          "departure from the recording\n")
+    print("| recording | seed | largest departure (ours / Smooth Keys / Butterworth) | distance to the truth, RMS "
+          "(recording / ours / Smooth Keys / Butterworth) | RMS angular acceleration, °/frame² | keys per channel "
+          "| time (ours: whole bake / Smooth Keys: all passes / Butterworth: one call) |")
+    print("|---|---|---|---|---|---|---|")
+
+    def fmt(d, key, spec):
+        return "–" if d is None else format(d[key], spec)
+    for kind, seed, rec, o, sk, bw in rows:
+        print(f"| {kind.replace('_', ' ')} | {seed} | {o['departure']:.3f}° / {fmt(sk, 'departure', '.3f')}° "
+              f"({fmt(sk, 'passes', 'd')} passes) / {fmt(bw, 'departure', '.3f')}° ({fmt(bw, 'cutoff', '.2f')} Hz) "
+              f"| {rec['truth']:.3f}° / **{o['truth']:.3f}°** / {fmt(sk, 'truth', '.3f')}° / {fmt(bw, 'truth', '.3f')}° "
+              f"| {rec['jitter']:.3f} / **{o['jitter']:.4f}** / {fmt(sk, 'jitter', '.4f')} / {fmt(bw, 'jitter', '.4f')} "
+              f"| **{o['keys']}** / {fmt(sk, 'keys', 'd')} / {fmt(bw, 'keys', 'd')} "
+              f"| {o['ms']:.0f} / {fmt(sk, 'ms', '.0f')} / {fmt(bw, 'ms', '.0f')} ms |")
+    seconds, keys, err = long_bake()
+    print(f"\n10,000 recorded frames (handheld): the whole smoothed qflight.bake in {seconds * 1e3:.0f} ms "
+          f"(median of 3), {keys} rotation keys, largest departure {err:.3f}°")
+    addon.unregister()
+
+
+if __name__ == "__main__":
+    main()
