@@ -5,13 +5,14 @@ process, for each synthetic recording (``addon.samples.flights.recording``: a kn
 plus jitter, one pose a frame, keyed in Euler XYZ as auto-keying records it):
 
 - ours: ``qflight.bake`` with Smooth :data:`DEG` (SLERP between the recorded frames);
-- Smooth Keys (``graph.smooth``) on the recorded Euler curves: the most passes (1, 2, 3, ...)
-  whose largest departure from the recording stays within ours;
-- Butterworth Smooth (``graph.butterworth_smooth``, 4.2+): the lowest cutoff frequency,
-  found by bisection, whose largest departure stays within ours.
+- Smooth Keys (``graph.smooth``) on the recorded Euler curves, 1 to 40 passes;
+- Butterworth Smooth (``graph.butterworth_smooth``, 4.2+), order 4, at 30 cutoff frequencies
+  from 0.1 to 12 Hz (24 fps).
 
-So all three are compared at the same largest departure from the recording (ours is the
-largest that any of them may have), measured alike: Blender's own evaluation of the curves
+Of each, the setting kept is the one closest to the truth among those whose largest departure
+from the recording stays within ours (their departure is not monotone in the passes or the
+cutoff, and choosing by the truth is the most generous choice for them). So all three are
+compared at the same largest departure from the recording, measured alike: Blender's own evaluation of the curves
 (``convert_to_samples`` in bulk) at 8 check times a frame against the recording SLERPed
 between its frames. Figures: RMS distance to the truth at the frames, RMS angular
 acceleration at the frames (the jitter), keys per channel, and the time of the call(s).
@@ -118,31 +119,32 @@ def recorded_camera(rec):
     return cam
 
 
-def smooth_keys(cam, snap, limit, tc, rec, qc):
-    best, seconds, passes = None, 0.0, 0
+def _better(best, fig, limit):
+    return fig["departure"] <= limit and (best is None or fig["truth"] < best["truth"])
+
+
+def smooth_keys(cam, snap, limit, tc, rec, qc, most=40):
+    best, seconds = None, 0.0
     put_back(cam, snap)
-    while passes < 200:
+    for passes in range(1, most + 1):
         seconds += graph_op(cam, "smooth")
-        passes += 1
-        fig = figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames))
-        if fig["departure"] > limit:
-            break
-        best = dict(fig, passes=passes)
+        fig = dict(figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames)),
+                   passes=passes)
+        if _better(best, fig, limit):
+            best = fig
     return best
 
 
-def butterworth(cam, snap, limit, tc, rec, qc, steps=14):
-    lo, hi, best = 0.05, 12.0, None          # cutoff (Hz at 24 fps): low smooths more
-    for _ in range(steps):
-        mid = float(np.sqrt(lo * hi))
+def butterworth(cam, snap, limit, tc, rec, qc):
+    best = None
+    for cutoff in np.geomspace(0.1, 12.0, 30):          # Hz at 24 fps: low smooths more
         put_back(cam, snap)
-        seconds = graph_op(cam, "butterworth_smooth", cutoff_frequency=mid, filter_order=4, samples_per_frame=1,
-                           blend=1.0, blend_in_out=1)
-        fig = figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames))
-        if fig["departure"] <= limit:
-            best, hi = dict(fig, cutoff=mid), mid
-        else:
-            lo = mid
+        seconds = graph_op(cam, "butterworth_smooth", cutoff_frequency=float(cutoff), filter_order=4,
+                           samples_per_frame=1, blend=1.0, blend_in_out=1)
+        fig = dict(figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames)),
+                   cutoff=float(cutoff))
+        if _better(best, fig, limit):
+            best = fig
     return best
 
 
@@ -179,8 +181,7 @@ def main():
         rows.append((kind, seed, recorded, ours, sk, bw))
         print(f"{kind:9s} {seed}  recording {recorded['truth']:.3f}° from the truth, jitter {recorded['jitter']:.3f} | "
               f"ours {ours['truth']:.3f}° {ours['jitter']:.4f} {ours['keys']} keys dep {ours['departure']:.3f}° | "
-              f"Smooth Keys {sk and sk['passes']} passes {sk and sk['truth']:.3f}° | "
-              f"Butterworth {bw and bw['cutoff']:.2f} Hz {bw and bw['truth']:.3f}°", flush=True)
+              f"Smooth Keys {sk} | Butterworth {bw}", flush=True)
     print(f"\nBlender {bpy.app.version_string}, Smooth {DEG:g}°, 240 frames, each method at most ours' largest "
           "departure from the recording\n")
     print("| recording | seed | largest departure (ours / Smooth Keys / Butterworth) | distance to the truth, RMS "
