@@ -89,3 +89,19 @@ def test_cli_smooth(tmp_path):
     r = run_cli(["bake", "--blend", str(blend), "--smooth", "0.8", "--save", str(out)], tmp_path / "user")
     assert r.returncode == 0, r.stderr
     assert "smoothed within 0.8°" in r.stdout + r.stderr and "jitter" in r.stdout + r.stderr
+
+
+def test_the_flight_tab_shows_smooth_and_the_jitter(sample):
+    from addon.ui.panel import QFLIGHT_PT_flight
+    from layout_recorder import draw_panel
+    truth, cam = sample
+    tab = draw_panel(QFLIGHT_PT_flight, cam)
+    props = tab.props()
+    assert props["smooth_deg"].value == pytest.approx(1.0) and "°" in props["smooth_deg"].text
+    assert "location_tolerance" in props                                 # Smooth's location bound
+    assert run("bake", cam) == {"FINISHED"}
+    labels = draw_panel(QFLIGHT_PT_flight, cam).labels()
+    s = cam.qflight
+    assert f"Jitter {s.last_jitter_before:.4f} → {s.last_jitter_after:.4f}°/frame²" in labels
+    assert f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms" in labels
+    assert s.last_jitter_after < 0.25 * s.last_jitter_before
