@@ -189,14 +189,21 @@ def main():
           "| time (ours: whole bake / Smooth Keys: all passes / Butterworth: one call) |")
     print("|---|---|---|---|---|---|---|")
 
-    def fmt(d, key, spec):
-        return "–" if d is None else format(d[key], spec)
+    def fmt(d, key, spec, group=()):
+        if d is None:
+            return "–"
+        text = format(d[key], spec)
+        best = min(g[key] for g in group if g is not None) if group else None
+        return f"**{text}**" if group and d[key] == best else text
     for kind, seed, rec, o, sk, bw in rows:
+        g = (o, sk, bw)
         print(f"| {kind.replace('_', ' ')} | {seed} | {o['departure']:.3f}° / {fmt(sk, 'departure', '.3f')}° "
               f"({fmt(sk, 'passes', 'd')} passes) / {fmt(bw, 'departure', '.3f')}° ({fmt(bw, 'cutoff', '.2f')} Hz) "
-              f"| {rec['truth']:.3f}° / **{o['truth']:.3f}°** / {fmt(sk, 'truth', '.3f')}° / {fmt(bw, 'truth', '.3f')}° "
-              f"| {rec['jitter']:.3f} / **{o['jitter']:.4f}** / {fmt(sk, 'jitter', '.4f')} / {fmt(bw, 'jitter', '.4f')} "
-              f"| **{o['keys']}** / {fmt(sk, 'keys', 'd')} / {fmt(bw, 'keys', 'd')} "
+              f"| {rec['truth']:.3f}° / {fmt(o, 'truth', '.3f', g)}° / {fmt(sk, 'truth', '.3f', g)}° / "
+              f"{fmt(bw, 'truth', '.3f', g)}° "
+              f"| {rec['jitter']:.3f} / {fmt(o, 'jitter', '.4f', g)} / {fmt(sk, 'jitter', '.4f', g)} / "
+              f"{fmt(bw, 'jitter', '.4f', g)} "
+              f"| {fmt(o, 'keys', 'd', g)} / {fmt(sk, 'keys', 'd')} / {fmt(bw, 'keys', 'd')} "
               f"| {o['ms']:.0f} / {fmt(sk, 'ms', '.0f')} / {fmt(bw, 'ms', '.0f')} ms |")
     seconds, keys, err = long_bake()
     print(f"\n10,000 recorded frames (handheld): the whole smoothed qflight.bake in {seconds * 1e3:.0f} ms "

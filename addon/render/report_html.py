@@ -118,6 +118,21 @@ def _claims(c):
     return out
 
 
+def _smoothing(s):
+    """The smoothed flight against the recording itself (Compare with Smooth above 0)."""
+    e = html.escape
+    rows = [("Jitter (RMS angular acceleration), °/frame²", f"{s['jitter_before_deg_per_frame2']:.4f}",
+             f"{s['jitter_after_deg_per_frame2']:.4f}"),
+            ("Largest departure from the recording", "–",
+             f"{s['max_departure_deg']:.3f}° at frame {s['max_departure_frame']:g}"),
+            ("Rotation keys per channel", f"{s['recorded_poses']} recorded poses", f"{s['rotation_keys']}")]
+    return [f"<h2>Smoothed recording</h2><p class=muted>Smooth {s['smooth_deg']:g}°: the smoothed flight "
+            f"(<b>{e(s['smoothed_twin'])}</b>) against the recording itself (<b>{e(s['recording_twin'])}</b>, "
+            "which passes through every recorded pose).</p><table id=smoothing><tr><th></th><th>Recording</th>"
+            "<th>Smoothed</th></tr>"] + [f"<tr><td>{e(a)}</td><td>{e(b)}</td><td>{e(c)}</td></tr>" for a, b, c in rows] \
+        + ["</table>"]
+
+
 def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, title="Quaternion Flight",
                  speeds=None, clip=None, labels=None):
     """Write ``folder/index.html``: clip, synchronized speed plot, verdicts, figures,
@@ -162,6 +177,8 @@ def write_report(folder, doc, clip_path=None, plot_paths=(), key_poses=None, tit
                          + SYNC_SCRIPT)
     parts.append("<h2>Verdicts</h2>")
     parts += [f"<p class=verdict>{e(m['verdict'])}</p>" for m in doc["twins"].values()]
+    if "smoothing" in doc:
+        parts += _smoothing(doc["smoothing"])
     parts.append("<h2>Figures</h2><table id=figures><tr><th>Camera</th>"
                  + "".join(f"<th>{e(h)}</th>" for _, h, _ in _COLUMNS) + "</tr>")
     for kind, m in doc["twins"].items():

@@ -105,3 +105,18 @@ def test_the_flight_tab_shows_smooth_and_the_jitter(sample):
     assert f"Jitter {s.last_jitter_before:.4f} → {s.last_jitter_after:.4f}°/frame²" in labels
     assert f"Max error {s.last_error_deg:.4f}°, {s.last_time_ms:.0f} ms" in labels
     assert s.last_jitter_after < 0.25 * s.last_jitter_before
+
+
+def test_the_html_report_shows_the_smoothed_recording(sample, tmp_path):
+    from addon.render.report_html import write_report
+    truth, cam = sample
+    assert run("compare", cam) == {"FINISHED"}
+    assert run("export_metrics", cam, filepath=str(tmp_path / "metrics.json"), plots=False) == {"FINISHED"}
+    doc = json.loads((tmp_path / "metrics.json").read_text())
+    page = open(write_report(str(tmp_path / "report"), doc), encoding="utf-8").read()
+    table = page[page.index("<table id=smoothing>"):]
+    table = table[:table.index("</table>")]
+    s = doc["smoothing"]
+    assert f"<td>{s['jitter_before_deg_per_frame2']:.4f}</td><td>{s['jitter_after_deg_per_frame2']:.4f}</td>" in table
+    assert f"{s['max_departure_deg']:.3f}° at frame {s['max_departure_frame']:g}" in table
+    assert f"<td>240 recorded poses</td><td>{s['rotation_keys']}</td>" in table
