@@ -41,6 +41,9 @@ _Z = 3.0
 # Median of the chi-square distribution with 3 degrees of freedom (rotation tangent, location).
 _CHI2_3_MEDIAN = 2.365974
 _MAX_ROUNDS = 40
+# Where a segment of one frame still breaks the bound, the check times there (and in the
+# segments beside it) weigh this much more in the next fit, at most this many times.
+_BOOST, _MAX_BOOSTS = 16.0, 3
 
 
 class Smoothed:
@@ -100,8 +103,12 @@ def smooth(t, y, tc, yc, bound, evaluate, departure, residual, start=START_SPACI
         raise ValueError(f"a recording to smooth needs at least 2 frames, got {n}")
     noise = noise_level(t, y)
     idx = np.unique(np.append(np.arange(0, n, max(int(start), 1)), n - 1))
+    # fitted to the recording between its frames too (the check times), so that where the knots
+    # come down to one a frame the spline follows the recording's own curve between them
+    alpha = alpha * len(tc) / n
+    weights, boosts, best = np.ones(len(tc)), 0, None
     for rounds in range(1, _MAX_ROUNDS + 1):
-        spline = fit(t[idx], t, y, alpha)
+        spline = fit(t[idx], tc, yc, alpha, weights)
         dev = departure(evaluate(spline(tc)), yc)
         r2 = residual(evaluate(spline(t)), y)
         n_seg = len(idx) - 1
@@ -113,7 +120,16 @@ def smooth(t, y, tc, yc, bound, evaluate, departure, residual, start=START_SPACI
             (mean_r2 > noise * (1.0 + _Z * np.sqrt(2.0 / (3.0 * np.maximum(count, 1.0)))))
         split = ((worst > bound) | too_noisy) & (np.diff(idx) >= 2)
         if not split.any():
-            break
+            stuck = worst > bound                # segments of one frame still off: hold them closer
+            if best is None or dev.max() < best[1].max():
+                best = (spline, dev)
+            if not stuck.any() or boosts == _MAX_BOOSTS:
+                spline, dev = best               # (the boosts can push a neighbour out: the best fit found)
+                break
+            near = np.convolve(stuck, np.ones(3), "same") > 0
+            weights[near[jc]] *= _BOOST
+            boosts += 1
+            continue
         idx = np.union1d(idx, (idx[:-1][split] + idx[1:][split]) // 2)
     return Smoothed(spline, float(dev.max()) if len(dev) else 0.0, float(np.sqrt(noise)), rounds)
 
@@ -133,9 +149,10 @@ def smooth_rotations(t, q, tc, qc, bound_deg, start=START_SPACING):
     Smoothed, with ``max_departure`` and ``noise`` in degrees (the spline's values are
     sign-continuous quaternions, not normalized: evaluate and normalize, as Blender does)
     """
-    t = as_times(t)
+    t, tc = as_times(t), as_times(tc)
     q = make_continuous(normalize(np.asarray(q, dtype=np.float64)))
-    qc = normalize(np.asarray(qc, dtype=np.float64))
+    qc = make_continuous(normalize(np.asarray(qc, dtype=np.float64)))
+    qc = qc * np.where(np.sum(qc[np.searchsorted(tc, t[0])] * q[0]) < 0, -1.0, 1.0)   # q's hemisphere
     bound = 1.0 - np.cos(np.radians(float(bound_deg)) / 2.0)      # in 1 − |q·p|, monotone in the angle
 
     def departure(track, yc):

@@ -169,3 +169,18 @@ def test_smooth_zero_passes_through_every_pose(registered):
     assert run("bake", cam, smooth_deg=0.0) == {"FINISHED"}
     q, _ = _world(cam, rec.frames)
     assert _angle_deg(q, rec.quaternions).max() < 0.02
+
+
+def test_a_bound_finer_than_slerp_corners_is_said(registered, capfd):
+    """SLERP between recorded poses turns a corner at each; a smooth curve cannot follow them
+    within a tiny bound: the bake says so with the measured departure (SQUAD can)."""
+    rec, cam = recorded_camera("handheld", 2)
+    assert run("bake", cam, smooth_deg=0.02, method="SLERP") == {"FINISHED"}
+    out = capfd.readouterr().out
+    measured = cam.qflight.last_error_deg
+    assert measured > 0.02
+    assert f"Smooth 0.02° is finer than a smooth curve can follow this recording (SLERP turns a corner at every " \
+           f"recorded pose" in out and f"the largest departure is {measured:.3f}°" in out
+    assert run("bake", cam, smooth_deg=0.02, method="SQUAD") == {"FINISHED"}
+    assert "is finer than a smooth curve" not in capfd.readouterr().out
+    assert cam.qflight.last_error_deg <= 0.02

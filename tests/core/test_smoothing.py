@@ -165,3 +165,15 @@ def test_block_tridiagonal_solve(n):
             dense[2 * j + 2:2 * j + 4, 2 * j:2 * j + 2] = upper[j].T
     x = solve_block_tridiagonal(diag, upper, rhs)
     assert np.allclose(x.reshape(2 * n, 3), np.linalg.solve(dense, rhs.reshape(2 * n, 3)))
+
+
+@pytest.mark.parametrize("deg", [0.02, 0.1])
+def test_a_fine_bound_on_a_smoothly_read_recording_is_kept(deg):
+    """The recording read with a C1 curve between its frames (scipy's RotationSpline here):
+    a spline with a knot on every frame can follow it, so any bound is kept."""
+    from scipy.spatial.transform import RotationSpline
+    rec = recording("handheld", 240, 6)
+    f, tc = rec.frames, _check_grid(rec.frames)
+    qc = RotationSpline(f, _rot(rec.quaternions))(tc).as_quat()[:, [3, 0, 1, 2]]
+    out = smooth_rotations(f, rec.quaternions, tc, qc, deg)
+    assert _deg(_hermite(out.knots, out.spline.values, out.spline.slopes, tc), qc).max() <= deg

@@ -135,6 +135,8 @@ def _bake_smoothed(target, plan, frames, locs, quats, options, result, say, t_st
     say(f"smoothing {len(frames)} recorded poses within {options.smooth_deg:g}°")
     ensure_flight_action(target, plan.delta)
     figures, result.samples, _ = bake_smoothed(target, plan, frames, locs, quats, options)
+    result.warnings += [p.sentence for p in planner.smoothing_departure(options, figures.max_departure_deg,
+                                                                         figures.departure_frame)]
     target.settings.flight_fingerprint = flight_fingerprint(target)
     result.rotation_keys, result.location_keys = figures.rotation_keys, figures.location_keys
     result.max_error_deg, result.smoothing = figures.max_departure_deg, figures

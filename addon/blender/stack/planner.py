@@ -13,7 +13,7 @@ from ...problems import refusal, refusals, warning, warnings
 from . import checks, readers, smoothing_checks, sources
 from .original import user_curves, user_delta, user_rotation_mode
 
-__all__ = ["Plan", "plan_bake", "plan_smoothing", "capture_problems", "compare_problems"]
+__all__ = ["Plan", "plan_bake", "plan_smoothing", "smoothing_departure", "capture_problems", "compare_problems"]
 
 
 def _names(channels):
@@ -125,6 +125,12 @@ def plan_smoothing(target, plan, options, frames):
     (Smooth above 0) refuses or warns about (:mod:`.smoothing_checks`); returns ``plan``."""
     plan.problems += smoothing_checks.smoothing_problems(target.name, options, frames, plan.write_location)
     return plan
+
+
+def smoothing_departure(options, measured_deg, frame):
+    """After a smoothed bake: the warning when Blender's evaluation of it departs from the
+    recording by more than Smooth (``measured_deg`` at ``frame``), as a list."""
+    return [p for p in (smoothing_checks.departure_problem(options, measured_deg, frame),) if p]
 
 
 def _replaced_warnings(target, plan, driven, nla, own):

@@ -4,7 +4,7 @@ import numpy as np
 
 from ...problems import refusal, warning
 
-__all__ = ["MIN_RECORDED_POSES", "smoothing_problems"]
+__all__ = ["MIN_RECORDED_POSES", "smoothing_problems", "departure_problem"]
 
 # Fewer key poses than this are no recording to smooth.
 MIN_RECORDED_POSES = 3
@@ -33,3 +33,16 @@ def smoothing_problems(name, options, frames, write_location):
     out.append(warning(f"Smooth {options.smooth_deg:g}°: the flight passes within {options.smooth_deg:g}° of each "
                        f"of the {k} recorded key poses, not through them{where}", "key poses"))
     return out
+
+
+def departure_problem(options, measured_deg, frame):
+    """A warning when the smoothed flight, as Blender evaluates it, departs from the recording by
+    more than Smooth (``measured_deg`` at ``frame``): a bound finer than the recording's own turns
+    between frames (SLERP turns a corner at every recorded pose), or None."""
+    if measured_deg <= options.smooth_deg:
+        return None
+    corner = " (SLERP turns a corner at every recorded pose, which a smooth curve cannot follow; " \
+             "SQUAD reads the recording smoothly)" if options.method == "SLERP" else ""
+    return warning(f"Smooth {options.smooth_deg:g}° is finer than a smooth curve can follow this recording"
+                   f"{corner}: the largest departure is {measured_deg:.3f}° at frame {frame:g}; "
+                   "raise Smooth", "smooth_deg")
