@@ -56,19 +56,29 @@ def _weights(knots, t, derivative=0):
     return j, np.stack(w, axis=1)
 
 
-def _accumulate(j, w, y, n_knots):
-    """Normal-equation blocks from rows ``w`` (m, 4) on segments ``j`` (m,) with targets ``y`` (m, C)."""
-    lo, hi = w[:, :2], w[:, 2:]
+def _segment_sums(j, w, y, n_seg):
+    """Per segment (n_seg, 4, 4 + C): Σ wᵀw and Σ wᵀy over the rows ``w`` (m, 4) on segments ``j``
+    (m,), non-decreasing (samples sorted in time), with targets ``y`` (m, C) (None: zero)."""
+    c = 0 if y is None else y.shape[1]
+    out = np.zeros((n_seg, 4, 4 + c))
+    if len(j) == 0:
+        return out
+    rows = w[:, :, None] * (w[:, None, :] if y is None else np.concatenate([w, y], axis=1)[:, None, :])
+    starts = np.flatnonzero(np.concatenate([[True], j[1:] != j[:-1]]))
+    out[j[starts], :, :rows.shape[2]] = np.add.reduceat(rows, starts, axis=0)
+    return out
 
-    def add(index, values):                      # Σ of values (m, ...) per index, in bulk
-        flat = values.reshape(len(values), -1)
-        p = flat.shape[1]
-        idx = (index[:, None] * p + np.arange(p)).ravel()
-        out = np.bincount(idx, weights=flat.ravel(), minlength=n_knots * p)
-        return out.reshape((n_knots,) + values.shape[1:])
-    diag = add(j, lo[:, :, None] * lo[:, None, :]) + add(j + 1, hi[:, :, None] * hi[:, None, :])
-    upper = add(j, lo[:, :, None] * hi[:, None, :])                      # block (j, j + 1)
-    rhs = add(j, lo[:, :, None] * y[:, None, :]) + add(j + 1, hi[:, :, None] * y[:, None, :])
+
+def _accumulate(sums, n_knots):
+    """Normal-equation blocks (diagonal, upper, right-hand side) from the segment sums."""
+    diag = np.zeros((n_knots, 2, 2))
+    diag[:-1] += sums[:, :2, :2]
+    diag[1:] += sums[:, 2:, 2:4]
+    upper = np.zeros((n_knots, 2, 2))
+    upper[:-1] = sums[:, :2, 2:4]
+    rhs = np.zeros((n_knots, 2, sums.shape[2] - 4))
+    rhs[:-1] += sums[:, :2, 4:]
+    rhs[1:] += sums[:, 2:, 4:]
     return diag, upper, rhs
 
 
@@ -101,8 +111,12 @@ def fit(knots, t, y, alpha=1e-3, weights=None):
     gj, gw = _weights(knots, gt, derivative=2)
     gj = np.repeat(seg, 2)
     gw = gw * np.sqrt(0.5 * alpha * np.repeat(h, 2))[:, None]
-    diag, upper, rhs = _accumulate(np.concatenate([j, gj]), np.concatenate([w, gw]),
-                                   np.concatenate([y, np.zeros((len(gt), y.shape[1]))]), len(knots))
+    if len(j) > 1 and (np.diff(j) < 0).any():          # the sums run over segments in time order
+        order = np.argsort(t, kind="stable")
+        j, w, y = j[order], w[order], y[order]
+    sums = _segment_sums(j, w, y, len(knots) - 1)
+    sums[:, :, :4] += _segment_sums(gj, gw, None, len(knots) - 1)[:, :, :4]
+    diag, upper, rhs = _accumulate(sums, len(knots))
     x = solve_block_tridiagonal(diag, upper, rhs)
     return HermiteSpline(knots, x[:, 0, :], x[:, 1, :])
 
