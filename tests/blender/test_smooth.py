@@ -184,3 +184,14 @@ def test_a_bound_finer_than_slerp_corners_is_said(registered, capfd):
     assert run("bake", cam, smooth_deg=0.02, method="SQUAD") == {"FINISHED"}
     assert "is finer than a smooth curve" not in capfd.readouterr().out
     assert cam.qflight.last_error_deg <= 0.02
+
+
+def test_restore_puts_the_recording_back(registered):
+    rec, cam = recorded_camera("gimbal", 4)
+    before = curve_snapshot(actions.object_fcurves(cam))
+    assert run("bake", cam, smooth_deg=DEG) == {"FINISHED"}
+    assert cam.rotation_mode == "QUATERNION" and cam.qflight.is_baked
+    assert run("restore_keys", cam) == {"FINISHED"}
+    assert cam.rotation_mode == "XYZ" and curve_snapshot(actions.object_fcurves(cam)) == before
+    q, _ = _world(cam, rec.frames)
+    assert _angle_deg(q, rec.quaternions).max() < 1e-3
