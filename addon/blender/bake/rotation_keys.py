@@ -25,7 +25,7 @@ from ..animation.curves import evaluate_bulk
 from ..animation.keyframes import write_bezier_keys
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
-           "plan_keys", "write_keys", "measure_error_deg", "bake_rotation"]
+           "plan_keys", "write_keys", "measure_error_deg", "held_values", "bake_rotation"]
 
 # Check times per frame at which a bake is held to its tolerance and measured (a power
 # of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
@@ -154,18 +154,24 @@ def write_keys(target, plan):
 
 def measure_error_deg(target, tc, qc):
     """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
-    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``.
-
-    The curves are read back as Blender stores them and evaluated by
-    :func:`..animation.curves.evaluate_bulk`: bit for bit ``fcurve.evaluate``, in bulk, one
-    parameter solve for the four channels.
-    """
-    found = {fc.array_index: fc for fc in target.own(target.curves(), _PATH)}
-    held = evaluate_bulk([found[i] for i in range(4)], tc)
+    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``."""
+    held = held_values(target, _PATH, 4, tc)
     # The farthest samples by |cos| of the half angle (cheap), then their angles exactly (atan2).
     closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.linalg.norm(held, axis=1)
     worst = np.argpartition(closeness, min(_WORST, len(tc) - 1))[:_WORST + 1]
     return float(np.degrees(core.angle_between(held[worst], qc[worst]).max()))
+
+
+def held_values(target, path, width, tc):
+    """What ``target``'s written F-curves of ``path`` (``width`` channels) hold at ``tc`` (m,):
+    (m, width), Blender's own evaluation, not normalized.
+
+    The curves are read back as Blender stores them and evaluated by
+    :func:`..animation.curves.evaluate_bulk`: bit for bit ``fcurve.evaluate``, in bulk, one
+    parameter solve for the channels.
+    """
+    found = {fc.array_index: fc for fc in target.own(target.curves(), path)}
+    return evaluate_bulk([found[i] for i in range(width)], tc)
 
 
 def bake_rotation(target, quats, frames, t, request):

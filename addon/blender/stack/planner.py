@@ -10,10 +10,10 @@ refusals of Capture and Compare. Callers raise the refusals
 import numpy as np
 
 from ...problems import refusal, refusals, warning, warnings
-from . import checks, readers, sources
+from . import checks, readers, smoothing_checks, sources
 from .original import user_curves, user_delta, user_rotation_mode
 
-__all__ = ["Plan", "plan_bake", "capture_problems", "compare_problems"]
+__all__ = ["Plan", "plan_bake", "plan_smoothing", "smoothing_departure", "capture_problems", "compare_problems"]
 
 
 def _names(channels):
@@ -118,6 +118,19 @@ def plan_bake(target, key_locations=None):
     plan.problems += _replaced_warnings(target, plan, driven, nla, own)
     plan.problems += checks.curve_warnings(target, curves, plan.write_location)
     return plan
+
+
+def plan_smoothing(target, plan, options, frames):
+    """Add to ``plan`` what smoothing the key poses at ``frames`` (a recording) with ``options``
+    (Smooth above 0) refuses or warns about (:mod:`.smoothing_checks`); returns ``plan``."""
+    plan.problems += smoothing_checks.smoothing_problems(target.name, options, frames, plan.write_location)
+    return plan
+
+
+def smoothing_departure(options, measured_deg, frame):
+    """After a smoothed bake: the warning when Blender's evaluation of it departs from the
+    recording by more than Smooth (``measured_deg`` at ``frame``), as a list."""
+    return [p for p in (smoothing_checks.departure_problem(options, measured_deg, frame),) if p]
 
 
 def _replaced_warnings(target, plan, driven, nla, own):
