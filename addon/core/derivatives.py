@@ -30,11 +30,9 @@ curve holds, and the derivative is 0.
 
 import numpy as np
 
-from ._tracks import great_circle
 from ._checks import as_times
 from .algebra import hamilton
-from .sampling import prepare_keys, sample
-from .squad import squad_controls
+from .sampling import prepare_segments, sample, segment_tracks
 
 __all__ = ["derivative", "sample_with_derivative", "angular_velocity", "SIDES"]
 
@@ -84,12 +82,10 @@ def _outer_weights(x, theta, sin_t, cos_t):
     return ratio, slope, F
 
 
-def _squad_du(q, kt, t, seg, clamp):
+def _squad_du(q, kt, t, seg, clamp, L, long):
     """SQUAD and its u-derivative at ``t`` (segments ``seg``), component-major (4, n)."""
 
-    a, b = squad_controls(q, kt, clamp)
-    p1, th1 = great_circle(q[:-1], q[1:])
-    p2, th2 = great_circle(a, b)
+    p1, th1, a, b, p2, th2 = segment_tracks(q, kt, L, long, "SQUAD", clamp)
     u = (t - kt[seg]) / np.diff(kt)[seg]
     A, dA = _track(q[:-1].T, p1.T, th1, seg, u)
     B, dB = _track(a.T, p2.T, th2, seg, u)
@@ -106,7 +102,7 @@ def _squad_du(q, kt, t, seg, clamp):
     return f1 * A + f2 * B, df1 * A + f1 * dA + df2 * B + f2 * dB
 
 
-def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):
+def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right", turns=None):
     """The curve and its time derivative at ``times`` in one pass: ``(q, dq/dt)``.
 
     ``q`` equals :func:`addon.core.sample`'s to rounding (the same tracks, summed as
@@ -119,7 +115,7 @@ def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, 
     """
     if side not in SIDES:
         raise ValueError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
-    q, kt = prepare_keys(keys, key_times, method)
+    q, kt, L, long = prepare_segments(keys, key_times, method, turns)
     t_in = as_times(times)
     shape = t_in.shape
     t = t_in.ravel()
@@ -130,22 +126,22 @@ def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, 
     h = np.diff(kt)
     tc = np.clip(t, kt[0], kt[-1])
     if method == "SLERP":
-        p, theta = great_circle(q[:-1], q[1:])
+        p, theta = segment_tracks(q, kt, L, long, "SLERP")
         u = (tc - kt[seg]) / h[seg]
         val, du = _track(np.ascontiguousarray(q[:-1].T), np.ascontiguousarray(p.T), theta, seg, u)
     else:
-        val, du = _squad_du(q, kt, tc, seg, clamp)
+        val, du = _squad_du(q, kt, tc, seg, clamp, L, long)
     du /= h[seg]
     du[:, outside] = 0.0
     return val.T.reshape(shape + (4,)), du.T.reshape(shape + (4,))
 
 
-def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"):
+def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right", turns=None):
     """Time derivative ``dq/dt`` (per frame) of the curve ``sample`` evaluates.
 
     Parameters
     ----------
-    keys, key_times, method, clamp : as for :func:`addon.core.sample`
+    keys, key_times, method, clamp, turns : as for :func:`addon.core.sample`
     times : array_like, shape (n,) or any shape, in frames
     side : {'right', 'left'}
         Which one-sided derivative to give at interior key times (see the module
@@ -156,10 +152,11 @@ def derivative(keys, key_times, times, method="SQUAD", clamp=False, side="right"
     ndarray, shape times.shape + (4,)
         Tangent to the unit sphere at ``sample(...)``'s point (``q · dq/dt = 0``).
     """
-    return sample_with_derivative(keys, key_times, times, method, clamp, side)[1]
+    return sample_with_derivative(keys, key_times, times, method, clamp, side, turns)[1]
 
 
-def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="right", body=False):
+def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="right", body=False,
+                     turns=None):
     """Angular velocity (rad per frame) of the curve ``sample`` evaluates.
 
     ``ω = 2 (dq/dt) q*`` (vector part) in world axes, as the axis times the speed
@@ -168,15 +165,15 @@ def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="
 
     Parameters
     ----------
-    keys, key_times, times, method, clamp, side : as for :func:`derivative`
+    keys, key_times, times, method, clamp, side, turns : as for :func:`derivative`
     body : bool
 
     Returns
     -------
     ndarray, shape times.shape + (3,)
     """
-    dq = derivative(keys, key_times, times, method, clamp, side)
-    q = sample(keys, key_times, times, method, clamp)
+    dq = derivative(keys, key_times, times, method, clamp, side, turns)
+    q = sample(keys, key_times, times, method, clamp, turns)
     conj = q * np.array([1.0, -1.0, -1.0, -1.0])
     prod = hamilton(conj, dq) if body else hamilton(dq, conj)
     return 2.0 * prod[..., 1:]

@@ -6,19 +6,22 @@ from ._checks import as_unit_quaternions, as_key_times, as_times
 from ._tracks import great_circle, segment_of, run_slerp, run_squad
 from .rotation import make_continuous
 from .squad import squad_controls
+from .turns import as_turns, wind_keys, wound_track, control_logs
 
-__all__ = ["METHODS", "sample", "prepare_keys", "squad"]
+__all__ = ["METHODS", "sample", "prepare_keys", "prepare_segments", "segment_tracks", "squad"]
 
 # Method name -> the fewest keys it needs. A single key is a constant hold for every
 # method, so each needs one; the table is where a method needing more would say so.
 METHODS = {"SLERP": 1, "SQUAD": 1}
 
 
-def prepare_keys(keys, key_times, method="SLERP"):
+def prepare_keys(keys, key_times, method="SLERP", turns=None):
     """Validate and canonicalize keys: unit, sign-continuous, first key with ``w ≥ 0``.
 
     The sign of the first nonzero component of the first key is made positive, so
-    negating any key, or all of them, leaves every result unchanged.
+    negating any key, or all of them, leaves every result unchanged. With ``turns``
+    (K−1, 3) the signs follow the segments wound past half a turn
+    (:func:`addon.core.turns.wind_keys`: a 360° segment ends on the key's negative).
 
     Returns
     -------
@@ -37,10 +40,44 @@ def prepare_keys(keys, key_times, method="SLERP"):
     lead = q[0][np.argmax(q[0] != 0)]
     if lead < 0:
         q = -q
-    return q, as_key_times(key_times, len(q))
+    kt = as_key_times(key_times, len(q))
+    turns = as_turns(turns, len(q))
+    if turns is not None:
+        q = wind_keys(q, turns)[0]
+    return q, kt
 
 
-def sample(keys, key_times, times, method="SQUAD", clamp=False):
+def prepare_segments(keys, key_times, method="SLERP", turns=None):
+    """:func:`prepare_keys` and each segment's log: ``(q, kt, L (K−1, 3) or None, long (K−1,))``.
+
+    ``L`` is None where no segment is wound past half a turn (everything as without turns).
+    """
+    q, kt = prepare_keys(keys, key_times, method)
+    turns = as_turns(turns, len(q))
+    q, L, long = wind_keys(q, turns)
+    return q, kt, (L if long.any() else None), long
+
+
+def segment_tracks(q, kt, L, long, method, clamp=False):
+    """Each segment's key track and, for SQUAD, its control track, wound where ``long``.
+
+    Returns ``(p (S, 4), theta (S,))`` for SLERP and ``(p, theta, a, b, ap, theta2)``
+    for SQUAD: the tracks ``cos(uθ) q_i + sin(uθ) p_i`` and ``cos(uθ₂) a_i + sin(uθ₂) ap_i``.
+    """
+    p, theta = great_circle(q[:-1], q[1:])
+    if L is not None:
+        p[long], theta[long] = wound_track(q[:-1][long], L[long])
+    if method == "SLERP":
+        return p, theta
+    a, b = squad_controls(q, kt, clamp, L)
+    ap, theta2 = great_circle(a, b)
+    if L is not None:
+        M = control_logs(a[long], b[long], L[long], q[:-1][long], q[1:][long])
+        ap[long], theta2[long] = wound_track(a[long], M)
+    return p, theta, a, b, ap, theta2
+
+
+def sample(keys, key_times, times, method="SQUAD", clamp=False, turns=None):
     """Orientation of a keyed flight at ``times``.
 
     Rules, checked before anything is computed (each violation raises ``ValueError``
@@ -66,6 +103,10 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
     clamp : bool, default False
         SQUAD only: limit the tangents at keys so the curve never turns back or
         overshoots a key (see :mod:`addon.core.squad`); False is Shoemake's SQUAD.
+    turns : array_like, shape (K−1, 3), optional
+        Each segment's measured turn, a rotation vector (radians) in its start key's own
+        axes; segments past half a turn follow it (:mod:`addon.core.turns`), the others
+        are as without.
 
     Returns
     -------
@@ -74,7 +115,7 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
         transposed view of a component-major ``(4, n)`` buffer (F-contiguous), so
         ``out[:, k]`` is contiguous, as per-channel F-curve writes want.
     """
-    q, kt = prepare_keys(keys, key_times, method)
+    q, kt, L, long = prepare_segments(keys, key_times, method, turns)
     t_in = as_times(times)
     shape = t_in.shape
     t = np.clip(t_in.ravel(), kt[0], kt[-1])
@@ -85,14 +126,14 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
         return out.T.reshape(shape + (4,))
     seg = segment_of(kt, t)
     h = np.diff(kt)
-    q0, q1 = q[:-1], q[1:]
-    p, theta = great_circle(q0, q1)
+    q0 = q[:-1]
+    tracks = segment_tracks(q, kt, L, long, method, clamp)
+    p, theta = tracks[:2]
     q0T, pT = np.ascontiguousarray(q0.T), np.ascontiguousarray(p.T)
     if method == "SLERP":
         run_slerp(out, t, seg, kt[:-1], 0.5 * theta / h, q0T, pT)
     else:
-        a, b = squad_controls(q, kt, clamp)
-        ap, theta2 = great_circle(a, b)
+        a, b, ap, theta2 = tracks[2:]
         run_squad(out, t, seg, kt[:-1], 1.0 / h, 0.5 * theta, q0T, pT,
                   0.5 * theta2, np.ascontiguousarray(a.T), np.ascontiguousarray(ap.T))
     # The last key exactly, rather than the end of the last segment up to rounding.
@@ -100,7 +141,7 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False):
     return out.T.reshape(shape + (4,))
 
 
-def squad(keys, key_times, times, clamp=False):
+def squad(keys, key_times, times, clamp=False, turns=None):
     """SQUAD through ``keys`` at ``key_times``, evaluated at ``times``.
 
     Equivalent to ``sample(keys, key_times, times, 'SQUAD', clamp=clamp)``; see :func:`sample` for
@@ -118,4 +159,4 @@ def squad(keys, key_times, times, clamp=False):
     -------
     ndarray, shape times.shape + (4,), unit, sign-continuous
     """
-    return sample(keys, key_times, times, "SQUAD", clamp=clamp)
+    return sample(keys, key_times, times, "SQUAD", clamp=clamp, turns=turns)

@@ -61,7 +61,7 @@ def _log_vec(r):
     return v * scale[..., None]
 
 
-def knot_velocities(keys, key_times, clamp=False):
+def knot_velocities(keys, key_times, clamp=False, logs=None):
     """Angular velocity ``ω`` at every key (``clamp``: limited as in the module docstring).
 
     Parameters
@@ -69,6 +69,9 @@ def knot_velocities(keys, key_times, clamp=False):
     keys : ndarray, shape (K, 4), unit and sign-continuous, K ≥ 2
     key_times : ndarray, shape (K,), strictly increasing
     clamp : bool, apply the two overshoot limits
+    logs : ndarray, shape (K−1, 3), optional
+        The chord logs to use instead of the short ones (segments wound past half a
+        turn, :mod:`addon.core.turns`).
 
     Returns
     -------
@@ -76,7 +79,7 @@ def knot_velocities(keys, key_times, clamp=False):
     omega : ndarray, shape (K, 3), per frame
     """
     h = np.diff(key_times)
-    L = _log_vec(multiply(conjugate(keys[:-1]), keys[1:]))
+    L = _log_vec(multiply(conjugate(keys[:-1]), keys[1:])) if logs is None else logs
     omega = np.empty((len(keys), 3))
     omega[0] = L[0] / h[0]
     omega[-1] = L[-1] / h[-1]
@@ -104,10 +107,11 @@ def knot_velocities(keys, key_times, clamp=False):
     return L, omega
 
 
-def squad_controls(keys, key_times, clamp=False):
-    """Outgoing controls ``a_i`` (K−1, 4) and incoming controls ``b_{i+1}`` (K−1, 4)."""
+def squad_controls(keys, key_times, clamp=False, logs=None):
+    """Outgoing controls ``a_i`` (K−1, 4) and incoming controls ``b_{i+1}`` (K−1, 4)
+    (``logs``: as for :func:`knot_velocities`)."""
     h = np.diff(key_times)[:, None]
-    L, omega = knot_velocities(keys, key_times, clamp)
+    L, omega = knot_velocities(keys, key_times, clamp, logs)
     pure = np.zeros((len(L), 4))
     pure[:, 1:] = (omega[:-1] * h - L) / 2
     a = multiply(keys[:-1], exp(pure))

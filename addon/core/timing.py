@@ -59,17 +59,17 @@ def ease_speed(tau, ease_in=0.0, ease_out=0.0):
     return out
 
 
-def _arc_table(q, kt, method, clamp):
+def _arc_table(q, kt, method, clamp, turns=None):
     """Dense curve times and the angle turned up to each (the curve's arc length)."""
     m = int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (kt[-1] - kt[0]))))
     # The key times are nodes too, so that no chord cuts a corner (SLERP's, at its keys).
     grid = np.union1d(np.linspace(kt[0], kt[-1], m), kt)
-    dense = sample(q, kt, grid, method, clamp)
+    dense = sample(q, kt, grid, method, clamp, turns)
     return grid, np.concatenate([[0.0], np.cumsum(angle_between(dense[:-1], dense[1:]))])
 
 
 def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0,
-                            clamp=False, side="right", curve_times=None):
+                            clamp=False, side="right", curve_times=None, turns=None):
     """Curve times (as :func:`constant_speed_times`) and ``dq/dt`` of the re-timed curve.
 
     The re-timed curve turns at ``ease_speed · total / (t1 − t0)`` radians a frame
@@ -84,41 +84,42 @@ def constant_speed_velocity(keys, key_times, frames, method="SQUAD", ease_in=0.0
     curve_times : ndarray, shape (n,)
     dq_dt : ndarray, shape (n, 4), per output frame
     """
-    q, kt = prepare_keys(keys, key_times, method)
+    q, kt = prepare_keys(keys, key_times, method, turns)
     frames = as_times(frames, "frames")
-    curve_t = (constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp)
+    curve_t = (constant_speed_times(q, kt, frames, method, ease_in, ease_out, clamp, turns)
                if curve_times is None else np.asarray(curve_times, dtype=np.float64))
     if len(kt) < 2:
         return curve_t, np.zeros(frames.shape + (4,))
-    _, arc = _arc_table(q, kt, method, clamp)
+    _, arc = _arc_table(q, kt, method, clamp, turns)
     tau = np.clip((frames - kt[0]) / (kt[-1] - kt[0]), 0.0, 1.0)
     rate = 0.5 * ease_speed(tau, ease_in, ease_out) * arc[-1] / (kt[-1] - kt[0])
-    d = derivative(q, kt, curve_t, method, clamp, side)
+    d = derivative(q, kt, curve_t, method, clamp, side, turns)
     dn = np.linalg.norm(d, axis=-1, keepdims=True)
     return curve_t, np.where(dn > 0, d / np.where(dn > 0, dn, 1.0), 0.0) * rate[..., None]
 
 
-def passing_times(keys, key_times, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False):
+def passing_times(keys, key_times, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False, turns=None):
     """Output frames at which the re-timed flight passes its key poses, shape (K,).
 
     The inverse of :func:`constant_speed_times` at the key times, by interpolation on
     a dense grid of output frames (the mapping is increasing).
     """
-    q, kt = prepare_keys(keys, key_times, method)
+    q, kt = prepare_keys(keys, key_times, method, turns)
     if len(kt) < 2:
         return kt.copy()
     grid = np.linspace(kt[0], kt[-1], int(min(_MAX_SAMPLES, max(1024, _SAMPLES_PER_FRAME * (kt[-1] - kt[0])))))
-    curve = constant_speed_times(q, kt, grid, method, ease_in, ease_out, clamp)
+    curve = constant_speed_times(q, kt, grid, method, ease_in, ease_out, clamp, turns)
     out = np.interp(kt, curve, grid)
     step = grid[1] - grid[0]
     for i in range(1, len(kt) - 1):              # again on a fine grid around each estimate
         fine = np.linspace(out[i] - 2 * step, out[i] + 2 * step, 1025)
-        out[i] = np.interp(kt[i], constant_speed_times(q, kt, fine, method, ease_in, ease_out, clamp), fine)
+        out[i] = np.interp(kt[i], constant_speed_times(q, kt, fine, method, ease_in, ease_out, clamp, turns), fine)
     out[0], out[-1] = kt[0], kt[-1]
     return out
 
 
-def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False):
+def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, ease_out=0.0, clamp=False,
+                         turns=None):
     """Curve times at which to sample so the flight turns at constant angular speed.
 
     The curve through the keys (``method``) is measured densely; the angle turned
@@ -139,12 +140,12 @@ def constant_speed_times(keys, key_times, frames, method="SQUAD", ease_in=0.0, e
     ndarray, shape (n,), curve times in ``[t0, t1]`` to pass to ``sample`` (and to the
     location path, so position stays in step with orientation)
     """
-    q, kt = prepare_keys(keys, key_times, method)
+    q, kt = prepare_keys(keys, key_times, method, turns)
     frames = as_times(frames, "frames")
     t0, t1 = kt[0], kt[-1]
     if len(kt) < 2:
         return np.full(frames.shape, t0)
-    grid, arc = _arc_table(q, kt, method, clamp)
+    grid, arc = _arc_table(q, kt, method, clamp, turns)
     total = arc[-1]
     tau = np.clip((frames - t0) / (t1 - t0), 0.0, 1.0)
     progress = ease_profile(tau, ease_in, ease_out)
