@@ -91,7 +91,16 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
     turn_deg: bpy.props.FloatProperty(
         name="Turn (°)", default=0.0, min=0.0,
         description="Degrees the source animation turned from the previous key pose to this one "
-                    "(above 180°, a key pose keeps only the short way)")
+                    "(every step's angle added up)")
+    turn_vector: bpy.props.FloatVectorProperty(
+        name="Turn", size=3, default=(0.0, 0.0, 0.0),
+        description="The turn the source animation made from the previous key pose to this one: axis "
+                    "times angle (radians, full revolutions included) in the previous pose's own axes; "
+                    "past half a turn the flight follows it")
+    flipped: bpy.props.BoolProperty(
+        name="Quaternion Flip", default=False,
+        description="The source's quaternion keys sit on opposite hemispheres here, so Blender's own "
+                    "curves take the long way round; the flight takes the short way")
 
 
 class QFLIGHT_PG_object(bpy.types.PropertyGroup):

@@ -20,7 +20,7 @@ from ...problems import raise_refusals
 from ..animation.keyframes import write_channels
 from ..animation.actions import remove_fcurves
 from ..poses.fingerprint import flight_fingerprint, hand_edit_warning
-from ..poses.key_list import key_poses
+from ..poses.key_list import key_poses_with_turns
 from ..stack import checks, planner, sources
 from .flight_action import ensure_flight_action
 from .location_path import key_poses_path, write_key_pose_path
@@ -70,7 +70,7 @@ def bake(target, options, progress=None):
     say = progress or (lambda msg: None)
     t_start = time.perf_counter()
     raise_refusals([checks.editable_problem(target)])          # before reading anything else
-    frames, locs, quats, notes = key_poses(target)
+    frames, locs, quats, turns, notes = key_poses_with_turns(target)
     if len(frames) == 0:
         raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
                          "or add them first")
@@ -87,6 +87,7 @@ def bake(target, options, progress=None):
     result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
     # Key poses are local transforms, deltas included: the channels get them without the
     # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
+    # (Each turn is in its key pose's own axes, which the delta leaves as they are.)
     quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
     locs = locs - sources.delta_locations(target, frames)
 
@@ -96,7 +97,7 @@ def bake(target, options, progress=None):
     curve_t = t
     if options.timing == "CONSTANT_SPEED" and len(frames) > 1:
         curve_t = constant_speed_times(quats, frames, t, options.method, options.ease_in, options.ease_out,
-                                       options.clamp)
+                                       options.clamp, turns)
     loc_keys, p, loc_idx = _location(target, plan, frames, locs, t, curve_t, options)
     n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
     edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
@@ -104,7 +105,7 @@ def bake(target, options, progress=None):
         result.warnings.append(edited)
     say("choosing and writing the rotation keys")
     ensure_flight_action(target, plan.delta)
-    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options)
+    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns)
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))

@@ -61,7 +61,7 @@ def _separate(t, anchors):
     return np.union1d(t[(gap >= _SAME_FRAME) | np.isin(t, anchors)], anchors)
 
 
-def _key_times(quats, frames, t, request):
+def _key_times(quats, frames, t, request, turns=None):
     """The rotation key candidates: the samples, kept apart from the key poses (Keyed) or,
     for SLERP re-timed to constant speed, with the frames where the flight passes its
     inner key poses (its corners) added, to be keys with FREE handles."""
@@ -69,75 +69,76 @@ def _key_times(quats, frames, t, request):
         return _separate(t, frames)
     if request.method != "SLERP" or len(frames) < 3:
         return t
-    corners = passing_times(quats, frames, "SLERP", request.ease_in, request.ease_out, request.clamp)[1:-1]
+    corners = passing_times(quats, frames, "SLERP", request.ease_in, request.ease_out, request.clamp, turns)[1:-1]
     return _separate(t, corners)
 
 
-def _exact(quats, frames, times, request):
+def _exact(quats, frames, times, request, turns=None):
     """Exact values, left and right slopes (per frame) at ``times``, and the corners mask."""
     method, clamp = request.method, request.clamp
     corners = np.zeros(len(times), bool)
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
         args = (quats, frames, times, method, request.ease_in, request.ease_out, clamp)
-        curve_t, right = constant_speed_velocity(*args)
+        curve_t, right = constant_speed_velocity(*args, turns=turns)
         left = right
         if method == "SLERP" and len(frames) > 2:
-            passing = passing_times(quats, frames, method, request.ease_in, request.ease_out, clamp)
+            passing = passing_times(quats, frames, method, request.ease_in, request.ease_out, clamp, turns)
             corners = np.isin(times, passing[1:-1])
             curve_t[corners] = frames[1:-1][np.searchsorted(passing[1:-1], times[corners])]
-            _, right = constant_speed_velocity(*args, side="right", curve_times=curve_t)
-            _, left = constant_speed_velocity(*args, side="left", curve_times=curve_t)
-        return core.sample(quats, frames, curve_t, method, clamp), left, right, corners
-    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right")
+            _, right = constant_speed_velocity(*args, side="right", curve_times=curve_t, turns=turns)
+            _, left = constant_speed_velocity(*args, side="left", curve_times=curve_t, turns=turns)
+        return core.sample(quats, frames, curve_t, method, clamp, turns), left, right, corners
+    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right", turns=turns)
     left = right
     if method == "SLERP" and len(frames) > 2:
         # SQUAD is C1; SLERP's velocity jumps at its inner key poses, and only there.
         corners = np.isin(times, frames[1:-1])
         left = right.copy()
-        left[corners] = core.derivative(quats, frames, times[corners], method, side="left")
+        left[corners] = core.derivative(quats, frames, times[corners], method, side="left", turns=turns)
     return q, left, right, corners
 
 
-def _exact_values(quats, frames, times, request):
+def _exact_values(quats, frames, times, request, turns=None):
     if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
         times = constant_speed_times(quats, frames, times, request.method, request.ease_in,
-                                     request.ease_out, request.clamp)
-    return core.sample(quats, frames, times, request.method, request.clamp)
+                                     request.ease_out, request.clamp, turns)
+    return core.sample(quats, frames, times, request.method, request.clamp, turns)
 
 
-def check_values(quats, frames, t, request):
+def check_values(quats, frames, t, request, turns=None):
     """The check grid (:func:`check_per_frame` a frame, the samples ``t`` and the key times)
     and the exact curve there: ``(tc (m,), qc (m, 4))``."""
     tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
-    return tc, _exact_values(quats, frames, tc, request)
+    return tc, _exact_values(quats, frames, tc, request, turns)
 
 
-def exact_curve(quats, frames, t, request):
-    """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`."""
-    q, left, right, corners = _exact(quats, frames, t, request)
-    curve = ExactCurve(t, q, left, right, *check_values(quats, frames, t, request))
+def exact_curve(quats, frames, t, request, turns=None):
+    """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`
+    (``turns``: each segment's turn, as for :func:`addon.core.sample`)."""
+    q, left, right, corners = _exact(quats, frames, t, request, turns)
+    curve = ExactCurve(t, q, left, right, *check_values(quats, frames, t, request, turns))
     curve.corners = corners
     return curve
 
 
-def plan_keys(quats, frames, t, request):
+def plan_keys(quats, frames, t, request, turns=None):
     """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
 
     A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
     :func:`bake_rotation` measures it.
     """
     t0 = time.perf_counter()
-    t = _key_times(quats, frames, t, request)
+    t = _key_times(quats, frames, t, request, turns)
     n = len(t)
     if request.tolerance_deg > 0 and n > 2:
-        curve = exact_curve(quats, frames, t, request)
+        curve = exact_curve(quats, frames, t, request, turns)
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
         tol = _MARGIN * request.tolerance_deg - 1e-5
         keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
     else:
-        q, left, right, corners = _exact(quats, frames, t, request)
+        q, left, right, corners = _exact(quats, frames, t, request, turns)
         tc = qc = None
         keep, lam_l, lam_r = slice(None), 1.0, 1.0
     keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
@@ -171,10 +172,11 @@ def measure_error_deg(target, tc, qc, per_frame=CHECK_PER_FRAME):
     return float(np.degrees(core.angle_between(held, qc).max()))
 
 
-def bake_rotation(target, quats, frames, t, request):
-    """Plan, write and measure the rotation keys. Returns ``(plan, max_error_deg)``."""
-    plan = plan_keys(quats, frames, t, request)
+def bake_rotation(target, quats, frames, t, request, turns=None):
+    """Plan, write and measure the rotation keys (``turns`` (K−1, 3): each segment's turn, as
+    for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``."""
+    plan = plan_keys(quats, frames, t, request, turns)
     write_keys(target, plan)
     if plan.tc is None:
-        plan.tc, plan.qc = check_values(quats, frames, t, request)
+        plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
     return plan, measure_error_deg(target, plan.tc, plan.qc, check_per_frame(request.subframes))

@@ -89,6 +89,7 @@ def copy_object(target, kind, label, coll):
     for pose in s.keys:
         p = ts.keys.add()
         p.frame, p.location, p.rotation, p.turn_deg = pose.frame, pose.location, pose.rotation, pose.turn_deg
+        p.turn_vector, p.flipped = pose.turn_vector, pose.flipped
     return tt
 
 

@@ -15,6 +15,7 @@ from ..stack import checks, planner, sources
 from ..stack.original import evaluating_original, user_curves, user_rotation_mode
 from .fingerprint import hand_edit_warning
 from .key_list import turn_warnings
+from .turns import flipped_segments, measure_turns
 
 __all__ = ["capture", "matrix_poses"]
 
@@ -45,8 +46,9 @@ def capture(target, warnings=None):
     """Replace ``target``'s key poses by one per frame that holds a rotation or location key
     (in the active action; without one, in the NLA strips beneath).
 
-    Turns of more than 180° between two key poses are appended to ``warnings`` (a list)
-    when given. Returns the number of poses. Raises ``ValueError`` (``Refused``) when the
+    Each pose keeps how far and which way the animation turned from the previous one
+    (:mod:`.turns`); turns the flight cannot keep, and quaternion flips, are appended to
+    ``warnings`` (a list) when given. Returns the number of poses. Raises ``ValueError`` (``Refused``) when the
     target cannot be edited or read, has no such keys, or a keyed rotation is no rotation;
     the key poses are then left unchanged.
     """
@@ -67,17 +69,21 @@ def capture(target, warnings=None):
         locs, quats = matrix_poses(sources.evaluated_basis(target, times), signs)
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
-    steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
-    sums = np.concatenate([[0.0], np.cumsum(steps)[1:]])
-    turns = np.concatenate([[0.0], np.diff(sums[at_keys])])
+    turns, vectors = measure_turns(quats, at_keys)
+    # quaternion keys say no turn: the flight takes the short way (a flip is marked)
+    flips = flipped_segments(values) if mode == "QUATERNION" else np.zeros(len(frames), bool)
+    if mode == "QUATERNION":
+        vectors[:] = 0.0
     keys = target.settings.keys
     keys.clear()
-    for f, loc, q, turn in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns):
+    for f, loc, q, turn, vec, flip in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns,
+                                          vectors, flips):
         pose = keys.add()
         pose.frame, pose.location, pose.rotation, pose.turn_deg = f, tuple(loc), tuple(q), turn
+        pose.turn_vector, pose.flipped = tuple(vec), bool(flip)
     target.settings.active_key = 0
     if warnings is not None:
-        warnings += turn_warnings(frames, turns, quats[at_keys])
+        warnings += turn_warnings(frames, turns, quats[at_keys], vectors, flips)
         own = target.settings.original_action
         edited = hand_edit_warning(target, f"Capture reads your own animation{f' ({own.name!r})' if own else ''}, "
                                            "not those keys, and the next Bake replaces them")
