@@ -154,7 +154,7 @@ def _key_indices(t, kf):
 
 
 def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_deg=5.0,
-                   euler=None, raw_norms=None, key_probes=None):
+                   euler=None, raw_norms=None, key_probes=None, key_turns_deg=None):
     """All comparison figures of one sampled orientation track.
 
     Parameters
@@ -168,6 +168,9 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
     raw_norms : (n,), optional, |q| before normalization (native quaternion curves)
     key_probes : (K − 2, 2, m, 4), the orientations at :func:`key_probe_times`;
         needed when there are interior keys (the velocity jumps at keys)
+    key_turns_deg : (K − 1,), optional, how far the user's animation turns on each segment
+        (degrees); where past 180° it is the turn needed there instead of the geodesic
+        (``user_turn_deg``, and ``travel_ratio`` is the travel against it)
 
     Returns
     -------
@@ -186,7 +189,13 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         jumps = key_velocity_jumps(q[ki[1:-1]], key_probes)[0].tolist()
     else:
         jumps = []
-    geodesic = float(_deg_between(q[ki[:-1]], q[ki[1:]]).sum())
+    chords = _deg_between(q[ki[:-1]], q[ki[1:]])
+    geodesic = float(chords.sum())
+    needed = chords
+    if key_turns_deg is not None:
+        turn = np.asarray(key_turns_deg, dtype=np.float64)
+        needed = np.where(turn > 180.0, turn, chords)
+    user_turn = float(needed.sum())
     travelled = float(_deg_between(q[:-1], q[1:]).sum())
     k_peak = int(np.argmax(speed))
     out = {
@@ -199,7 +208,8 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         "max_key_velocity_jump_deg_per_frame": max(jumps) if jumps else 0.0,
         "travelled_deg": travelled,
         "geodesic_key_to_key_deg": geodesic,
-        "travel_ratio": travelled / geodesic if geodesic > 0 else 1.0,
+        "user_turn_deg": user_turn,
+        "travel_ratio": travelled / user_turn if user_turn > 1e-6 else 1.0,
     }
     g = gimbal_frames(q, t, order, margin_deg, euler)
     out["gimbal_frames"] = sorted({float(np.round(f)) for f in g})

@@ -6,13 +6,15 @@ they can never disagree with the numbers beside them.
 """
 
 __all__ = ["KEY_JUMP_DEG_PER_FRAME", "DETOUR_RATIO", "SHRUNK_NORM", "OFF_SQUAD_DEG",
-           "verdict", "with_verdicts"]
+           "SHORT_RATIO", "verdict", "with_verdicts"]
 
 # A speed jump at a key smaller than this (°/frame) is not mentioned: Blender's smooth
 # Bezier curves measure ≈ 0.001 from float32 evaluation alone.
 KEY_JUMP_DEG_PER_FRAME = 0.05
 # Turning this many times the key-to-key geodesic or more is called a detour.
 DETOUR_RATIO = 1.05
+# Turning this fraction of the user's turn or less is called short of it.
+SHORT_RATIO = 0.95
 # A native quaternion interpolated this short or shorter is said to shrink.
 SHRUNK_NORM = 0.99
 # Farther than this (°) from the SQUAD twin is mentioned.
@@ -37,6 +39,8 @@ def verdict(label, m, euler=False):
         parts.append("no speed jumps at keys")
     if m.get("travel_ratio", 1.0) > DETOUR_RATIO:
         parts.append(f"turns {100 * (m['travel_ratio'] - 1):.0f}% farther than needed")
+    elif m.get("travel_ratio", 1.0) < SHORT_RATIO and m.get("user_turn_deg", 0.0) > m.get("geodesic_key_to_key_deg", 0.0):
+        parts.append(f"turns {m['travelled_deg']:.0f}° where the animation turns {m['user_turn_deg']:.0f}°")
     if m.get("min_quaternion_norm", 1.0) < SHRUNK_NORM:
         parts.append(f"|q| shrinks to {m['min_quaternion_norm']:.2f} between keys")
     if m.get("max_deviation_from_squad_deg", 0.0) > OFF_SQUAD_DEG:

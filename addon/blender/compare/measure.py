@@ -32,8 +32,9 @@ def evaluate_twins(twins, times):
     return out
 
 
-def measure_twins(twins, key_frames, options):
-    """Figures of every twin from what the depsgraph evaluates.
+def measure_twins(twins, key_frames, options, key_turns_deg=None):
+    """Figures of every twin from what the depsgraph evaluates (``key_turns_deg`` (K−1,):
+    the user's turn per segment, see ``core.metrics.flight_metrics``).
 
     Sampled on ``core.sample_grid(key_frames, options.subframes)``, plus the one-sided
     samples around each interior key that the velocity jumps are measured from.
@@ -56,7 +57,7 @@ def measure_twins(twins, key_frames, options):
     for kind, (q, euler, norms) in evaluated.items():
         m = flight_metrics(q, t, kf, reference, options.euler_order, options.margin_deg, euler,
                            norms if kind == "QUATERNION" else None,
-                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
+                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)), key_turns_deg=key_turns_deg)
         m["name"] = twins[kind].name
         out[kind] = m
     return out, t, evaluated

@@ -20,7 +20,7 @@ PLOTS = files.METRICS_PLOTS      # <base>_<name>.png, in the order the report sh
 # Scalar columns of the CSV, one row per twin; units are in the names.
 CSV_FIELDS = ("twin", "object", "peak_speed_deg_per_frame", "peak_speed_frame", "mean_speed_deg_per_frame",
               "rms_acceleration_deg_per_frame2", "max_key_velocity_jump_deg_per_frame", "travelled_deg",
-              "geodesic_key_to_key_deg", "travel_ratio", "gimbal_frame_count",
+              "geodesic_key_to_key_deg", "user_turn_deg", "travel_ratio", "gimbal_frame_count",
               "max_deviation_from_squad_deg", "mean_deviation_from_squad_deg",
               "max_euler_channel_step_deg", "min_quaternion_norm", "verdict")
 

@@ -3,6 +3,7 @@
 import json
 
 import bpy
+import numpy as np
 from bpy_extras.io_utils import ExportHelper
 
 from ... import core, files, options
@@ -10,7 +11,7 @@ from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import is_twin, remove_comparison, source_name, twins_in
 from ...blender.compare import build, measure, twins as twin_lib
 from ...blender.output import metrics_files
-from ...blender.poses.key_list import key_poses
+from ...blender.poses.key_list import flight_turns_deg, key_poses_with_turns
 from ...operation_options import CompareOptions
 from . import file_path_options, poll_active_object, report_error, report_problems
 
@@ -22,9 +23,12 @@ _ORDER_ITEMS = [(o, o, f"Euler order {o}") for o in core.ORDERS]
 def _run_comparison(target, request):
     twins = build.build_twins(target, request)
     frames = [p.frame for p in sorted(target.settings.keys, key=lambda p: p.frame)]
-    metrics, times, evaluated = measure.measure_twins(twins, frames, request)
-    _, _, quats, _ = key_poses(target)
+    _, _, quats, turns, _ = key_poses_with_turns(target)
+    # how far the flight (and the user's animation) turns on each segment, full turns included
+    turns_deg = flight_turns_deg(quats, np.concatenate([np.zeros((1, 3)), turns]))[1:].tolist()
+    metrics, times, evaluated = measure.measure_twins(twins, frames, request, turns_deg)
     doc = metrics_files.comparison_document(target.name, request, frames, quats, metrics)
+    doc["key_turns_deg"] = turns_deg
     target.settings.comparison = json.dumps(doc)
     return doc, times, evaluated
 
@@ -133,7 +137,8 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
             return {"CANCELLED"}
         request = CompareOptions(stored["euler_order"], obj.qflight.location_interpolation,
                                  stored["samples_per_frame"], stored["gimbal_margin_deg"])
-        metrics, times, evaluated = measure.measure_twins(twins, stored["key_frames"], request)
+        metrics, times, evaluated = measure.measure_twins(twins, stored["key_frames"], request,
+                                                          stored.get("key_turns_deg"))
         doc = metrics_files.remeasured_document(stored, metrics)
         try:
             paths = metrics_files.write_metrics(doc, evaluated, times, path, self.plots)
