@@ -1,0 +1,126 @@
+"""Spins past half a turn keep their count and direction: bake (keyed and constant speed, dense
+and sparse), Compare's SLERP and SQUAD twins and their figures. Oracle: the depsgraph's world
+matrices before and after, and the test's own numpy (signed steps about the spin axis)."""
+
+import json
+import math
+
+import bpy
+import numpy as np
+import pytest
+
+from addon.blender.animation import keyframes
+from addon.blender.compare import twins as twin_lib
+from fidelity_oracle import assert_said
+from flight_scene import run
+
+AXIS = np.array([0.3, -0.2, 1.0]) / np.linalg.norm([0.3, -0.2, 1.0])
+SPINS = {"spin360": ((0, 360), (1, 49)), "spin720": ((0, 360, 720), (1, 49, 97)),
+         "step214": ((0, 214, 250), (1, 25, 49)), "back720": ((0, -720), (1, 49))}
+
+
+def spinning(mode, name, obj_name="Cam"):
+    """A camera whose heading is keyed at SPINS[name] in ``mode``: Euler XYZ (the heading is Z, about
+    world Z) or axis-angle (about AXIS). Returns (camera, world spin axis, key frames)."""
+    degrees, frames = SPINS[name]
+    cam = bpy.data.objects.new(obj_name, bpy.data.cameras.new(obj_name))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = mode
+    if mode == "AXIS_ANGLE":
+        values, path, axis = [(math.radians(d), *AXIS) for d in degrees], "rotation_axis_angle", AXIS
+    else:
+        values, path, axis = [(1.2, 0.0, math.radians(d)) for d in degrees], "rotation_euler", np.array([0, 0, 1.0])
+    keyframes.key_property(cam, path, np.array(frames, float), np.array(values))
+    return cam, axis, np.array(frames, float)
+
+
+def world_quats(obj, times):
+    sc = bpy.context.scene
+    out = []
+    for t in times:
+        whole = math.floor(t)
+        sc.frame_set(whole, subframe=t - whole)
+        out.append(tuple(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world.to_quaternion()))
+    return np.array(out)
+
+
+def signed_steps(q, axis):
+    """Degrees turned about the world ``axis`` from each sample to the next (steps under 180°)."""
+    conj = q[:-1] * np.array([1.0, -1, -1, -1])
+    w = q[1:, 0] * conj[:, 0] - np.sum(q[1:, 1:] * conj[:, 1:], axis=1)
+    v = (q[1:, :1] * conj[:, 1:] + conj[:, :1] * q[1:, 1:] + np.cross(q[1:, 1:], conj[:, 1:]))
+    sign = np.where(w < 0, -1.0, 1.0)
+    return np.degrees(2 * np.arctan2(sign * (v @ axis), sign * w))
+
+
+def angle_deg(a, b):
+    return np.degrees(2 * np.arccos(np.clip(np.abs(np.sum(a * b, axis=-1)), 0, 1)))
+
+
+def assert_follows(obj, axis, frames, user_steps, times, keyed):
+    """``obj`` turns the way the user's animation did: key poses kept (at the key times with Keyed
+    timing, at the ends with Constant Speed), as far between keys within 1°, and onward at every step."""
+    got = world_quats(obj, times)
+    steps = signed_steps(got, axis)
+    direction = np.sign(user_steps.sum())
+    assert np.all(steps * direction > 0), f"turns back at {times[np.argmax(steps * direction <= 0)]}"
+    if keyed:
+        for a, b in zip(frames[:-1], frames[1:]):
+            span = (times[:-1] >= a) & (times[:-1] < b)
+            assert abs(steps[span].sum() - user_steps[span].sum()) < 1.0
+    else:
+        assert abs(steps.sum() - user_steps.sum()) < 1.0
+    return got
+
+
+@pytest.mark.parametrize("tolerance", [0.0, 0.01], ids=["dense", "sparse"])
+@pytest.mark.parametrize("timing", ["KEYED", "CONSTANT_SPEED"])
+@pytest.mark.parametrize("method", ["SLERP", "SQUAD"])
+@pytest.mark.parametrize("name", list(SPINS))
+@pytest.mark.parametrize("mode", ["XYZ", "AXIS_ANGLE"])
+def test_a_spin_bakes_as_keyed(registered, capfd, mode, name, method, timing, tolerance):
+    cam, axis, frames = spinning(mode, name)
+    times = np.arange(frames[0], frames[-1] + 1e-9, 0.5)
+    before = world_quats(cam, times)
+    user = signed_steps(before, axis)
+    capfd.readouterr()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("bake", cam, method=method, timing=timing, tolerance_deg=tolerance) == {"FINISHED"}
+    assert_said(capfd.readouterr().out, [])                       # nothing about a short way
+    after = assert_follows(cam, axis, frames, user, times, timing == "KEYED")
+    at = np.isin(times, frames) if timing == "KEYED" else np.isin(times, frames[[0, -1]])
+    assert angle_deg(after[at], before[at]).max() < 0.01
+
+
+@pytest.mark.parametrize("mode", ["XYZ", "AXIS_ANGLE"])
+def test_compare_twins_and_figures_follow_the_spin(registered, mode):
+    cam, axis, frames = spinning(mode, "spin720")
+    times = np.arange(frames[0], frames[-1] + 1e-9, 0.5)
+    user = signed_steps(world_quats(cam, times), axis)
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("compare", cam, euler_order="XYZ") == {"FINISHED"}
+    twins = twin_lib.twins_of(cam.name)
+    for kind in ("SLERP", "SQUAD"):
+        assert_follows(twins[kind], axis, frames, user, times, keyed=True)
+    figures = json.loads(cam.qflight.comparison)["twins"]
+    for kind in ("SLERP", "SQUAD"):
+        assert figures[kind]["user_turn_deg"] == pytest.approx(720, abs=1.0)
+        assert figures[kind]["travelled_deg"] == pytest.approx(720, abs=1.0)
+        assert figures[kind]["travel_ratio"] == pytest.approx(1.0, abs=0.005)
+        assert "where the animation turns" not in figures[kind]["verdict"]
+    # Blender's own quaternion curves through the same poses do not turn at all: said
+    q = figures["QUATERNION"]
+    assert q["travelled_deg"] < 1.0
+    assert f"turns {q['travelled_deg']:.0f}° where the animation turns 720°" in q["verdict"]
+
+
+def test_a_jump_is_no_turn(registered):
+    # Constant keys: the heading jumps 214° at frame 25, which says no way round (the short way, as before)
+    from addon.blender.animation.actions import object_fcurves
+    cam, axis, frames = spinning("XYZ", "step214")
+    for fc in object_fcurves(cam):
+        for kp in fc.keyframe_points:
+            kp.interpolation = "CONSTANT"
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert tuple(cam.qflight.keys[1].turn_vector) == (0.0, 0.0, 0.0)     # the 214° jump (36° then: a turn)
+    assert np.linalg.norm(cam.qflight.keys[2].turn_vector) == pytest.approx(math.radians(36), abs=1e-4)
