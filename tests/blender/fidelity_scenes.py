@@ -322,8 +322,8 @@ def case_long_turn(tmp):
     obj = new_object("Obj")
     for f, z in zip((1.0, 30.0, 45.0), (0.0, 270.0, 300.0)):
         key(obj, "rotation_euler", f, (0.2, 0.0, math.radians(z)))
-    msg = "the animation turns 270° between frames 1 and 30: a key pose keeps only the short way"
-    return Case(obj, capture_warn=[msg], warn=[msg])
+    # the flight now turns the 270° the user keyed (test_turns.py follows it): nothing to warn
+    return Case(obj)
 
 
 def case_kind(kind):

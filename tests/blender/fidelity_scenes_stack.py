@@ -268,7 +268,12 @@ def case_quaternion_odd(tmp):
     for (a, b), deg in zip(((12, 25), (25, 40)), (209, 317)):
         qs = [m.to_quaternion() for m in world(obj, range(a, b + 1))]
         assert round(sum(angle_deg(p, q) for p, q in zip(qs, qs[1:]))) == deg
-    turns = ["the animation turns 209° between frames 12 and 25", "the animation turns 317° between frames 25 and 40"]
+    turns = [f"the quaternion keys at frames {a} and {b} sit on opposite hemispheres: Blender's own curves turn "
+             f"{deg}° between them, the flight {short}° (the short way); Fix Quaternion Flips makes your keys turn "
+             "the short way too" for (a, b), deg, short in zip(((12, 25), (25, 40)), (209, 317), (151, 43))]
+    for (a, b), short in zip(((12, 25), (25, 40)), (151, 43)):     # the flight's angle: mathutils agrees
+        pa, pb = (world(obj, [f])[0].to_quaternion() for f in (a, b))
+        assert round(angle_deg(pa, pb)) == short
     return Case(obj, capture_warn=turns, warn=turns)
 
 
