@@ -49,6 +49,19 @@ def cmd_bake(args, folders):
         save_blend(save, folders)
 
 
+def cmd_fix_flips(args, folders):
+    save = output(args.save, "--save")
+    obj = flight_object(args)
+    from ..blender.animation.target import Target
+    from ..blender.stack.flips import flipped_keys
+    frames = flipped_keys(Target(obj))
+    op("fix_flips", obj)
+    say(f"fixed the quaternion flips of '{obj.name}': negated the keys at frames {', '.join(f'{f:g}' for f in frames)}"
+        if frames else f"'{obj.name}' has no quaternion flips: its keys were already continuous")
+    if save:
+        save_blend(save, folders)
+
+
 def cmd_compare(args, folders):
     save = output(args.save, "--save")
     metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
@@ -138,7 +151,7 @@ def cmd_demo(args, folders):
 
 
 _COMMANDS = {"samples": cmd_samples, "bake": cmd_bake, "compare": cmd_compare, "render": cmd_render,
-             "report": cmd_report, "demo": cmd_demo}
+             "report": cmd_report, "demo": cmd_demo, "fix-flips": cmd_fix_flips}
 
 
 def run(args):

@@ -72,6 +72,8 @@ def _draw_keys(layout, obj):
     row = layout.row(align=True)
     row.operator("qflight.capture_keys", icon="IMPORT")
     row.operator("qflight.add_key", text="From View", icon="VIEW_CAMERA").source = "VIEW"
+    if (s.original_rotation_mode if s.is_baked else obj.rotation_mode) == "QUATERNION":
+        layout.operator("qflight.fix_flips", icon="ORIENTATION_GIMBAL")     # the user's own W, X, Y, Z keys
     layout.prop(s, "aim_target")
 
 

@@ -10,6 +10,7 @@ from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, men
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
+from .operators.flips import QFLIGHT_OT_fix_flips, graph_channel_menu
 from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
 from . import panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
@@ -27,6 +28,7 @@ classes = (
     QFLIGHT_OT_bake,
     QFLIGHT_OT_restore_keys,
     QFLIGHT_OT_measure,
+    QFLIGHT_OT_fix_flips,
     QFLIGHT_OT_compare,
     QFLIGHT_OT_export_metrics,
     QFLIGHT_OT_remove_comparison,
@@ -45,9 +47,11 @@ def register():
     _register_classes()
     bpy.types.Object.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
     bpy.types.VIEW3D_MT_add.append(menu_func)
+    bpy.types.GRAPH_MT_channel.append(graph_channel_menu)
 
 
 def unregister():
+    bpy.types.GRAPH_MT_channel.remove(graph_channel_menu)
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
     del bpy.types.Object.qflight
     _unregister_classes()

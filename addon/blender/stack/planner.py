@@ -13,7 +13,7 @@ from ...problems import refusal, refusals, warning, warnings
 from . import checks, readers, sources
 from .original import user_curves, user_delta, user_rotation_mode
 
-__all__ = ["Plan", "plan_bake", "capture_problems", "compare_problems"]
+__all__ = ["Plan", "plan_bake", "capture_problems", "compare_problems", "fix_flips_problems"]
 
 
 def _names(channels):
@@ -49,6 +49,11 @@ def capture_problems(target):
     """Refusals of Capture on ``target``."""
     return [p for p in (checks.editable_problem(target), checks.evaluation_problem(target),
                         checks.time_problem("Capture")) if p]
+
+
+def fix_flips_problems(target):
+    """Refusals of Fix Quaternion Flips on ``target`` (it edits the user's own action)."""
+    return [p for p in (checks.editable_problem(target),) if p]
 
 
 def compare_problems(target):
