@@ -121,9 +121,6 @@ def parser():
     b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
                    help=o.BAKE_SUBFRAMES.help("samples per frame"))
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
-    f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
-    common(f)
-    f.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
@@ -165,6 +162,9 @@ def parser():
     d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
     d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
                    metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
+    f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
+    common(f)
+    f.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     return p
 
 

@@ -122,5 +122,17 @@ def test_a_jump_is_no_turn(registered):
         for kp in fc.keyframe_points:
             kp.interpolation = "CONSTANT"
     assert run("capture_keys", cam) == {"FINISHED"}
-    assert tuple(cam.qflight.keys[1].turn_vector) == (0.0, 0.0, 0.0)     # the 214° jump (36° then: a turn)
-    assert np.linalg.norm(cam.qflight.keys[2].turn_vector) == pytest.approx(math.radians(36), abs=1e-4)
+    assert tuple(cam.qflight.keys[1].turn_vector) == (0.0, 0.0, 0.0)     # the 214° jump
+    assert cam.qflight.keys[1].turn_deg == pytest.approx(146, abs=0.01)  # one step, the short way
+
+
+def test_an_euler_detour_near_gimbal_lock_is_no_keyed_turn(registered, capfd):
+    # The gimbal dive keyed in XYZ: Blender's Euler curves swing 253° from frame 25 to 49 although no
+    # channel moves past 180° (X 70° -> 230°, Y 40° -> 90°, Z 90° -> 0°): the flight keeps the short way
+    from flight_scene import keyed_camera
+    cam = keyed_camera(mode="XYZ")
+    capfd.readouterr()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert_said(capfd.readouterr().out, ["the animation turns 253° between frames 25 and 49: a key pose keeps "
+                                         "only the short way (the key poses are 117° apart)"])
+    assert not any(any(p.turn_vector) for p in cam.qflight.keys)

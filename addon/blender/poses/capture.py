@@ -15,7 +15,7 @@ from ..stack import checks, planner, sources
 from ..stack.original import evaluating_original, user_curves, user_rotation_mode
 from .fingerprint import hand_edit_warning
 from .key_list import turn_warnings
-from .turns import flipped_segments, measure_turns
+from .turns import encoded_turns, flipped_segments, measure_turns
 
 __all__ = ["capture", "matrix_poses"]
 
@@ -70,10 +70,10 @@ def capture(target, warnings=None):
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     turns, vectors = measure_turns(quats, at_keys)
-    # quaternion keys say no turn: the flight takes the short way (a flip is marked)
+    # the flight follows the turns the user's keys encode (quaternion keys: none; a flip is marked)
     flips = flipped_segments(values) if mode == "QUATERNION" else np.zeros(len(frames), bool)
-    if mode == "QUATERNION":
-        vectors[:] = 0.0
+    kept = encoded_turns(mode, values) & (not checks.keyed_mode(target, curves))
+    vectors[~kept] = 0.0
     keys = target.settings.keys
     keys.clear()
     for f, loc, q, turn, vec, flip in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns,

@@ -9,7 +9,12 @@ heading axis per segment; a pan that goes 100° right and back gives about 0; a
 segment where the animation jumps (over 60° from one sample to the next) gives 0.
 Segments past half a turn follow it in the bake (:mod:`addon.core.turns`).
 
-Quaternion keys (W, X, Y, Z) say no turn: the flight takes the short way between
+The turn is kept only where the user's keys *encode* it: an Euler channel, or the
+axis-angle angle, changes by more than 180° between the two key poses (a heading keyed
+0°, 360°; 0°, 214°). Euler curves can also swing past 180° where no channel does, near
+gimbal lock (Blender's own Euler conversion folds the heading into the pitch): that is
+Blender's detour, not a turn the user keyed, so the flight takes the short way there and
+the warning says so. Quaternion keys (W, X, Y, Z) say no turn: the flight takes the short way between
 them. Where two neighbouring keys sit on opposite hemispheres (``q·q' < 0``),
 Blender's own curves take the long way round, a *flip*; the segment is marked as
 such (Fix Quaternion Flips makes the user's own keys continuous).
@@ -19,7 +24,7 @@ import numpy as np
 
 from ... import core
 
-__all__ = ["measure_turns", "flipped_segments", "flip_warning"]
+__all__ = ["measure_turns", "encoded_turns", "flipped_segments", "flip_warning"]
 
 # A step between neighbouring samples this large (degrees) is a jump, not a turn.
 _JUMP_DEG = 60.0
@@ -58,6 +63,20 @@ def measure_turns(quats, at_keys):
             world[i] = 0.0
     body = core.rotate(quats[at_keys[:-1]] * conj, world) if len(world) else np.zeros((0, 3))
     return turn_deg, np.concatenate([np.zeros((1, 3)), body])
+
+
+def encoded_turns(mode, values):
+    """Which key poses (K,) the user's keys reach by more than half a turn from the previous
+    one: an Euler channel, or the axis-angle angle, changing by more than π. ``values`` (K, 3)
+    Euler angles or (K, 4) angle, axis, in rotation ``mode``; False for the first, and always
+    in quaternion mode."""
+    values = np.asarray(values, dtype=np.float64)
+    out = np.zeros(len(values), bool)
+    if len(values) < 2 or mode not in core.ORDERS + ("AXIS_ANGLE",):
+        return out
+    channels = values[:, :1] if mode == "AXIS_ANGLE" else values
+    out[1:] = (np.abs(np.diff(channels, axis=0)) > np.pi).any(axis=1)
+    return out
 
 
 def flipped_segments(values):
