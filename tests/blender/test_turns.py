@@ -136,3 +136,12 @@ def test_an_euler_detour_near_gimbal_lock_is_no_keyed_turn(registered, capfd):
     assert_said(capfd.readouterr().out, ["the animation turns 253° between frames 25 and 49: a key pose keeps "
                                          "only the short way (the key poses are 117° apart)"])
     assert not any(any(p.turn_vector) for p in cam.qflight.keys)
+
+
+def test_a_pose_added_inside_a_spin_keeps_no_stale_turn(registered):
+    cam, axis, frames = spinning("XYZ", "spin720")
+    assert run("capture_keys", cam) == {"FINISHED"}
+    cam.rotation_euler = (1.2, 0.0, math.radians(90))
+    assert run("add_key", cam, frame=25.0) == {"FINISHED"}
+    turns = [np.degrees(np.linalg.norm(p.turn_vector)) for p in sorted(cam.qflight.keys, key=lambda p: p.frame)]
+    assert turns == pytest.approx([0, 0, 0, 360], abs=1e-3)        # 25 and 49 measured nothing; 97 still 360°

@@ -56,6 +56,9 @@ def aimed_rotation(target, location, aim):
 def add_pose(target, frame, location, quat):
     """Insert a key pose at ``frame`` (replacing one already there). Returns True if replaced.
 
+    The new pose, and the one after it, keep no measured turn (the flight takes the short way
+    into and out of it; Capture measures turns again).
+
     Raises ``ValueError`` before writing when ``target`` cannot be edited (linked data).
     """
     raise_refusals([checks.editable_problem(target)])
@@ -67,10 +70,13 @@ def add_pose(target, frame, location, quat):
     else:
         pose, replaced = keys.add(), False
     pose.frame, pose.location, pose.rotation = float(frame), tuple(map(float, location)), tuple(q)
+    pose.turn_deg, pose.turn_vector, pose.flipped = 0.0, (0.0, 0.0, 0.0), False     # no turn measured
     # keep the list in frame order: move the new pose up to its place
     idx = existing[0] if replaced else len(keys) - 1
     while idx > 0 and keys[idx - 1].frame > keys[idx].frame:
         keys.move(idx, idx - 1)
         idx -= 1
     target.settings.active_key = idx
+    if idx + 1 < len(keys):                  # the next pose's turn was measured from another pose
+        keys[idx + 1].turn_deg, keys[idx + 1].turn_vector, keys[idx + 1].flipped = 0.0, (0.0, 0.0, 0.0), False
     return replaced
