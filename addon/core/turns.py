@@ -96,16 +96,14 @@ def wind_keys(q, turns):
     Returns
     -------
     q : ndarray, shape (K, 4), ``q[i+1] · (q[i] exp(L[i])) > 0`` on long segments
-    L : ndarray, shape (K−1, 3), half-angle logs (the short ones where not long)
+    L : ndarray, shape (K−1, 3), half-angle logs (the short ones where not long), or None
+        where no segment is long
     long : ndarray of bool, shape (K−1,), segments that follow a turn past ``π``
     """
+    long = np.zeros(max(len(q) - 1, 0), bool)
+    if turns is None or len(long) == 0 or not (long := np.linalg.norm(turns, axis=-1) > LONG_TURN).any():
+        return q, None, long
     L = _short_logs(q[:-1], q[1:])
-    long = np.zeros(len(L), bool)
-    if turns is None or len(L) == 0:
-        return q, L, long
-    long = np.linalg.norm(turns, axis=-1) > LONG_TURN
-    if not long.any():
-        return q, L, long
     out, short = q.copy(), L.copy()
     sign = 1.0                                   # out[i] = sign · q[i]
     for i in np.flatnonzero(long):

@@ -145,3 +145,16 @@ def test_a_pose_added_inside_a_spin_keeps_no_stale_turn(registered):
     assert run("add_key", cam, frame=25.0) == {"FINISHED"}
     turns = [np.degrees(np.linalg.norm(p.turn_vector)) for p in sorted(cam.qflight.keys, key=lambda p: p.frame)]
     assert turns == pytest.approx([0, 0, 0, 360], abs=1e-3)        # 25 and 49 measured nothing; 97 still 360°
+
+
+def test_warnings_say_what_the_flight_keeps():
+    from addon.blender.poses.key_list import turn_warnings
+    q = np.array([[1.0, 0, 0, 0], [1.0, 0, 0, 0]])
+    spin = np.array([[0, 0, 0], [0, 0, 2 * np.pi]])
+    assert turn_warnings([1, 49], [0, 361], q, spin) == []                          # kept: nothing to say
+    assert turn_warnings([1, 49], [0, 500], q, spin) == [
+        "the animation travels 500° between frames 1 and 49, the flight turns 360° the same way round (about one "
+        "axis): add a key pose in between to follow it closer"]
+    assert turn_warnings([1, 49], [0, 361], q, np.zeros((2, 3))) == [
+        "the animation turns 361° between frames 1 and 49: a key pose keeps only the short way (the key poses are "
+        "0° apart); add a key pose in between if the long turn is meant"]

@@ -19,7 +19,8 @@ def flight_turns_deg(quats, vectors):
         return np.zeros(len(quats))
     q = core.make_continuous(core.normalize(quats))
     _, L, _ = wind_keys(q, np.asarray(vectors, dtype=np.float64)[1:])
-    return np.concatenate([[0.0], np.degrees(2.0 * np.linalg.norm(L, axis=-1))])
+    short = np.degrees(core.angle_between(q[1:], q[:-1]))
+    return np.concatenate([[0.0], short if L is None else np.degrees(2.0 * np.linalg.norm(L, axis=-1))])
 
 
 def _kept(turn_deg, flight_deg):
@@ -46,7 +47,10 @@ def turn_warnings(frames, turns, quats=None, vectors=None, flips=None):
         long_kept = not np.isnan(flight[i]) and flight[i] > 180.0
         if flips[i]:
             out.append(flip_warning(frames[i - 1], frames[i], turns[i], apart[i]))
-        elif long_kept and _kept(turns[i], flight[i]):
+        elif long_kept and not _kept(turns[i], flight[i]):
+            out.append(f"the animation travels {turns[i]:.0f}° between {span}, the flight turns {flight[i]:.0f}° "
+                       "the same way round (about one axis): add a key pose in between to follow it closer")
+        elif long_kept:
             continue
         elif turns[i] > 180.0 and not (np.isfinite(flight[i]) and _kept(turns[i], flight[i])):
             short = "under 180°" if np.isnan(apart[i]) else f"the key poses are {apart[i]:.0f}° apart"
