@@ -158,3 +158,13 @@ def test_warnings_say_what_the_flight_keeps():
     assert turn_warnings([1, 49], [0, 361], q, np.zeros((2, 3))) == [
         "the animation turns 361° between frames 1 and 49: a key pose keeps only the short way (the key poses are "
         "0° apart); add a key pose in between if the long turn is meant"]
+
+
+def test_measure_flight_follows_the_captured_spin(registered, capfd):
+    cam, axis, frames = spinning("XYZ", "spin720")
+    assert run("capture_keys", cam) == {"FINISHED"}
+    capfd.readouterr()
+    with bpy.context.temp_override(active_object=cam, object=cam):
+        assert bpy.ops.qflight.measure("EXEC_DEFAULT", method="SLERP", samples_per_frame=2) == {"FINISHED"}
+    said = capfd.readouterr().out
+    assert "peak 7.50°/frame" in said and "mean 7.50°/frame" in said            # 720° over 96 frames

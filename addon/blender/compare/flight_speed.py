@@ -6,8 +6,17 @@ import numpy as np
 from ... import core
 from ...core.metrics import speed_figures
 from ..animation.curves import keyed_rotations
+from ..poses.key_list import key_poses_with_turns
 
 __all__ = ["measure_flight"]
+
+
+def _captured_turns(target, frames):
+    """The turns Capture measured (K−1, 3) when the key poses are at the keyed ``frames``, else None."""
+    pose_frames, _, _, turns, _ = key_poses_with_turns(target)
+    if len(pose_frames) == len(frames) and np.allclose(pose_frames, frames, atol=1e-4):
+        return turns
+    return None
 
 
 def measure_flight(target, method, subframes, clamp=None):
@@ -16,7 +25,8 @@ def measure_flight(target, method, subframes, clamp=None):
     Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
     interior key is the difference of the curve's analytic one-sided angular
     velocities there (``core.angular_velocity``, sides 'left' and 'right').
-    ``clamp`` (default: the target's Clamp Overshoot setting) as in the bake.
+    ``clamp`` (default: the target's Clamp Overshoot setting) as in the bake. Where the key
+    poses were captured at the same frames, the turns past 180° that Capture kept are followed.
     Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
     object's animation cannot be measured.
     """
@@ -25,10 +35,12 @@ def measure_flight(target, method, subframes, clamp=None):
         raise ValueError(f"'{target.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
                          "key its rotation at two or more frames first")
     clamp = target.settings.clamp if clamp is None else bool(clamp)
+    turns = _captured_turns(target, frames)
     times = core.sample_grid(frames, subframes)
-    fig = speed_figures(core.sample(quats, frames, times, method, clamp), times)
+    fig = speed_figures(core.sample(quats, frames, times, method, clamp, turns), times)
     inner = frames[1:-1]
-    left, right = (core.angular_velocity(quats, frames, inner, method, clamp, side=side) for side in ("left", "right"))
+    left, right = (core.angular_velocity(quats, frames, inner, method, clamp, side=side, turns=turns)
+                   for side in ("left", "right"))
     fig["max_key_jump"] = float(np.degrees(np.linalg.norm(right - left, axis=-1)).max()) if len(inner) else 0.0
     message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
                f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "
