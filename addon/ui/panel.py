@@ -4,6 +4,7 @@ Drawing reads simple properties and :mod:`.panel_state`'s caches only: no JSON i
 parsed and no F-curve is read on a redraw.
 """
 
+import math
 import textwrap
 
 import bpy
@@ -17,12 +18,17 @@ __all__ = ["QFLIGHT_UL_key_poses", "QFLIGHT_PT_flight", "draw_flight"]
 
 
 class QFLIGHT_UL_key_poses(bpy.types.UIList):
-    """The key poses of the active object: frame and location"""
+    """The key poses of the active object: frame, location, and a turn past 180° kept from the previous pose"""
 
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         row = layout.row(align=True)
         row.prop(item, "frame", text="", emboss=False)
         row.label(text="({:.2f}, {:.2f}, {:.2f})".format(*item.location))
+        turn = math.degrees(math.sqrt(sum(v * v for v in item.turn_vector)))
+        if turn > 180.0:
+            row.label(text=f"turns {turn:.0f}°")
+        elif item.flipped:
+            row.label(text="flip", icon="ERROR")
 
 
 def sentence(layout, text, icon="NONE"):

@@ -168,3 +168,21 @@ def test_measure_flight_follows_the_captured_spin(registered, capfd):
         assert bpy.ops.qflight.measure("EXEC_DEFAULT", method="SLERP", samples_per_frame=2) == {"FINISHED"}
     said = capfd.readouterr().out
     assert "peak 7.50°/frame" in said and "mean 7.50°/frame" in said            # 720° over 96 frames
+
+
+def test_flight_tab_lists_kept_turns_and_flips(registered):
+    from layout_recorder import draw_panel
+    from addon.ui.panel import QFLIGHT_PT_flight
+    from test_flips import flipped
+    cam, axis, frames = spinning("XYZ", "spin720")
+    assert run("capture_keys", cam) == {"FINISHED"}
+    tab = draw_panel(QFLIGHT_PT_flight, cam)
+    rows = [i.text for i in tab.items if i.kind == "label" and any(lay.kind == "list_item" for lay in i.layout.chain())]
+    assert [r for r in rows if r.startswith("turns")] == ["turns 360°", "turns 360°"]
+    assert "qflight.fix_flips" not in tab.operators()                 # Euler keys: nothing to fix
+    obj = flipped()
+    assert run("capture_keys", obj) == {"FINISHED"}
+    tab = draw_panel(QFLIGHT_PT_flight, obj)
+    rows = [i for i in tab.items if i.kind == "label" and any(lay.kind == "list_item" for lay in i.layout.chain())]
+    assert [(i.text, i.icon) for i in rows if i.text == "flip"] == [("flip", "ERROR")]
+    assert tab.operators()["qflight.fix_flips"][0].enabled
