@@ -5,7 +5,7 @@ import numpy as np
 from ._checks import as_unit_quaternions, as_key_times, as_times
 from ._tracks import great_circle, segment_of, run_slerp, run_squad
 from .rotation import make_continuous
-from .squad import squad_controls
+from .squad import knot_velocities, squad_controls
 from .turns import as_turns, wind_keys, wound_track, control_logs
 
 __all__ = ["METHODS", "sample", "prepare_keys", "prepare_segments", "segment_tracks", "squad"]
@@ -72,7 +72,10 @@ def segment_tracks(q, kt, L, long, method, clamp=False):
     a, b = squad_controls(q, kt, clamp, L)
     ap, theta2 = great_circle(a, b)
     if L is not None:
-        M = control_logs(a[long], b[long], L[long], q[:-1][long], q[1:][long])
+        _, omega = knot_velocities(q, kt, clamp, L)
+        h = np.diff(kt)[:, None]
+        X, Y = (omega[:-1] * h - L) / 2, (L - omega[1:] * h) / 2          # a = q_i exp(X), b = q_{i+1} exp(Y)
+        M = control_logs(a[long], b[long], q[:-1][long], L[long], L[long] - X[long] + Y[long])
         ap[long], theta2[long] = wound_track(a[long], M)
     return p, theta, a, b, ap, theta2
 

@@ -21,6 +21,12 @@ b_{i+1}`` is wound the same way (the log of ``a_i⁻¹ b_{i+1}`` nearest to
 ``L_i − X_i + Y_i``, where ``a_i = q_i exp(X_i)``, ``b_{i+1} = q_{i+1} exp(Y_i)``).
 
 Segments whose turn is at most ``π`` (or that have none) are exactly as without turns.
+
+Limit: Shoemake's tangents stay, and where consecutive segments turn several revolutions
+each about very different axes within a few frames, they can put a control a whole
+revolution from its key; SQUAD's outer slerp then folds (random flights with up to two
+revolutions per segment on random axes: none of 600; with three: 9 of 600). SLERP, and
+any spin about one axis, are unaffected.
 """
 
 import numpy as np
@@ -133,8 +139,29 @@ def wound_track(base, L):
     return hamilton(base, axis), theta
 
 
-def control_logs(a, b, L, q0, q1):
-    """SQUAD's wound control-track logs: the log of ``a⁻¹ b`` (exactly) nearest to
-    ``L − X + Y`` with ``a = q0 exp(X)``, ``b = q1 exp(Y)``; all (S, 4) / (S, 3)."""
-    ref = L - _short_logs(q0, a) + _short_logs(q1, b)
-    return nearest_log(hamilton(a * _CONJ, b), ref, 2.0 * np.pi)
+def control_logs(a, b, q0, L, ref):
+    """SQUAD's wound control-track logs, (S, 3): the log ``M`` of ``a⁻¹ b`` (exactly, that
+    quaternion) whose track ``a exp(uM)`` stays nearest the key track ``q0 exp(uL)``.
+
+    Candidates are the log nearest to ``ref`` (``L − X + Y`` with ``a = q0 exp(X)``,
+    ``b = q1 exp(Y)``) and its neighbours a revolution either way along its axis; the one
+    whose largest angle (on the unit sphere) from the key track at ``u = ¼, ½, ¾`` is least
+    wins, so that SQUAD's outer slerp between the two tracks never nears half a revolution.
+    """
+    r = hamilton(a * _CONJ, b)
+    M = nearest_log(r, ref, 2.0 * np.pi)
+    n = np.linalg.norm(M, axis=-1, keepdims=True)
+    nl = np.linalg.norm(L, axis=-1, keepdims=True)
+    axis = np.where(n > 0, M / np.where(n > 0, n, 1.0), L / np.where(nl > 0, nl, 1.0))   # M = 0: the key track's
+    best, worst = M, np.full(len(M), np.inf)
+    for k in (0.0, -1.0, 1.0):
+        cand = M + axis * (2.0 * np.pi * k)
+        far = np.zeros(len(M))
+        for u in (0.25, 0.5, 0.75):
+            A = hamilton(q0, _exp(u * L))
+            B = hamilton(a, _exp(u * cand))
+            far = np.maximum(far, np.arccos(np.clip(np.sum(A * B, axis=-1), -1.0, 1.0)))
+        better = far < worst - 1e-12
+        best = np.where(better[:, None], cand, best)
+        worst = np.where(better, far, worst)
+    return best

@@ -158,3 +158,31 @@ def test_metrics_measure_travel_against_the_users_turn(rng):
     assert h["travelled_deg"] < 1e-3 and h["travel_ratio"] < 1e-5
     from addon.core.verdicts import verdict
     assert "turns 0° where the animation turns 720°" in verdict("Quaternion", h)
+
+
+@given(st.integers(0, 2 ** 31), st.integers(0, 1), st.booleans())
+def test_random_keys_wound_by_whole_turns_travel_that_far(seed, k, backwards):
+    # the oracle: each segment's chord (axis n, angle c ≤ 180°, from scipy) wound k more times, or
+    # the other way round (360°(k+1) − c about −n): SLERP travels exactly that, onward all the way
+    rng = np.random.default_rng(seed)
+    keys = random_unit(rng, 4)
+    kt = np.cumsum(rng.uniform(1, 10, 4))
+    rots = Rotation.from_quat(keys[:, [1, 2, 3, 0]])
+    chord = (rots[:-1].inv() * rots[1:]).as_rotvec()                     # body axes, |c| ≤ π
+    c = np.linalg.norm(chord, axis=1, keepdims=True)
+    n = chord / c
+    turn_angle = (2 * np.pi * (k + 1) - c) if backwards else (c + 2 * np.pi * k)
+    turns = (-n if backwards else n) * turn_angle
+    long = turn_angle[:, 0] > np.pi
+    t = np.union1d(np.linspace(kt[0], kt[-1], 4001), kt)
+    for method in ("SLERP", "SQUAD"):
+        q = core.sample(keys, kt, t, method, turns=turns)
+        assert np.all(np.sum(q[1:] * q[:-1], axis=1) > 0.99)            # continuous, small steps
+        for f, key in zip(kt, keys):
+            assert same_rotation(q[np.argmin(np.abs(t - f))], key, 1e-9).all()
+    q = core.sample(keys, kt, t, "SLERP", turns=turns)
+    steps = np.degrees(core.angle_between(q[1:], q[:-1]))
+    for i in range(3):
+        span = (t[:-1] >= kt[i]) & (t[:-1] < kt[i + 1])
+        expect = np.degrees(turn_angle[i, 0]) if long[i] else np.degrees(c[i, 0])
+        assert steps[span].sum() == pytest.approx(expect, abs=1e-6 * max(expect, 1))
