@@ -95,7 +95,7 @@ def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
 
 
 README = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "README.md")
-COMMANDS = ("samples", "bake", "compare", "render", "report", "demo")
+COMMANDS = ("samples", "bake", "compare", "render", "report", "demo", "fix-flips")
 
 
 def _readme_cli_options():
