@@ -16,7 +16,8 @@ from flight_scene import run
 
 AXIS = np.array([0.3, -0.2, 1.0]) / np.linalg.norm([0.3, -0.2, 1.0])
 SPINS = {"spin360": ((0, 360), (1, 49)), "spin720": ((0, 360, 720), (1, 49, 97)),
-         "step214": ((0, 214, 250), (1, 25, 49)), "back720": ((0, -720), (1, 49))}
+         "step214": ((0, 214, 250), (1, 25, 49)), "back720": ((0, -720), (1, 49)),
+         "fast720": ((0, 720, 1080), (1, 9, 13))}          # 90° a frame: Capture samples subframes
 
 
 def spinning(mode, name, obj_name="Cam"):
@@ -80,7 +81,7 @@ def assert_follows(obj, axis, frames, user_steps, times, keyed):
 @pytest.mark.parametrize("mode", ["XYZ", "AXIS_ANGLE"])
 def test_a_spin_bakes_as_keyed(registered, capfd, mode, name, method, timing, tolerance):
     cam, axis, frames = spinning(mode, name)
-    times = np.arange(frames[0], frames[-1] + 1e-9, 0.5)
+    times = np.arange(frames[0], frames[-1] + 1e-9, 0.5 if name != "fast720" else 0.125)
     before = world_quats(cam, times)
     user = signed_steps(before, axis)
     capfd.readouterr()

@@ -24,6 +24,16 @@ __all__ = ["capture", "matrix_poses"]
 _SWEEP_SPAN = 20_000
 
 
+def _per_frame(mode, values, frames):
+    """Samples per frame to follow the animation: enough that a turn its keys encode moves
+    20° a sample on average (one a frame for the rest), within :data:`_SWEEP_SPAN` samples."""
+    if len(frames) < 2 or mode not in (*core.ORDERS, "AXIS_ANGLE"):
+        return 1
+    channels = np.asarray(values, dtype=np.float64)[:, :1 if mode == "AXIS_ANGLE" else 3]
+    rate = np.degrees(np.abs(np.diff(channels, axis=0)).max(axis=1) / np.diff(frames)).max()
+    return int(np.clip(np.ceil(rate / 20.0), 1, max(1, _SWEEP_SPAN // max(frames[-1] - frames[0], 1))))
+
+
 def matrix_poses(m, signs):
     """Locations (n, 3) and unit quaternions (n, 4) of local matrices ``m`` (n, 4, 4), scale
     dropped (a negative scale's mirror too: ``M = T R S`` with S signed by ``signs``, (3,) or
@@ -62,7 +72,7 @@ def capture(target, warnings=None):
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
     span = frames[-1] - frames[0]
-    times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
+    times = core.sample_grid(frames, _per_frame(mode, values, frames)) if span <= _SWEEP_SPAN else frames
     with evaluating_original(target):
         scaled = sources.animated(target, ("scale", "delta_scale"))
         signs = sources.signed_columns(target, times if scaled else None)
