@@ -154,3 +154,9 @@ def test_cli_fix_flips(registered, tmp_path):
     assert all(np.array_equal(np.array(after[k][0])[1::2], np.array(v[0])[1::2] * [1, -1, -1]) for k, v in before.items())
     bpy.ops.wm.open_mainfile(filepath=str(src))
     assert quaternion_keys(bpy.data.objects["Obj"]) == before           # the input is as it was
+
+
+def test_fix_flips_refuses_linked_data_and_changes_nothing(registered, tmp_path):
+    from fidelity_scenes import linked_object
+    obj = linked_object(tmp_path)
+    refused(obj, "fix_flips", "'Lib' is linked from a library and cannot be edited: make it local first")
