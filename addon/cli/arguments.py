@@ -157,14 +157,14 @@ def parser():
     common(rp)
     rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
     rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
+    f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
+    common(f)
+    f.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     d = sub.add_parser("demo", help="build a sample, compare, render the clip and write the report")
     d.add_argument("--sample", default=next(iter(FLIGHTS)), choices=list(FLIGHTS))
     d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
     d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
                    metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
-    f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
-    common(f)
-    f.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     return p
 
 

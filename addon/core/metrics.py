@@ -12,7 +12,7 @@ from .algebra import hamilton
 from .euler import to_euler
 from .rotation import angle_between
 
-__all__ = ["angular_velocity", "speed_figures", "flight_metrics", "gimbal_frames",
+__all__ = ["angular_velocity", "speed_figures", "flight_metrics", "travel_figures", "gimbal_frames",
            "KEY_PROBE_OFFSETS", "key_probe_times", "key_velocity_jumps"]
 
 # Offsets (frames) of the one-sided samples either side of a key that the velocity
@@ -153,6 +153,25 @@ def _key_indices(t, kf):
     return i
 
 
+def travel_figures(key_qs, travelled, key_turns_deg=None):
+    """The turn needed from key pose to key pose and the travel against it.
+
+    ``key_qs`` (K, 4) the orientations at the key frames, ``travelled`` the degrees turned
+    in all, ``key_turns_deg`` (K − 1,) optional, how far the user's animation turns on each
+    segment: past 180° it is the turn needed there instead of the geodesic.
+
+    Returns ``{"geodesic_key_to_key_deg", "user_turn_deg", "travel_ratio"}``.
+    """
+    chords = _deg_between(key_qs[:-1], key_qs[1:])
+    needed = chords
+    if key_turns_deg is not None:
+        turn = np.asarray(key_turns_deg, dtype=np.float64)
+        needed = np.where(turn > 180.0, turn, chords)
+    user_turn = float(needed.sum())
+    return {"geodesic_key_to_key_deg": float(chords.sum()), "user_turn_deg": user_turn,
+            "travel_ratio": travelled / user_turn if user_turn > 1e-6 else 1.0}
+
+
 def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_deg=5.0,
                    euler=None, raw_norms=None, key_probes=None, key_turns_deg=None):
     """All comparison figures of one sampled orientation track.
@@ -189,13 +208,6 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         jumps = key_velocity_jumps(q[ki[1:-1]], key_probes)[0].tolist()
     else:
         jumps = []
-    chords = _deg_between(q[ki[:-1]], q[ki[1:]])
-    geodesic = float(chords.sum())
-    needed = chords
-    if key_turns_deg is not None:
-        turn = np.asarray(key_turns_deg, dtype=np.float64)
-        needed = np.where(turn > 180.0, turn, chords)
-    user_turn = float(needed.sum())
     travelled = float(_deg_between(q[:-1], q[1:]).sum())
     k_peak = int(np.argmax(speed))
     out = {
@@ -207,9 +219,7 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         "key_velocity_jumps_deg_per_frame": jumps,
         "max_key_velocity_jump_deg_per_frame": max(jumps) if jumps else 0.0,
         "travelled_deg": travelled,
-        "geodesic_key_to_key_deg": geodesic,
-        "user_turn_deg": user_turn,
-        "travel_ratio": travelled / user_turn if user_turn > 1e-6 else 1.0,
+        **travel_figures(q[ki], travelled, key_turns_deg),
     }
     g = gimbal_frames(q, t, order, margin_deg, euler)
     out["gimbal_frames"] = sorted({float(np.round(f)) for f in g})

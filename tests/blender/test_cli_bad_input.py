@@ -102,7 +102,7 @@ RANGES = [
     (["bake", "--tolerance"], "bake", "argument --tolerance: expected one argument"),
     (["bake", "--foo"], None, "unrecognized arguments: --foo"),
     (["fly"], None, "argument command: invalid choice: 'fly' (choose from 'samples', 'bake', 'compare', 'render', "
-     "'report', 'demo', 'fix-flips')"),
+     "'report', 'fix-flips', 'demo')"),
     ([], None, "the following arguments are required: command"),
 ]
 

@@ -4,9 +4,9 @@ by Quaternion Flight's SLERP or SQUAD (the library behind ``qflight.measure``)."
 import numpy as np
 
 from ... import core
+from ..poses.key_list import key_poses_with_turns
 from ...core.metrics import speed_figures
 from ..animation.curves import keyed_rotations
-from ..poses.key_list import key_poses_with_turns
 
 __all__ = ["measure_flight"]
 

@@ -3,7 +3,7 @@
 import numpy as np
 
 from ... import core
-from ...core.metrics import flight_metrics, key_probe_times
+from ...core.metrics import flight_metrics, key_probe_times, travel_figures
 from ..animation import depsgraph
 from ..animation.target import target_of
 
@@ -57,7 +57,8 @@ def measure_twins(twins, key_frames, options, key_turns_deg=None):
     for kind, (q, euler, norms) in evaluated.items():
         m = flight_metrics(q, t, kf, reference, options.euler_order, options.margin_deg, euler,
                            norms if kind == "QUATERNION" else None,
-                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)), key_turns_deg=key_turns_deg)
+                           key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
+        m.update(travel_figures(q[np.abs(t[:, None] - kf).argmin(axis=0)], m["travelled_deg"], key_turns_deg))
         m["name"] = twins[kind].name
         out[kind] = m
     return out, t, evaluated
