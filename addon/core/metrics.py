@@ -12,7 +12,7 @@ from .algebra import hamilton
 from .euler import to_euler
 from .rotation import angle_between
 
-__all__ = ["angular_velocity", "speed_figures", "flight_metrics", "travel_figures", "gimbal_frames",
+__all__ = ["angular_velocity", "speed_figures", "flight_metrics", "gimbal_frames",
            "KEY_PROBE_OFFSETS", "key_probe_times", "key_velocity_jumps"]
 
 # Offsets (frames) of the one-sided samples either side of a key that the velocity
@@ -208,6 +208,7 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         jumps = key_velocity_jumps(q[ki[1:-1]], key_probes)[0].tolist()
     else:
         jumps = []
+    geodesic = float(_deg_between(q[ki[:-1]], q[ki[1:]]).sum())
     travelled = float(_deg_between(q[:-1], q[1:]).sum())
     k_peak = int(np.argmax(speed))
     out = {
@@ -219,7 +220,8 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         "key_velocity_jumps_deg_per_frame": jumps,
         "max_key_velocity_jump_deg_per_frame": max(jumps) if jumps else 0.0,
         "travelled_deg": travelled,
-        **travel_figures(q[ki], travelled, key_turns_deg),
+        "geodesic_key_to_key_deg": geodesic,
+        **travel_figures(q[ki], travelled, key_turns_deg),         # the turn needed, and travel against it
     }
     g = gimbal_frames(q, t, order, margin_deg, euler)
     out["gimbal_frames"] = sorted({float(np.round(f)) for f in g})
