@@ -3,7 +3,7 @@
 import numpy as np
 
 from ... import core
-from ...core.metrics import flight_metrics, key_probe_times
+from ...core.metrics import flight_metrics, key_probe_times, travel_figures
 from ..animation import depsgraph
 from ..animation.target import target_of
 from ..stack import sources
@@ -33,8 +33,9 @@ def evaluate_twins(twins, times):
     return out
 
 
-def measure_twins(twins, key_frames, options):
-    """Figures of every twin from what the depsgraph evaluates.
+def measure_twins(twins, key_frames, options, key_turns_deg=None):
+    """Figures of every twin from what the depsgraph evaluates (``key_turns_deg`` (K−1,):
+    the user's turn per segment, see ``core.metrics.flight_metrics``).
 
     Sampled on ``core.sample_grid(key_frames, options.subframes)``, plus the one-sided
     samples around each interior key that the velocity jumps are measured from.
@@ -60,6 +61,7 @@ def measure_twins(twins, key_frames, options):
         m = flight_metrics(q, t, kf, reference, options.euler_order, options.margin_deg, euler,
                            norms if shrink else None,
                            key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))
+        m.update(travel_figures(q[np.abs(t[:, None] - kf).argmin(axis=0)], m["travelled_deg"], key_turns_deg))
         m["name"] = twins[kind].name
         out[kind] = m
     return out, t, evaluated

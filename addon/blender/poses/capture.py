@@ -15,12 +15,23 @@ from ..stack import checks, planner, sources
 from ..stack.original import evaluating_original, user_curves, user_rotation_mode
 from .fingerprint import hand_edit_warning
 from .key_list import turn_warnings
+from .turns import encoded_turns, flipped_segments, measure_turns
 
 __all__ = ["capture", "matrix_poses"]
 
 # Longest span (frames) over which capture follows the animation frame by frame to
 # find turns of more than 180° between key poses.
 _SWEEP_SPAN = 20_000
+
+
+def _per_frame(mode, values, frames):
+    """Samples per frame to follow the animation: enough that a turn its keys encode moves
+    20° a sample on average (one a frame for the rest), within :data:`_SWEEP_SPAN` samples."""
+    if len(frames) < 2 or mode not in (*core.ORDERS, "AXIS_ANGLE"):
+        return 1
+    channels = np.asarray(values, dtype=np.float64)[:, :1 if mode == "AXIS_ANGLE" else 3]
+    rate = np.degrees(np.abs(np.diff(channels, axis=0)).max(axis=1) / np.diff(frames)).max()
+    return int(np.clip(np.ceil(rate / 20.0), 1, max(1, _SWEEP_SPAN // max(frames[-1] - frames[0], 1))))
 
 
 def matrix_poses(m, signs):
@@ -63,8 +74,9 @@ def capture(target, warnings=None):
     """Replace ``target``'s key poses by one per frame that holds a rotation or location key
     (in the active action; without one, in the NLA strips beneath).
 
-    Turns of more than 180° between two key poses are appended to ``warnings`` (a list)
-    when given. Returns the number of poses. Raises ``ValueError`` (``Refused``) when the
+    Each pose keeps how far and which way the animation turned from the previous one
+    (:mod:`.turns`); turns the flight cannot keep, and quaternion flips, are appended to
+    ``warnings`` (a list) when given. Returns the number of poses. Raises ``ValueError`` (``Refused``) when the
     target cannot be edited or read, has no such keys, or a keyed rotation is no rotation;
     the key poses are then left unchanged.
     """
@@ -78,7 +90,7 @@ def capture(target, warnings=None):
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
     span = frames[-1] - frames[0]
-    times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
+    times = core.sample_grid(frames, _per_frame(mode, values, frames)) if span <= _SWEEP_SPAN else frames
     with evaluating_original(target):
         scaled = sources.animated(target, ("scale", "delta_scale"))
         signs = sources.signed_columns(target, times if scaled else None)
@@ -87,17 +99,21 @@ def capture(target, warnings=None):
     locs, quats = matrix_poses(basis, signs)
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
-    steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
-    sums = np.concatenate([[0.0], np.cumsum(steps)[1:]])
-    turns = np.concatenate([[0.0], np.diff(sums[at_keys])])
+    turns, vectors = measure_turns(quats, at_keys)
+    # the flight follows the turns the user's keys encode (quaternion keys: none; a flip is marked)
+    flips = flipped_segments(values) if mode == "QUATERNION" else np.zeros(len(frames), bool)
+    kept = encoded_turns(mode, values) & (not checks.keyed_mode(target, curves))
+    vectors[~kept] = 0.0
     keys = target.settings.keys
     keys.clear()
-    for f, loc, q, turn in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns):
+    for f, loc, q, turn, vec, flip in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns,
+                                          vectors, flips):
         pose = keys.add()
         pose.frame, pose.location, pose.rotation, pose.turn_deg = f, tuple(loc), tuple(q), turn
+        pose.turn_vector, pose.flipped = tuple(vec), bool(flip)
     target.settings.active_key = 0
     if warnings is not None:
-        warnings += turn_warnings(frames, turns, quats[at_keys])
+        warnings += turn_warnings(frames, turns, quats[at_keys], vectors, flips)
         own = target.settings.original_action
         edited = hand_edit_warning(target, f"Capture reads your own animation{f' ({own.name!r})' if own else ''}, "
                                            "not those keys, and the next Bake replaces them")
