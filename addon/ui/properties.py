@@ -1,4 +1,5 @@
-"""Per-object Flight settings and key poses, saved in the .blend as ``Object.qflight``."""
+"""Per-object (and per-pose-bone) Flight settings and key poses, saved in the .blend as ``Object.qflight``
+and ``PoseBone.qflight``."""
 
 import bpy
 
@@ -6,7 +7,7 @@ from .. import core, options
 from ..core.paths import LOCATION_INTERPOLATIONS
 from ..core.timing import TIMINGS
 
-__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "BAKE_SETTINGS", "bake_setting",
+__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "QFLIGHT_PG_bone_name", "BAKE_SETTINGS", "bake_setting",
            "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
 
 METHOD_ITEMS = (
@@ -75,6 +76,10 @@ def bake_setting(name, operator=False):
     if limits is not None:
         kw = limits.op_prop(**kw) if operator else limits.prop(**kw)
     return kind(**kw)
+
+
+class QFLIGHT_PG_bone_name(bpy.types.PropertyGroup):
+    """A bone named for an operator (``bones=[{"name": "Shoulder"}]``; the CLI's ``--bone``)"""
 
 
 class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):

@@ -10,7 +10,7 @@ from .operators.samples import QFLIGHT_MT_add_sample, QFLIGHT_OT_add_sample, men
 from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGHT_OT_jump_to_key,
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
-from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object
 from . import panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
@@ -18,6 +18,7 @@ __all__ = ["classes", "register", "unregister"]
 
 # PropertyGroups first, the key pose before the group that holds a collection of it.
 classes = (
+    QFLIGHT_PG_bone_name,
     QFLIGHT_PG_key_pose,
     QFLIGHT_PG_object,
     QFLIGHT_OT_capture_keys,
@@ -44,11 +45,13 @@ _register_classes, _unregister_classes = bpy.utils.register_classes_factory(clas
 def register():
     _register_classes()
     bpy.types.Object.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
+    bpy.types.PoseBone.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
     bpy.types.VIEW3D_MT_add.append(menu_func)
 
 
 def unregister():
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
+    del bpy.types.PoseBone.qflight
     del bpy.types.Object.qflight
     _unregister_classes()
     panel_state.clear()

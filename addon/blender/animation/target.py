@@ -1,6 +1,6 @@
 """What is animated: a *target*, the one concept every layer of the library takes.
 
-A target is an object today (a pose bone next): it knows the ID whose action animates
+A target is an object, or a pose bone (:mod:`.bone_target`): it knows the ID whose action animates
 it (:attr:`Target.id`), the struct that holds its transform channels
 (:attr:`Target.owner`), the data path of each channel in that action, its rotation
 mode, its action and slot, its Flight settings and key poses (``qflight``), and its
@@ -25,6 +25,8 @@ class Target:
     """
 
     kind = "OBJECT"
+    has_deltas = True           # delta_location, delta_rotation_*, delta_scale (pose bones have none)
+    group = "Object Transforms"  # the F-curve group of the target's transform channels
 
     def __init__(self, obj):
         if obj is None:

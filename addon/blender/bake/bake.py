@@ -111,7 +111,7 @@ def bake(target, options, progress=None):
     if loc_keys is not None:
         write_key_pose_path(target, loc_keys)
     elif p is not None:
-        write_channels(target.id, location, t[loc_idx], p[loc_idx])
+        write_channels(target.id, location, t[loc_idx], p[loc_idx], target.group)
     else:                                    # the user's action keys no location: none of ours either
         remove_fcurves(target.id, (location,))
         target.owner.location = tuple(target.settings.original_location)

@@ -11,13 +11,18 @@ from ...problems import raise_refusals
 from ..animation.actions import assign_action, remove_fcurves
 from ..animation.twin_marks import remove_comparison
 from ..stack import checks
+from .bone_action import ensure_bone_flight_action, restore_bone
 
 __all__ = ["ensure_flight_action", "restore"]
 
 
 def ensure_flight_action(target, delta):
     """Assign the target's flight action (created from its current action if needed) in
-    quaternion mode, with the delta rotation carried over as the quaternion ``delta``."""
+    quaternion mode, with the delta rotation carried over as the quaternion ``delta`` (a pose
+    bone: the armature's flight action, shared by its baked bones; bones have no delta)."""
+    if target.kind == "BONE":
+        ensure_bone_flight_action(target)
+        return
     s, o = target.settings, target.owner
     if not s.is_baked:
         s.original_delta_quaternion = tuple(o.delta_rotation_quaternion)
@@ -51,6 +56,10 @@ def restore(target):
     if not s.is_baked:
         raise ValueError(f"'{target.name}' has no bake to restore")
     raise_refusals([checks.editable_problem(target)])
+    if target.kind == "BONE":
+        restore_bone(target)
+        remove_comparison(target.name)
+        return
     original, flight = s.original_action, s.flight_action
     assign_action(target.id, original, s.original_slot or None)
     if original is None and target.animation_data is not None:

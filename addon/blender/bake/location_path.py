@@ -16,6 +16,6 @@ def write_key_pose_path(target, path):
     """Write the location path through the key poses (see :func:`key_poses_path`)."""
     mode, frames, locs, vel = path
     if mode == "SMOOTH":
-        write_bezier_channels(target.id, target.path("location"), frames, locs, vel)
+        write_bezier_channels(target.id, target.path("location"), frames, locs, vel, target.group)
     else:
-        write_channels(target.id, target.path("location"), frames, locs)
+        write_channels(target.id, target.path("location"), frames, locs, target.group)

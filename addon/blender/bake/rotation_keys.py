@@ -146,7 +146,7 @@ def plan_keys(quats, frames, t, request):
 
 def write_keys(target, plan):
     """Write the planned keys into ``target``'s rotation_quaternion F-curves."""
-    write_bezier_keys(target.id, target.path(_PATH), plan.keys, plan.aligned)
+    write_bezier_keys(target.id, target.path(_PATH), plan.keys, plan.aligned, target.group)
 
 
 def measure_error_deg(target, tc, qc, per_frame=CHECK_PER_FRAME):

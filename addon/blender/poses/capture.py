@@ -16,7 +16,7 @@ from ..stack.original import evaluating_original, user_curves, user_rotation_mod
 from .fingerprint import hand_edit_warning
 from .key_list import turn_warnings
 
-__all__ = ["capture", "matrix_poses"]
+__all__ = ["capture", "capture_all", "matrix_poses"]
 
 # Longest span (frames) over which capture follows the animation frame by frame to
 # find turns of more than 180° between key poses.
@@ -84,3 +84,33 @@ def capture(target, warnings=None):
         if edited:
             warnings.append(edited)
     return len(frames)
+
+
+def _stored(target):
+    return [(k.frame, tuple(k.location), tuple(k.rotation), k.turn_deg) for k in target.settings.keys], \
+        target.settings.active_key
+
+
+def _put_back(target, stored):
+    poses, active = stored
+    keys = target.settings.keys
+    keys.clear()
+    for f, loc, q, turn in poses:
+        pose = keys.add()
+        pose.frame, pose.location, pose.rotation, pose.turn_deg = f, loc, q, turn
+    target.settings.active_key = active
+
+
+def capture_all(targets, warnings=None):
+    """:func:`capture` each of ``targets`` (several selected bones in one step); when one is refused,
+    every target's key poses are put back as they were and the refusal is raised. Returns the counts."""
+    stored = [_stored(t) for t in targets]
+    counts = []
+    try:
+        for t in targets:
+            counts.append(capture(t, warnings))
+    except ValueError:
+        for t, kept in zip(targets, stored):
+            _put_back(t, kept)
+        raise
+    return counts

@@ -41,6 +41,8 @@ def delta_quaternion(target, mode=None):
     """The delta rotation ``D`` (4,) that rotation ``mode`` (default: the target's) applies."""
     mode = mode or target.rotation_mode
     o = target.owner
+    if not target.has_deltas:                # a pose bone has no delta transform
+        return np.array([1.0, 0.0, 0.0, 0.0])
     if mode == "QUATERNION":
         return core.normalize(np.array(o.delta_rotation_quaternion, dtype=np.float64))
     if mode == "AXIS_ANGLE":                 # Blender keeps no editable axis-angle delta
@@ -50,7 +52,7 @@ def delta_quaternion(target, mode=None):
 
 def user_delta(target):
     """The user's delta rotation (4,) in quaternion form (what a baked target carries)."""
-    if target.settings.is_baked:
+    if target.settings.is_baked and target.has_deltas:
         return core.normalize(np.array(target.owner.delta_rotation_quaternion, dtype=np.float64))
     return delta_quaternion(target, user_rotation_mode(target))
 
@@ -63,17 +65,21 @@ def evaluating_original(target):
         yield
         return
     o = target.owner
-    baked = target.action, target.slot_identifier(), target.rotation_mode, tuple(o.delta_rotation_quaternion)
+    deltas = target.has_deltas
+    baked = (target.action, target.slot_identifier(), target.rotation_mode,
+             tuple(o.delta_rotation_quaternion) if deltas else None)
     try:
         assign_action(target.id, s.original_action, s.original_slot or None)
         if s.original_action is None and target.animation_data is not None:
             target.animation_data.action = None
         target.set_rotation_mode(s.original_rotation_mode or target.rotation_mode)
-        o.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+        if deltas:
+            o.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
         yield
     finally:
         assign_action(target.id, baked[0], baked[1])
         target.set_rotation_mode(baked[2])
-        o.delta_rotation_quaternion = baked[3]
+        if deltas:
+            o.delta_rotation_quaternion = baked[3]
         scene = bpy.context.scene
         scene.frame_set(scene.frame_current, subframe=scene.frame_subframe)   # the bake's values again

@@ -67,7 +67,9 @@ def _writes_location(target, own, driven, nla, key_locations):
     if location_sources:
         return False
     s, o = target.settings, target.owner
-    static = np.array(s.original_location if s.is_baked else o.location) + np.array(o.delta_location)
+    static = np.array(s.original_location if s.is_baked else o.location)
+    if target.has_deltas:
+        static = static + np.array(o.delta_location)
     return key_locations is not None and len(key_locations) > 0 and not np.allclose(key_locations, static, atol=1e-6)
 
 

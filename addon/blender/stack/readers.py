@@ -34,6 +34,8 @@ def channel_readers(target, order):
                     t = var.targets[0]
                     if t.id != target.id:
                         continue
+                    if var.type == "TRANSFORMS" and t.bone_target != getattr(target, "bone_name", ""):
+                        continue                 # another bone's transform, or the armature object's
                     if var.type == "SINGLE_PROP" and t.data_path.startswith(paths):
                         out.append((idb, f"{d.data_path}[{d.array_index}]", t.data_path))
                     elif (var.type == "TRANSFORMS" and t.transform_type.startswith("ROT_")

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..animation import depsgraph
 from ..animation.actions import action_fcurves
+from .bone_stack import bone_rotation_constraints
 from .checks import refuse_unevaluated
 from .original import evaluating_original, user_curves
 
@@ -29,7 +30,9 @@ ROTATION_CONSTRAINTS = {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_ROTATI
 
 
 def rotation_constraints(target):
-    """Names of enabled constraints that override or change the rotation."""
+    """Names of enabled constraints that override or change the rotation (a bone's IK chains too)."""
+    if target.kind == "BONE":
+        return bone_rotation_constraints(target, ROTATION_CONSTRAINTS)
     return [c.name for c in target.owner.constraints if c.type in ROTATION_CONSTRAINTS and not c.mute
             and c.influence > 0]
 
@@ -99,6 +102,8 @@ def animated(target, props):
 def key_delta_locations(target, frames, animated_delta):
     """The delta location (K, 3) at each key time: evaluated when ``animated_delta`` (keys, NLA or a
     driver on it), else the static value. Raises ``Refused`` when Blender does not evaluate it."""
+    if not target.has_deltas:
+        return np.zeros((len(frames), 3))
     if animated_delta:
         refuse_unevaluated(target)
         return depsgraph.evaluated_values(target, frames, "delta_location", (3,))
@@ -117,10 +122,11 @@ def signed_columns(target, times=None):
     current values, or (n, 3) evaluated at ``times`` (an animated scale may change sign)."""
     o = target.owner
     if times is None:
-        scale = np.array(o.scale) * np.array(o.delta_scale)
+        scale = np.array(o.scale) * (np.array(o.delta_scale) if target.has_deltas else 1.0)
     else:
-        scale = (depsgraph.evaluated_values(target, times, "scale", (3,))
-                 * depsgraph.evaluated_values(target, times, "delta_scale", (3,)))
+        scale = depsgraph.evaluated_values(target, times, "scale", (3,))
+        if target.has_deltas:
+            scale = scale * depsgraph.evaluated_values(target, times, "delta_scale", (3,))
     return np.where(scale < 0, -1.0, 1.0)
 
 

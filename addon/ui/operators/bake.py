@@ -4,10 +4,10 @@ import sys
 
 import bpy
 
-from ...blender.bake import bake, flight_action
+from ...blender.bake import batch, flight_action
 from ...operation_options import BakeOptions
-from . import active_target, poll_active_object, report_error, report_problems
-from ..properties import BAKE_SETTINGS, bake_setting
+from . import operation_targets, poll_active_object, report_error, report_problems
+from ..properties import BAKE_SETTINGS, QFLIGHT_PG_bone_name, bake_setting
 
 __all__ = ["QFLIGHT_OT_bake", "QFLIGHT_OT_restore_keys"]
 
@@ -31,47 +31,56 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
     ease_in: bake_setting("ease_in", operator=True)
     ease_out: bake_setting("ease_out", operator=True)
     location_tolerance: bake_setting("location_tolerance", operator=True)
+    selected_bones: bpy.props.BoolProperty(
+        name="Selected Bones", default=False, options={"SKIP_SAVE"},
+        description="In Pose Mode: bake every selected bone of the active armature (one undo step)")
+    bones: bpy.props.CollectionProperty(
+        type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+        description="Bones of the active armature to bake (a script's or the CLI's; default: Pose Mode's)")
 
     poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
-        settings = context.active_object.qflight
+        targets = operation_targets(self, context, self.selected_bones)
+        if targets is None:
+            return {"CANCELLED"}
         for name in _SETTINGS:
-            setattr(self, name, getattr(settings, name))
+            setattr(self, name, getattr(targets[0].settings, name))
         return self.execute(context)
 
     def execute(self, context):
-        target = active_target(self, context)
-        if target is None:
+        targets = operation_targets(self, context, self.selected_bones)
+        if targets is None:
             return {"CANCELLED"}
-        settings = target.settings
-        values = {n: getattr(self, n) if self.properties.is_property_set(n) else getattr(settings, n)
-                  for n in _SETTINGS}
         try:
-            request = BakeOptions(**values)
+            jobs = [(t, BakeOptions(**{n: getattr(self, n) if self.properties.is_property_set(n)
+                                       else getattr(t.settings, n) for n in _SETTINGS})) for t in targets]
         except ValueError as exc:
             return report_error(self, exc)
         wm = context.window_manager
-        wm.progress_begin(0, 4)
-        steps = iter(range(1, 5))
+        wm.progress_begin(0, 4 * len(jobs))
+        steps = iter(range(1, 4 * len(jobs) + 1))
 
         def progress(message):
             wm.progress_update(next(steps, 4))
             if bpy.app.background:           # the progress bar is a no-op headless
                 print(f"qflight.bake: {message}", file=sys.stderr, flush=True)
         try:
-            result = bake.bake(target, request, progress)
+            results = batch.bake_all(jobs, progress)
         except ValueError as exc:
             return report_error(self, exc)
         finally:
             wm.progress_end()
-        settings.last_keys, settings.last_samples = result.rotation_keys, result.samples
-        settings.last_error_deg, settings.last_time_ms = result.max_error_deg, result.seconds * 1e3
-        report_problems(self, result.warnings)
-        self.report({"INFO"}, f"Baked {request.method} into '{settings.flight_action.name}': "
-                              f"{result.rotation_keys} rotation and {result.location_keys} location keys "
-                              f"for {result.samples} samples, max error {result.max_error_deg:.4f}° "
-                              f"(measured on the written curves), {result.seconds * 1e3:.0f} ms")
+        for (target, request), result in zip(jobs, results):
+            settings = target.settings
+            settings.last_keys, settings.last_samples = result.rotation_keys, result.samples
+            settings.last_error_deg, settings.last_time_ms = result.max_error_deg, result.seconds * 1e3
+            report_problems(self, result.warnings)
+            what = f" '{target.bone_name}'" if target.kind == "BONE" else ""
+            self.report({"INFO"}, f"Baked {request.method}{what} into '{settings.flight_action.name}': "
+                                  f"{result.rotation_keys} rotation and {result.location_keys} location keys "
+                                  f"for {result.samples} samples, max error {result.max_error_deg:.4f}° "
+                                  f"(measured on the written curves), {result.seconds * 1e3:.0f} ms")
         return {"FINISHED"}
 
 
@@ -81,22 +90,39 @@ class QFLIGHT_OT_restore_keys(bpy.types.Operator):
     bl_label = "Restore Original"
     bl_options = {"REGISTER", "UNDO"}
 
+    selected_bones: bpy.props.BoolProperty(
+        name="Selected Bones", default=False, options={"SKIP_SAVE"},
+        description="In Pose Mode: restore every selected baked bone of the active armature")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="Bones of the active armature to restore")
+
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        if obj is None or not obj.qflight.is_baked:
+        if obj is None:
+            cls.poll_message_set("No active object")
+            return False
+        if obj.type == "ARMATURE" and obj.mode == "POSE":
+            return True                       # execute names the bone when it has no bake
+        if not obj.qflight.is_baked:
             cls.poll_message_set("The active object has no bake to restore")
             return False
         return True
 
     def execute(self, context):
-        target = active_target(self, context)
-        if target is None:
+        targets = operation_targets(self, context, self.selected_bones, "the object to restore")
+        if targets is None:
             return {"CANCELLED"}
+        if self.selected_bones and len(targets) > 1:
+            targets = [t for t in targets if t.settings.is_baked] or targets
         try:
-            flight_action.restore(target)
+            for target in targets:
+                if not target.settings.is_baked:
+                    raise ValueError(f"'{target.name}' has no bake to restore")
+            for target in targets:
+                flight_action.restore(target)
         except ValueError as exc:
             return report_error(self, exc)
-        self.report({"INFO"}, f"Restored the original animation of '{target.name}'")
+        self.report({"INFO"}, f"Restored the original animation of {', '.join(repr(t.name) for t in targets)}")
         return {"FINISHED"}
 

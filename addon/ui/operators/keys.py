@@ -6,7 +6,8 @@ from ... import options
 from ...blender.animation.target import Target
 from ...blender.poses import capture, placing
 from ...blender.stack.checks import editable_problem
-from . import poll_active_object, report_error, report_problems, twin_refused
+from . import operation_targets, poll_active_object, report_error, report_problems, twin_refused
+from ..properties import QFLIGHT_PG_bone_name
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
            "QFLIGHT_OT_jump_to_key"]
@@ -40,19 +41,25 @@ class QFLIGHT_OT_capture_keys(bpy.types.Operator):
     bl_idname = "qflight.capture_keys"
     bl_label = "Capture Key Poses"
     bl_options = {"REGISTER", "UNDO"}
+    selected_bones: bpy.props.BoolProperty(
+        name="Selected Bones", default=False, options={"SKIP_SAVE"},
+        description="In Pose Mode: capture every selected bone of the active armature")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="Bones of the active armature to capture")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        obj = context.active_object
-        if twin_refused(self, obj):
+        targets = operation_targets(self, context, self.selected_bones, "the object to capture")
+        if targets is None:
             return {"CANCELLED"}
-        warnings = []
+        warnings, counts = [], []
         try:
-            n = capture.capture(Target(obj), warnings)
+            counts = capture.capture_all(targets, warnings)
         except ValueError as exc:
             return report_error(self, exc)
         report_problems(self, warnings)
-        self.report({"INFO"}, f"Captured {n} key pose{'s' if n != 1 else ''} from '{obj.name}'")
+        for target, n in zip(targets, counts):
+            self.report({"INFO"}, f"Captured {n} key pose{'s' if n != 1 else ''} from '{target.name}'")
         return {"FINISHED"}
 
 

@@ -1,0 +1,120 @@
+"""A pose bone as a target: the armature's action animates it, the pose bone holds its channels.
+
+``id`` is the armature object (its action, NLA and drivers animate the bone), ``owner``
+the pose bone (location, rotation_*, scale; bones have no delta transforms), each
+channel's data path is ``pose.bones["NAME"].prop`` in the armature's action, the Flight
+settings are ``PoseBone.qflight``. The key pose is the bone's ``matrix_basis`` (its own
+T·R·S in its rest frame); its world matrix is ``armature.matrix_world @ pose_bone.matrix``
+(../shared/blender-api-notes.md section 14).
+"""
+
+import bpy
+import numpy as np
+
+from .actions import action_fcurves, slot_identifier
+from .target import Target
+
+__all__ = ["BoneTarget", "bone_path_prefix", "bone_selected", "selected_bones", "animated_bones"]
+
+
+def bone_path_prefix(name):
+    """The data path prefix of pose bone ``name``'s channels: ``pose.bones["NAME"].``."""
+    return f'pose.bones["{bpy.utils.escape_identifier(name)}"].'
+
+
+def bone_selected(pose_bone):
+    """Whether ``pose_bone`` is selected (``pose_bone.select`` on 5.0, ``bone.select`` before)."""
+    return bool(pose_bone.select if hasattr(pose_bone, "select") else pose_bone.bone.select)
+
+
+def selected_bones(armature):
+    """The selected pose bones of ``armature`` (an object), in the pose's order."""
+    return [pb for pb in armature.pose.bones if bone_selected(pb)] if armature.pose else []
+
+
+def animated_bones(armature):
+    """Names of the bones of ``armature`` whose rotation or location its action (or NLA) keys: a list."""
+    ad = armature.animation_data
+    if ad is None or armature.pose is None:
+        return []
+    curves = list(action_fcurves(ad.action, slot_identifier(armature))) if ad.action else []
+    for track in (ad.nla_tracks if ad.use_nla else ()):
+        for strip in track.strips:
+            slot = getattr(strip, "action_slot", None)
+            curves += action_fcurves(strip.action, slot.identifier if slot else None) if strip.action else []
+    paths = {fc.data_path for fc in curves}
+    out = []
+    for pb in armature.pose.bones:
+        prefix = bone_path_prefix(pb.name)
+        if any(p.startswith(prefix) and p[len(prefix):].startswith(("rotation_", "location")) for p in paths):
+            out.append(pb.name)
+    return out
+
+
+class BoneTarget(Target):
+    """A pose bone of an armature object.
+
+    Parameters
+    ----------
+    armature : bpy.types.Object
+        The armature object.
+    bone : str or bpy.types.PoseBone
+        The bone (its name, or the pose bone).
+    """
+
+    kind = "BONE"
+    has_deltas = False
+
+    def __init__(self, armature, bone):
+        if armature is None or armature.type != "ARMATURE":
+            raise ValueError(f"'{getattr(armature, 'name', None)}' is no armature: a bone needs its armature")
+        name = bone if isinstance(bone, str) else bone.name
+        pb = armature.pose.bones.get(name)
+        if pb is None:
+            raise ValueError(f"'{armature.name}' has no bone {name!r}")
+        self.id = armature
+        self.owner = pb
+        self.bone_name = name
+        self._prefix = bone_path_prefix(name)
+
+    def __hash__(self):
+        return hash((self.kind, self.id.name, self.bone_name))
+
+    def __eq__(self, other):
+        return isinstance(other, BoneTarget) and other.id == self.id and other.bone_name == self.bone_name
+
+    @property
+    def name(self):
+        """``ARMATURE:BONE``, as messages name the bone."""
+        return f"{self.id.name}:{self.bone_name}"
+
+    @property
+    def group(self):
+        """The F-curve group of the bone's channels (Blender's keying groups them by bone)."""
+        return self.bone_name
+
+    # channels -----------------------------------------------------------------------------
+    def path(self, prop):
+        return self._prefix + prop
+
+    def prop_of(self, fcurve):
+        """The bone's channel ``fcurve`` animates (``'rotation_quaternion'`` …), or None (another bone's,
+        or the armature object's own)."""
+        path = fcurve.data_path
+        return path[len(self._prefix):] if path.startswith(self._prefix) else None
+
+    # evaluation ---------------------------------------------------------------------------
+    def evaluated(self, depsgraph):
+        """The evaluated armature's pose bone."""
+        return self.id.evaluated_get(depsgraph).pose.bones[self.bone_name]
+
+    def world_matrix(self, evaluated):
+        """``armature.matrix_world @ pose_bone.matrix`` of an evaluated (or original) pose bone."""
+        return evaluated.id_data.matrix_world @ evaluated.matrix
+
+    def parent_matrix(self):
+        """The 4×4 matrix that takes the bone's local pose (``matrix_basis``) to world space, now:
+        the armature, the rest pose, the parent chain and the constraints as they are at this moment."""
+        pb = self.owner
+        world = np.array(self.id.matrix_world) @ np.array(pb.matrix)
+        return world @ np.linalg.inv(np.array(pb.matrix_basis))
