@@ -113,6 +113,8 @@ def parser():
         sp.add_argument("--object", help="the flight's object (default: the scene camera)")
     b = sub.add_parser("bake", help="bake SLERP/SQUAD into keyframes")
     common(b)
+    b.add_argument("--bone", action="append", metavar="NAME",
+                   help="a bone of --object ARMATURE to bake (repeat for several bones, baked in one step)")
     b.add_argument("--method", choices=["SLERP", "SQUAD"])
     b.add_argument("--timing", choices=["KEYED", "CONSTANT_SPEED"])
     b.add_argument("--tolerance", type=_range(o.TOLERANCE, "--tolerance"), metavar="DEG",

@@ -16,6 +16,7 @@ import addon
 from .. import files
 from ..blender.compare.twins import twins_of
 from ..samples.flights import FLIGHTS
+from .bones import bones_of
 from .errors import CliError
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
@@ -40,9 +41,24 @@ def cmd_samples(args, folders):
 
 def cmd_bake(args, folders):
     save = output(args.save, "--save")
-    obj = flight_object(args)
     kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
                                 subframes=args.subframes).items() if v is not None}
+    open_blend(args)
+    obj = object_of(args)
+    bones = bones_of(obj, args.bone)
+    if bones:                                        # the armature's bones, in one step
+        new = [{"name": n} for n in bones if not obj.pose.bones[n].qflight.keys]
+        if new:
+            op("capture_keys", obj, bones=new)
+        op("bake", obj, bones=[{"name": n} for n in bones], **kw)
+        for n in bones:
+            s = obj.pose.bones[n].qflight
+            say(f"baked '{obj.name}' bone '{n}': {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°")
+        if save:
+            save_blend(save, folders)
+        return
+    if not obj.qflight.keys:
+        op("capture_keys", obj)
     op("bake", obj, **kw)
     say(f"baked '{obj.name}': {obj.qflight.last_keys} rotation keys, max error {obj.qflight.last_error_deg:.4f}°")
     if save:

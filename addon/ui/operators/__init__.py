@@ -5,6 +5,7 @@ import bpy
 
 from ...blender.animation.bone_target import BoneTarget, selected_bones
 from ...blender.animation.target import Target
+from ...blender.stack.carrier import carried_target
 from ...blender.animation.twin_marks import is_twin, source_name
 from ...problems import Refused, Problem, refusal, warning
 
@@ -81,7 +82,8 @@ def operation_targets(op, context, selected=False, what="the object to bake"):
     """The targets an operator works on (reported and None when there are none):
 
     the bones named by ``op.bones`` on the active armature; in Pose Mode the active bone
-    (``selected``: every selected bone of the active armature); else the active object.
+    (``selected``: every selected bone of the active armature); for an object carried by a
+    bone, the bone of its chain that turns it; else the active object.
     """
     obj = context.active_object
     if obj is None:
@@ -103,7 +105,7 @@ def operation_targets(op, context, selected=False, what="the object to bake"):
             if active is None or obj.pose.bones.get(active.name) is None:
                 raise ValueError(f"'{obj.name}' has no active bone: click the bone to work on")
             return [BoneTarget(obj, active.name)]
+        carrier = carried_target(obj)            # a camera on a bone: the bone that turns it
     except ValueError as exc:
-        op.report({"ERROR"}, str(exc))
-        return None
-    return [Target(obj)]
+        return report_error(op, exc) and None
+    return [carrier or Target(obj)]

@@ -102,7 +102,7 @@ class QFLIGHT_OT_restore_keys(bpy.types.Operator):
         if obj is None:
             cls.poll_message_set("No active object")
             return False
-        if obj.type == "ARMATURE" and obj.mode == "POSE":
+        if (obj.type == "ARMATURE" and obj.mode == "POSE") or obj.parent_type == "BONE":
             return True                       # execute names the bone when it has no bake
         if not obj.qflight.is_baked:
             cls.poll_message_set("The active object has no bake to restore")

@@ -1,0 +1,45 @@
+"""``--bone NAME`` (repeatable) beside ``--object ARMATURE``: which bones a command works on."""
+
+from ..blender.animation.bone_target import animated_bones
+from .errors import CliError
+
+__all__ = ["LIMIT", "names_line", "bones_of"]
+
+LIMIT = 200          # characters of a refusal line
+
+
+def names_line(head, names, tail=""):
+    """``head`` + as many of ``names`` as fit in :data:`LIMIT` characters (``…`` for the rest) + ``tail``."""
+    shown = []
+    for n in names:
+        cut = len(names) - len(shown) - 1
+        rest = f", … ({cut} more)" if cut else ""
+        if len(head) + len(", ".join(shown + [n])) + len(rest) + len(tail) + 2 > LIMIT:
+            break
+        shown.append(n)
+    more = len(names) - len(shown)
+    text = ", ".join(shown) + (f", … ({more} more)" if more and shown else f"{more} bones" if more else "")
+    return (head + text + tail)[:LIMIT]
+
+
+def bones_of(obj, names, command="bake"):
+    """The checked bone names for ``obj`` (None: the object itself is the target). Raises ``CliError``:
+    ``--bone`` on an object that is not an armature, a bone that does not exist, an armature
+    without ``--bone``."""
+    if names:
+        if obj.type != "ARMATURE":
+            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; "
+                           "--bone names a bone of --object ARMATURE")
+        for n in names:
+            if obj.pose.bones.get(n) is None:
+                raise CliError(names_line(f"--bone {n!r}: '{obj.name}' has no such bone (bones: ",
+                                          [pb.name for pb in obj.pose.bones], ")"))
+        return list(dict.fromkeys(names))
+    if obj.type == "ARMATURE":
+        animated = animated_bones(obj)
+        if not animated:
+            raise CliError(f"--object {obj.name!r}: is an armature with no animated bones; key a bone and "
+                           f"{command} it with --bone NAME")
+        raise CliError(names_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME "
+                                  "(animated: ", animated, ")"))
+    return None
