@@ -9,7 +9,7 @@ import os
 import re
 
 from .. import options
-from ..samples.flights import FLIGHTS
+from ..samples.flights import FLIGHTS, SAMPLES
 from .errors import CliError
 
 __all__ = ["parser", "check_command_line", "join_signed"]
@@ -104,7 +104,7 @@ def parser():
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("samples", help="list or build the sample scenes")
     s.add_argument("action", choices=["list", "build"])
-    s.add_argument("name", nargs="?", choices=list(FLIGHTS), help="sample to build (with build)")
+    s.add_argument("name", nargs="?", choices=list(SAMPLES), help="sample to build (with build)")
     s.add_argument("--output", type=_path("--output"), metavar="FILE.blend", help="save the built scene as this .blend")
 
     def common(sp):
@@ -171,7 +171,7 @@ def check_command_line(args):
     """Refuse contradictory or incomplete command lines (no bpy needed). Raises ``CliError``."""
     if args.command == "samples":
         if args.action == "build" and not args.name:
-            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(FLIGHTS)}")
+            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(SAMPLES)}")
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
     if args.command == "render":

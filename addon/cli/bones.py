@@ -1,9 +1,10 @@
 """``--bone NAME`` (repeatable) beside ``--object ARMATURE``: which bones a command works on."""
 
 from ..blender.animation.bone_target import animated_bones
+from ..blender.stack.carrier import carried_target
 from .errors import CliError
 
-__all__ = ["LIMIT", "names_line", "bones_of"]
+__all__ = ["LIMIT", "names_line", "bones_of", "flown"]
 
 LIMIT = 200          # characters of a refusal line
 
@@ -43,3 +44,15 @@ def bones_of(obj, names, command="bake"):
         raise CliError(names_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME "
                                   "(animated: ", animated, ")"))
     return None
+
+
+def flown(obj):
+    """``(settings, label)`` of what a command on ``obj`` flies: the object's own, or, for an object
+    carried by a bone, that bone's (a refusal there is a ``CliError``)."""
+    try:
+        carrier = carried_target(obj)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    if carrier is None:
+        return obj.qflight, f"'{obj.name}'"
+    return carrier.settings, f"'{obj.name}' (bone '{carrier.bone_name}' of '{carrier.id.name}')"

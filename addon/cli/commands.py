@@ -15,8 +15,8 @@ import bpy
 import addon
 from .. import files
 from ..blender.compare.twins import twins_of
-from ..samples.flights import FLIGHTS
-from .bones import bones_of
+from ..samples.flights import SAMPLES
+from .bones import bones_of, flown
 from .errors import CliError
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
@@ -26,15 +26,16 @@ __all__ = ["run", "write_report"]
 
 def cmd_samples(args, folders):
     if args.action == "list":
-        for name, fn in FLIGHTS.items():
+        for name, fn in SAMPLES.items():
             print(f"{name:12s} {fn().description}")
         return
+    from ..samples.rigs import sample_key_count
     from ..samples.scenes import build_sample
     out = output(args.output, "--output")
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.name, bpy.context.scene)
     scene.name = args.name
-    say(f"built sample {args.name}: camera '{cam.name}' with {len(cam.qflight.keys)} key poses")
+    say(f"built sample {args.name}: {cam.type.lower()} '{cam.name}' with {sample_key_count(cam)} key poses")
     if out:
         save_blend(out, folders)
 
@@ -57,10 +58,11 @@ def cmd_bake(args, folders):
         if save:
             save_blend(save, folders)
         return
-    if not obj.qflight.keys:
+    settings, label = flown(obj)
+    if not settings.keys:
         op("capture_keys", obj)
     op("bake", obj, **kw)
-    say(f"baked '{obj.name}': {obj.qflight.last_keys} rotation keys, max error {obj.qflight.last_error_deg:.4f}°")
+    say(f"baked {label}: {settings.last_keys} rotation keys, max error {settings.last_error_deg:.4f}°")
     if save:
         save_blend(save, folders)
 

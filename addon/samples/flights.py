@@ -10,7 +10,8 @@ import numpy as np
 
 from .. import core
 
-__all__ = ["Flight", "FLIGHTS", "gimbal_dive", "barrel_roll", "flythrough", "orbit"]
+__all__ = ["Flight", "FLIGHTS", "RIGS", "SAMPLES", "gimbal_dive", "barrel_roll", "flythrough", "orbit",
+           "shoulder_swing", "camera_crane"]
 
 
 class Flight:
@@ -94,3 +95,50 @@ def orbit():
 
 # name -> builder; the first is the default sample.
 FLIGHTS = {"gimbal_dive": gimbal_dive, "barrel_roll": barrel_roll, "flythrough": flythrough, "orbit": orbit}
+
+
+def shoulder_swing():
+    """A character's shoulder swings about 170° through an awkward axis, keyed in quaternion mode.
+
+    The upper arm's local rotation (pose bone ``UpperArm``, Blender's default quaternion mode)
+    at five key poses 20 frames apart: up and forward about a tilted axis, across the body,
+    back. Between keys 150–170° apart Blender's four W/X/Y/Z curves cut across the sphere:
+    |q| dips to 0.80 and the arm races through the middle of each swing; SLERP and
+    SQUAD keep the turn even.
+    """
+    frames = [1, 21, 41, 61, 81]
+    axis = np.array([0.35, 0.8, -0.48])
+    across = np.array([-0.6, 0.3, 0.75])
+    q = np.array([[1.0, 0.0, 0.0, 0.0],
+                  *core.from_axis_angle(axis / np.linalg.norm(axis), np.radians([170.0])),
+                  *core.multiply(core.from_axis_angle(axis / np.linalg.norm(axis), np.radians([170.0])),
+                                 core.from_axis_angle(across / np.linalg.norm(across), np.radians([-150.0]))),
+                  *core.from_axis_angle(across / np.linalg.norm(across), np.radians([60.0])),
+                  [1.0, 0.0, 0.0, 0.0]])
+    f = Flight("shoulder_swing", frames, np.zeros((5, 3)), q, "XYZ", shoulder_swing.__doc__.splitlines()[0],
+               key_mode="QUATERNION")
+    f.bone = "UpperArm"
+    return f
+
+
+def camera_crane():
+    """A camera on a crane arm: the arm bone swings and booms, keyed in quaternion mode.
+
+    The camera is parented to the tail of the rig's ``Arm`` bone (parent type Bone); only
+    the arm's rotation is keyed, so Capture and Bake on the camera write that bone and the
+    camera's world rotation follows SLERP or SQUAD.
+    """
+    frames = [1, 25, 49, 73, 97]
+    swing = np.radians([0.0, 70.0, 150.0, 220.0, 260.0])
+    boom = np.radians([0.0, 25.0, -10.0, 35.0, 5.0])
+    q = core.multiply(core.from_axis_angle([0.0, 0.0, 1.0], swing), core.from_axis_angle([1.0, 0.0, 0.0], boom))
+    f = Flight("camera_crane", frames, np.zeros((5, 3)), q, "XYZ", camera_crane.__doc__.splitlines()[0],
+               key_mode="QUATERNION")
+    f.bone = "Arm"
+    return f
+
+
+# Samples with a rig: a bone's key poses (Flight.bone names it), in the same listing.
+RIGS = {"shoulder_swing": shoulder_swing, "camera_crane": camera_crane}
+# Every sample by name: camera flights first (the demo's), then the rigs.
+SAMPLES = {**FLIGHTS, **RIGS}

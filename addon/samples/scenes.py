@@ -11,7 +11,8 @@ from ..blender.animation.keyframes import key_property
 from ..blender.animation.target import Target
 from ..blender.compare.native import euler_keys
 from ..blender.poses.capture import capture
-from .flights import FLIGHTS
+from .flights import RIGS, SAMPLES
+from .rigs import build_rig
 
 __all__ = ["build_sample", "build_environment"]
 
@@ -81,14 +82,16 @@ def build_environment(scene, subject=False):
 def build_sample(name, scene=None):
     """Build sample ``name`` into ``scene`` (a new scene named after it by default).
 
-    Returns ``(scene, camera)``; the camera is keyed at the flight's key poses in its
+    Returns ``(scene, camera)`` (a rig sample: the object it flies, see :func:`.rigs.build_rig`); the camera is keyed at the flight's key poses in its
     key mode (Euler XYZ for most) with Blender's own keying, and its key poses captured.
     """
-    if name not in FLIGHTS:
-        raise ValueError(f"unknown sample {name!r}: use one of {', '.join(FLIGHTS)}")
-    flight = FLIGHTS[name]()
+    if name not in SAMPLES:
+        raise ValueError(f"unknown sample {name!r}: use one of {', '.join(SAMPLES)}")
+    flight = SAMPLES[name]()
     if scene is None:
         scene = bpy.data.scenes.new(name)
+    if name in RIGS:
+        return scene, _build_rig_sample(name, flight, scene)
     build_environment(scene, subject=(name == "orbit"))
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     cam.data.lens = 28
@@ -117,3 +120,21 @@ def build_sample(name, scene=None):
     scene.render.fps = 24
     scene["qflight_sample"] = name
     return scene, cam
+
+
+def _build_rig_sample(name, flight, scene):
+    """A rig sample (:data:`.flights.RIGS`) with the environment, built in its scene shown in the window."""
+    build_environment(scene)
+    window = bpy.context.window
+    shown = window.scene if window is not None else None
+    if window is not None and shown != scene:
+        window.scene = scene
+    try:
+        flown = build_rig(flight, scene, _box)
+    finally:
+        if window is not None and shown != scene:
+            window.scene = shown
+    scene.frame_start, scene.frame_end = int(flight.frames[0]), int(flight.frames[-1])
+    scene.render.fps = 24
+    scene["qflight_sample"] = name
+    return flown

@@ -2,7 +2,7 @@
 
 import bpy
 
-from ...samples.flights import FLIGHTS
+from ...samples.flights import SAMPLES
 
 __all__ = ["QFLIGHT_OT_add_sample", "QFLIGHT_MT_add_sample", "menu_func"]
 
@@ -14,16 +14,17 @@ class QFLIGHT_OT_add_sample(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     sample: bpy.props.EnumProperty(
-        name="Sample", description="Which sample flight to build", items=[(k, k.replace("_", " ").title(), fn().description) for k, fn in FLIGHTS.items()])
+        name="Sample", description="Which sample flight to build", items=[(k, k.replace("_", " ").title(), fn().description) for k, fn in SAMPLES.items()])
 
     def execute(self, context):
+        from ...samples.rigs import sample_key_count
         from ...samples.scenes import build_sample
         scene, cam = build_sample(self.sample)
         if context.window is not None:
             context.window.scene = scene
         scene.view_layers[0].objects.active = cam
         self.report({"INFO"}, f"Built the {self.sample} sample in scene '{scene.name}' "
-                              f"({len(cam.qflight.keys)} key poses)")
+                              f"({sample_key_count(cam)} key poses)")
         return {"FINISHED"}
 
 
@@ -33,7 +34,7 @@ class QFLIGHT_MT_add_sample(bpy.types.Menu):
     bl_label = "Quaternion Flight Sample"
 
     def draw(self, context):
-        for key in FLIGHTS:
+        for key in SAMPLES:
             self.layout.operator("qflight.add_sample", text=key.replace("_", " ").title()).sample = key
 
 

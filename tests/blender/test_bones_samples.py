@@ -1,0 +1,95 @@
+"""The rig samples (a character's shoulder, a camera crane) and the CLI's ``--bone``.
+
+Oracle: the depsgraph's pose matrices and world matrices (mathutils), the test's own numpy
+SQUAD (bone_rig.py) through the key poses the depsgraph gave before the bake."""
+
+import bpy
+import numpy as np
+import pytest
+
+from addon.samples.scenes import build_sample
+from bone_rig import angle_deg, oracle, pose_matrices, quats_of, set_frame
+from conftest import run_cli
+from flight_scene import run
+
+
+def bone_curves_norm(rig, bone, times):
+    """|q| of Blender's own four W/X/Y/Z curves of ``bone`` at ``times`` (before it normalizes)."""
+    from addon.blender.animation.actions import object_fcurves
+    path = f'pose.bones["{bone}"].rotation_quaternion'
+    fcs = {fc.array_index: fc for fc in object_fcurves(rig) if fc.data_path == path}
+    return np.linalg.norm([[fcs[i].evaluate(t) for i in range(4)] for t in times], axis=1)
+
+
+def test_shoulder_swing_dips_in_blender_and_follows_squad_baked(registered):
+    scene, rig = build_sample("shoulder_swing", bpy.context.scene)
+    pb = rig.pose.bones["UpperArm"]
+    frames = np.array([k.frame for k in pb.qflight.keys])
+    assert len(frames) == 5 and pb.rotation_mode == "QUATERNION"
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 8)
+    assert bone_curves_norm(rig, "UpperArm", t).min() < 0.81         # Blender's curves cut across: a dip
+    keys = quats_of(pose_matrices(rig, ["UpperArm"], frames)["UpperArm"][0])
+    steps = angle_deg(keys[1:], keys[:-1])
+    assert steps.max() == pytest.approx(170.0, abs=0.5)
+    native = quats_of(pose_matrices(rig, ["UpperArm"], t)["UpperArm"][0])
+    assert angle_deg(native, oracle(keys, frames, t)).max() > 5        # Blender's own turn is visibly off
+    others = pose_matrices(rig, ["Torso", "Forearm"], np.arange(-1, 84))
+    assert run("bake", rig, bones=[{"name": "UpperArm"}], tolerance_deg=0.0) == {"FINISHED"}
+    baked = quats_of(pose_matrices(rig, ["UpperArm"], t)["UpperArm"][0])
+    assert angle_deg(baked, oracle(keys, frames, t)).max() < 0.01
+    after = pose_matrices(rig, ["Torso", "Forearm"], np.arange(-1, 84))
+    for b in others:
+        assert np.abs(after[b][0] - others[b][0]).max() < 1e-6
+
+
+def world_quats(obj, times):
+    out = []
+    for x in times:
+        set_frame(x)
+        out.append(np.array(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world))
+    return quats_of(out)
+
+
+def test_camera_crane_bakes_the_arm_from_the_camera(registered):
+    scene, cam = build_sample("camera_crane", bpy.context.scene)
+    rig = cam.parent
+    assert cam.type == "CAMERA" and scene.camera == cam and cam.parent_type == "BONE"
+    frames = np.array([k.frame for k in rig.pose.bones["Arm"].qflight.keys])
+    assert len(frames) == 5
+    keys = world_quats(cam, frames)
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 8)
+    assert run("bake", cam, tolerance_deg=0.0) == {"FINISHED"}
+    assert rig.pose.bones["Arm"].qflight.is_baked
+    assert angle_deg(world_quats(cam, t), oracle(keys, frames, t)).max() < 0.01
+
+
+def test_samples_list_and_the_cli_bone_options(tmp_path):
+    user = tmp_path / "user"
+    listed = run_cli(["samples", "list"], user)
+    names = [line.split()[0] for line in listed.stdout.splitlines()]
+    assert names[-2:] == ["shoulder_swing", "camera_crane"]
+    arm = tmp_path / "arm.blend"
+    assert run_cli(["samples", "build", "shoulder_swing", "--output", str(arm)], user).returncode == 0
+    before = arm.read_bytes()
+
+    def refused(args, line):
+        r = run_cli(["bake", "--blend", str(arm), *args], user)
+        last = r.stderr.strip().splitlines()[-1]
+        assert r.returncode == 1 and last == f"qflight bake: error: {line}" and len(line) <= 200, r.stderr
+        assert arm.read_bytes() == before
+    refused(["--object", "Rig"], "--object 'Rig': is an armature; bake its bones with --bone NAME (animated: UpperArm)")
+    refused(["--object", "Rig", "--bone", "Elbow"],
+            "--bone 'Elbow': 'Rig' has no such bone (bones: Torso, UpperArm, Forearm)")
+    refused(["--object", "Camera", "--bone", "UpperArm"], "--bone 'UpperArm': 'Camera' is a camera, not an "
+            "armature; --bone names a bone of --object ARMATURE")
+    out = tmp_path / "baked.blend"
+    r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm",
+                 "--tolerance", "0", "--save", str(out)], user)
+    assert r.returncode == 1 and "'Rig:Forearm' has no rotation or location keys to capture" in r.stderr
+    r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--save", str(out)], user)
+    assert r.returncode == 0, r.stderr
+    assert "baked 'Rig' bone 'UpperArm'" in r.stderr
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    rig = bpy.data.objects["Rig"]
+    assert rig.animation_data.action.name == "Rig Flight"
+    assert rig.pose.bones["UpperArm"].rotation_mode == "QUATERNION"
