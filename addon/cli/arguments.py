@@ -125,6 +125,7 @@ def parser():
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
+    c.add_argument("--bone", action="append", metavar="NAME", help="the bone of --object ARMATURE to compare (one)")
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
     c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
     c.add_argument("--metrics", type=_path("--metrics"), metavar="FILE.json|DIR",
@@ -174,6 +175,8 @@ def check_command_line(args):
             raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(SAMPLES)}")
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
+    if len(getattr(args, "bone", None) or ()) > 1:
+        raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
     if args.command == "render":
         farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None
         one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels),

@@ -19,7 +19,7 @@ from ..samples.flights import SAMPLES
 from .bones import bones_of, flown
 from .errors import CliError
 from .render import cmd_render
-from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
+from .session import checked, object_of, op, open_blend, output, save_blend, say
 
 __all__ = ["run", "write_report"]
 
@@ -70,12 +70,19 @@ def cmd_bake(args, folders):
 def cmd_compare(args, folders):
     save = output(args.save, "--save")
     metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
-    obj = flight_object(args)
-    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
-    _print_verdicts(obj)
+    open_blend(args)
+    obj = object_of(args)
+    bones = bones_of(obj, args.bone, "compare")
+    named = {"bones": [{"name": bones[0]}]} if bones else {}
+    settings = obj.pose.bones[bones[0]].qflight if bones else flown(obj)[0]
+    if not settings.keys:
+        op("capture_keys", obj, **named)
+    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter, **named)
+    for m in json.loads(settings.comparison)["twins"].values():
+        print(m["verdict"])
     if metrics:
         folders.make_parent(metrics[0])
-        op("export_metrics", obj, filepath=metrics[0])
+        op("export_metrics", obj, filepath=metrics[0], **named)
     if save:
         save_blend(save, folders)
 

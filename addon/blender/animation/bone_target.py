@@ -13,8 +13,9 @@ import numpy as np
 
 from .actions import action_fcurves, slot_identifier
 from .target import Target
+from .twin_marks import TWIN_BONE
 
-__all__ = ["BoneTarget", "bone_path_prefix", "bone_selected", "selected_bones", "animated_bones"]
+__all__ = ["BoneTarget", "bone_path_prefix", "bone_selected", "selected_bones", "animated_bones", "twin_target"]
 
 
 def bone_path_prefix(name):
@@ -118,3 +119,10 @@ class BoneTarget(Target):
         pb = self.owner
         world = np.array(self.id.matrix_world) @ np.array(pb.matrix)
         return world @ np.linalg.inv(np.array(pb.matrix_basis))
+
+
+def twin_target(obj):
+    """The target a comparison twin (or any object) stands for: the compared bone of a twin armature,
+    else the object."""
+    bone = obj.get(TWIN_BONE)
+    return BoneTarget(obj, bone) if bone else Target(obj)

@@ -10,17 +10,25 @@ from contextlib import contextmanager
 
 import bpy
 
-__all__ = ["COLLECTION", "TWIN_ACTION", "mark_twin", "is_twin", "twin_kind", "source_name", "source_of",
-           "twins_in", "remove_comparison", "render_only"]
+__all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "is_twin", "twin_kind", "source_name",
+           "source_of", "twins_in", "remove_comparison", "render_only"]
 
 COLLECTION = "Flight Comparison"
 TWIN_ACTION = "qflight_twin_action"          # ID property marking actions made for twins
 _KIND, _OF = "qflight_twin", "qflight_twin_of"
+TWIN_BONE = "qflight_twin_bone"              # on a twin armature: the bone that is compared
+_PART = "qflight_twin_part_of"               # on a copy a twin armature carries: that twin's name
 
 
 def mark_twin(twin, source, kind):
-    """Mark the object ``twin`` as the ``kind`` twin of ``source`` (an object)."""
-    twin[_OF], twin[_KIND] = source.name, kind
+    """Mark the object ``twin`` as the ``kind`` twin of ``source`` (an object, or a target's name)."""
+    twin[_OF], twin[_KIND] = source if isinstance(source, str) else source.name, kind
+
+
+def mark_part(part, twin):
+    """Mark ``part`` (a copy of an object a twin armature carries) as part of ``twin``: a twin of the same
+    source (removed with it), of no kind of its own."""
+    part[_OF], part[_KIND], part[_PART] = twin[_OF], f"{twin[_KIND]} PART", twin.name
 
 
 def is_twin(idb):
@@ -60,8 +68,10 @@ def remove_comparison(source=None):
     doomed = twins_in(source)
     actions = set()
     for o in doomed:
-        ad, s = o.animation_data, o.qflight
-        actions |= {a for a in (ad.action if ad else None, s.flight_action, s.original_action) if a is not None}
+        ad = o.animation_data
+        for s in [o.qflight, *(pb.qflight for pb in (o.pose.bones if o.pose else ()))]:
+            actions |= {a for a in (s.flight_action, s.original_action) if a is not None}
+        actions |= {ad.action} if ad is not None and ad.action is not None else set()
         bpy.data.objects.remove(o)
     for a in actions:
         if a.get(TWIN_ACTION) and a.users - int(a.use_fake_user) <= 0:
@@ -77,7 +87,7 @@ def render_only(twin):
     keep = {o.name: o.hide_render for o in others}
     try:
         for o in others:
-            o.hide_render = o != twin
+            o.hide_render = o != twin and o.get(_PART) != twin.name
         yield twin
     finally:
         for o in others:

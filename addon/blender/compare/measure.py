@@ -5,7 +5,7 @@ import numpy as np
 from ... import core
 from ...core.metrics import flight_metrics, key_probe_times
 from ..animation import depsgraph
-from ..animation.target import target_of
+from ..animation.bone_target import twin_target
 
 __all__ = ["evaluate_twin", "evaluate_twins", "measure_twins"]
 
@@ -24,7 +24,7 @@ def evaluate_twin(twin, times):
 def evaluate_twins(twins, times):
     """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``."""
     out = {}
-    targets = [target_of(t) for t in twins.values()]
+    targets = [twin_target(t) for t in twins.values()]
     for kind, (q, channel, path) in zip(twins, depsgraph.evaluated_rotations(targets, times)):
         euler = channel if path == "rotation_euler" else None
         norms = np.linalg.norm(channel, axis=1) if path == "rotation_quaternion" else None

@@ -19,6 +19,7 @@ from ..stack import checks, sources
 from ..stack.original import delta_quaternion, user_action, user_rotation_mode
 from ..stack.readers import CHANGED
 from ...problems import warning
+from .bone_twins import copy_rig
 
 __all__ = ["TWINS", "twins_of", "copy_object", "set_delta", "comparison_notes"]
 
@@ -49,8 +50,11 @@ def copy_object(target, kind, label, coll):
     state: a :class:`~..animation.target.Target`.
 
     A baked target is copied as it was before its bake (original action and slot,
-    rotation mode, quaternion delta, static quaternion). The key poses are copied.
+    rotation mode, quaternion delta, static quaternion). The key poses are copied. A pose
+    bone's twin is a copy of its armature (:func:`.bone_twins.copy_rig`).
     """
+    if target.kind == "BONE":
+        return copy_rig(target, kind, label, coll)
     obj, s = target.id, target.settings
     twin = obj.copy()
     twin.name = f"{obj.name} {label}"
@@ -94,6 +98,8 @@ def copy_object(target, kind, label, coll):
 
 def set_delta(twin, delta, mode):
     """Give the twin target ``twin`` the delta rotation ``delta`` (4,) in rotation ``mode``."""
+    if not twin.has_deltas:
+        return
     if mode == "QUATERNION":
         twin.owner.delta_rotation_quaternion = tuple(delta)
     elif mode in core.ORDERS:

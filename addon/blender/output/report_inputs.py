@@ -8,6 +8,7 @@ import numpy as np
 from ... import core
 from ..animation import depsgraph
 from ..animation.curves import evaluate_channel
+from ..animation.bone_target import twin_target
 from ..animation.target import target_of
 from ..poses.key_list import key_poses
 from ..stack.original import user_curves, user_rotation_mode
@@ -31,7 +32,7 @@ def frame_speeds(twins, first, last, key_range=None):
         lo, hi = np.clip(lo, *key_range), np.clip(hi, *key_range)
     span = hi - lo
     kinds = list(twins)
-    rotations = depsgraph.evaluated_rotations([target_of(twins[k]) for k in kinds], np.concatenate([lo, hi]))
+    rotations = depsgraph.evaluated_rotations([twin_target(twins[k]) for k in kinds], np.concatenate([lo, hi]))
     out = {}
     for k, (q, _, _) in zip(kinds, rotations):
         turn = np.degrees(core.angle_between(q[:len(frames)], q[len(frames):]))

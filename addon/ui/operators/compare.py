@@ -6,13 +6,13 @@ import bpy
 from bpy_extras.io_utils import ExportHelper
 
 from ... import core, files, options
-from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import is_twin, remove_comparison, source_name, twins_in
 from ...blender.compare import build, measure, twins as twin_lib
 from ...blender.output import metrics_files
 from ...blender.poses.key_list import key_poses
 from ...operation_options import CompareOptions
-from . import file_path_options, poll_active_object, report_error, report_problems
+from . import file_path_options, operation_targets, poll_active_object, report_error, report_problems
+from ..properties import QFLIGHT_PG_bone_name
 
 __all__ = ["QFLIGHT_OT_compare", "QFLIGHT_OT_export_metrics", "QFLIGHT_OT_remove_comparison"]
 
@@ -46,12 +46,17 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
     euler_filter: bpy.props.BoolProperty(
         name="Euler Filter", default=False,
         description="Run Blender's Discontinuity (Euler) Filter on the Euler twin, as an animator might")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The bone of the active armature to compare (one)")
 
     poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
-        obj = context.active_object
-        mode = obj.qflight.original_rotation_mode if obj.qflight.is_baked else obj.rotation_mode
+        targets = operation_targets(self, context, what="the object to compare")
+        if targets is None:
+            return {"CANCELLED"}
+        s, owner = targets[0].settings, targets[0].owner
+        mode = s.original_rotation_mode if s.is_baked else owner.rotation_mode
         if mode in core.ORDERS:
             self.euler_order = mode
         return self.execute(context)
@@ -61,7 +66,13 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         if obj is None or is_twin(obj):
             self.report({"ERROR"}, "Select the flight's own object, not a comparison twin")
             return {"CANCELLED"}
-        target = Target(obj)
+        targets = operation_targets(self, context, what="the object to compare")
+        if targets is None:
+            return {"CANCELLED"}
+        if len(targets) != 1:
+            self.report({"ERROR"}, f"Compare works on one bone at a time, not {len(targets)}: name one")
+            return {"CANCELLED"}
+        target = targets[0]
         try:
             request = CompareOptions(self.euler_order, target.settings.location_interpolation,
                                      self.subframes, self.margin_deg, self.euler_filter)
@@ -110,28 +121,42 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
         description="The .json file to write (NAME.csv and NAME_*.png go beside it), or a folder for metrics.*")
     filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"}, maxlen=255)
     plots: bpy.props.BoolProperty(name="Plots", default=True, description="Also write the PNG plots")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The compared bone of the active armature (one)")
 
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        if obj is None or not obj.qflight.comparison:
+        if obj is None:
+            cls.poll_message_set("Run Compare on the active object first")
+            return False
+        if obj.type == "ARMATURE" or obj.parent_type == "BONE":
+            return True                          # execute finds the bone's comparison
+        if not obj.qflight.comparison:
             cls.poll_message_set("Run Compare on the active object first")
             return False
         return True
 
     def execute(self, context):
-        obj = context.active_object
+        targets = operation_targets(self, context, what="the compared object")
+        if targets is None:
+            return {"CANCELLED"}
+        target = targets[0]
+        if not target.settings.comparison:
+            self.report({"ERROR"}, f"'{target.name}' has no comparison: run Compare first")
+            return {"CANCELLED"}
+        settings = target.settings
         try:
             path = files.blend_relative(self.filepath, bpy.data.filepath, "File Path")
             files.metrics_outputs(path, "File Path", self.plots)
         except ValueError as exc:
             return report_error(self, exc)
-        stored = json.loads(obj.qflight.comparison)
-        twins = twin_lib.twins_of(obj.name)
+        stored = json.loads(settings.comparison)
+        twins = twin_lib.twins_of(target.name)
         if set(twins) != set(stored["twins"]):
             self.report({"ERROR"}, "The comparison twins are gone: run Compare again")
             return {"CANCELLED"}
-        request = CompareOptions(stored["euler_order"], obj.qflight.location_interpolation,
+        request = CompareOptions(stored["euler_order"], settings.location_interpolation,
                                  stored["samples_per_frame"], stored["gimbal_margin_deg"])
         metrics, times, evaluated = measure.measure_twins(twins, stored["key_frames"], request)
         doc = metrics_files.remeasured_document(stored, metrics)
@@ -139,6 +164,6 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
             paths = metrics_files.write_metrics(doc, evaluated, times, path, self.plots)
         except (ValueError, OSError) as exc:
             return report_error(self, exc)
-        obj.qflight.comparison = json.dumps(doc)          # the panel shows what the files say
+        settings.comparison = json.dumps(doc)             # the panel shows what the files say
         self.report({"INFO"}, "Wrote " + ", ".join(paths))
         return {"FINISHED"}

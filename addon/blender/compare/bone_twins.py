@@ -1,0 +1,109 @@
+"""Twins of a pose bone: copies of the armature object, with the objects it carries and deforms.
+
+A bone's twin is ``Object.copy()`` of the armature (the same armature data and rest pose,
+the pose's constraints, NLA and drivers), with its own copy of the user's action: every
+other bone animates as in the user's action; only the compared bone's rotation
+interpolation differs. The objects the armature carries (children, parent type Bone or
+Object) and the meshes it deforms (an Armature modifier) are copied too and follow the
+twin, so the clip and the figures show the twin's rig as the user's. The twin armature
+carries :data:`..animation.twin_marks.TWIN_BONE` (the compared bone), the copies
+:func:`..animation.twin_marks.mark_part`.
+"""
+
+import bpy
+
+from ... import core
+from ..animation.actions import assign_action
+from ..animation.bone_target import BoneTarget
+from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, mark_part, mark_twin
+from ..stack import checks, sources
+from ..stack.original import user_action, user_rotation_mode
+from ..stack.readers import CHANGED
+
+__all__ = ["copy_rig", "carried_objects"]
+
+
+def carried_objects(rig):
+    """Objects ``rig`` carries (its children) or deforms (an Armature modifier on it), not twins."""
+    out = [o for o in bpy.data.objects if o.parent == rig and not o.get("qflight_twin")]
+    out += [o for o in bpy.data.objects if o not in out and o.parent != rig and not o.get("qflight_twin")
+            and any(m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ()))]
+    return out
+
+
+def _own_action(action, name):
+    own = action.copy() if action is not None else bpy.data.actions.new(name)
+    own.name, own.use_fake_user = name, False
+    own[TWIN_ACTION] = True
+    return own
+
+
+def _copy_parts(rig, twin, coll):
+    for obj in carried_objects(rig):
+        part = obj.copy()
+        part.name = f"{obj.name} {twin.name}"
+        coll.objects.link(part)
+        mark_part(part, twin)
+        part.hide_render = True
+        if obj.parent == rig:
+            part.parent = twin
+            part.matrix_parent_inverse = obj.matrix_parent_inverse.copy()
+        for m in getattr(part, "modifiers", ()):
+            if m.type == "ARMATURE" and m.object == rig:
+                m.object = twin
+
+
+def _fresh_settings(twin, target):
+    """Every bone of the twin unbaked, without key poses, but the compared bone's (the source's)."""
+    s = target.settings
+    for pb in twin.pose.bones:
+        ts = pb.qflight
+        ts.is_baked, ts.flight_action, ts.original_action, ts.original_slot = False, None, None, ""
+        ts.comparison, ts.flight_fingerprint = "", ""
+        ts.keys.clear()
+    pb = twin.pose.bones[target.bone_name]
+    for pose in s.keys:
+        p = pb.qflight.keys.add()
+        p.frame, p.location, p.rotation, p.turn_deg = pose.frame, pose.location, pose.rotation, pose.turn_deg
+
+
+def copy_rig(target, kind, label, coll):
+    """A twin of the bone ``target``: a copy of its armature named ``"<armature>:<bone> <label>"`` in
+    ``coll``, in the user's original state, with copies of what the armature carries; a
+    :class:`BoneTarget`."""
+    rig, s = target.id, target.settings
+    twin = rig.copy()
+    twin.name = f"{target.name} {label}"
+    coll.objects.link(twin)
+    mark_twin(twin, target.name, kind)
+    twin[TWIN_BONE] = target.bone_name
+    twin.hide_render = True
+    ad = twin.animation_data or twin.animation_data_create()
+    copied = ad.action
+    source, slot = user_action(target)
+    own = _own_action(source, f"{twin.name} Action")
+    assign_action(twin, own, slot)
+    if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
+        bpy.data.actions.remove(copied)
+    tt = BoneTarget(twin, target.bone_name)
+    rotation = tuple(tt.path(p) for p in (*sources.ROTATION_PATHS, "rotation_mode"))
+    for d in [d for d in ad.drivers if d.data_path in rotation]:
+        ad.drivers.remove(d)
+    changed = tuple(tt.path(c) for c in CHANGED)
+    for d in ad.drivers:                          # copied drivers read the user's bone, not the twin's
+        for t in (v.targets[0] for v in d.driver.variables if v.type == "SINGLE_PROP"):
+            if t.id == twin and t.data_path.startswith(changed):
+                t.id = rig
+    ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
+    mode = user_rotation_mode(target)
+    if mode in core.ORDERS:
+        for con in tt.owner.constraints:
+            attr = checks.BORROWED_ORDER.get(con.type)
+            if attr and getattr(con, attr) == "AUTO":
+                setattr(con, attr, mode)
+    if s.is_baked:
+        tt.set_rotation_mode(s.original_rotation_mode or tt.rotation_mode)
+        tt.owner.rotation_quaternion = tuple(s.original_rotation_quaternion)
+    _fresh_settings(twin, target)
+    _copy_parts(rig, twin, coll)
+    return tt

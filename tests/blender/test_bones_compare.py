@@ -1,0 +1,90 @@
+"""Compare a pose bone: twins are copies of the armature (with what it carries) that differ only in
+the bone's interpolation; the figures, the export and the CLI's ``compare --bone``.
+
+Oracle: the depsgraph's pose matrices (mathutils) and the test's own numpy SQUAD (bone_rig.py)."""
+
+import json
+
+import bpy
+import numpy as np
+import pytest
+
+from addon.blender.animation.twin_marks import COLLECTION
+from addon.samples.scenes import build_sample
+from bone_rig import KEY_FRAMES, PARENT_POSES, angle_deg, key_bone, oracle, pose_matrices, quats_of, rig
+from conftest import run_cli
+from flight_scene import run
+
+KINDS = ("Euler", "Quaternion", "SLERP", "SQUAD")
+
+
+@pytest.fixture
+def compared(registered):
+    obj = rig()
+    key_bone(obj, "Lower")
+    key_bone(obj, "Upper", poses=PARENT_POSES, mode="XYZ")
+    key_bone(obj, "Other", poses=PARENT_POSES[::-1])
+    child = bpy.data.objects.new("Lamp", None)
+    bpy.context.scene.collection.objects.link(child)
+    child.parent, child.parent_type, child.parent_bone = obj, "BONE", "Lower"
+    names = [{"name": "Lower"}]
+    assert run("capture_keys", obj, bones=names) == {"FINISHED"}
+    assert run("compare", obj, bones=names) == {"FINISHED"}
+    return obj
+
+
+def test_bone_twins_are_rig_copies_equal_at_the_keys(compared):
+    obj = compared
+    coll = bpy.data.collections[COLLECTION]
+    twins = {k: coll.objects[f"Rig:Lower {k}"] for k in KINDS}
+    assert {o.name for o in coll.objects} == {o.name for o in twins.values()} | {f"Lamp Rig:Lower {k}" for k in KINDS}
+    source = pose_matrices(obj, ["Root", "Upper", "Lower", "Other"], KEY_FRAMES)
+    frames = np.arange(1, 50)
+    others = pose_matrices(obj, ["Root", "Upper", "Other"], frames)
+    keys = quats_of(source["Lower"][0])
+    t = np.arange(1, 49.001, 0.25)
+    for kind, twin in twins.items():
+        assert twin.hide_render and twin.type == "ARMATURE"
+        at_keys = pose_matrices(twin, ["Lower"], KEY_FRAMES)["Lower"]
+        assert np.abs(at_keys[2] - source["Lower"][2]).max() < 1e-4, kind          # world pose at the keys
+        got = pose_matrices(twin, ["Root", "Upper", "Other"], frames)
+        for b in got:                                                             # every other bone as the user's
+            assert np.abs(got[b][0] - others[b][0]).max() < 1e-6, (kind, b)
+        lamp = bpy.data.objects[f"Lamp Rig:Lower {kind}"]
+        assert lamp.parent == twin and lamp.parent_bone == "Lower"
+    squad = quats_of(pose_matrices(twins["SQUAD"], ["Lower"], t)["Lower"][0])
+    assert angle_deg(squad, oracle(keys, np.array(KEY_FRAMES), t)).max() < 0.01
+    doc = json.loads(obj.pose.bones["Lower"].qflight.comparison)
+    assert list(doc["twins"]) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]
+    assert doc["twins"]["SQUAD"]["verdict"].startswith("SQUAD:")
+    assert run("remove_comparison", obj) == {"FINISHED"}
+    assert COLLECTION not in bpy.data.collections
+    assert not [a for a in bpy.data.actions if a.get("qflight_twin_action")]
+
+
+def test_export_metrics_of_a_bone(compared, tmp_path):
+    path = tmp_path / "m" / "bone.json"
+    assert run("export_metrics", compared, bones=[{"name": "Lower"}], filepath=str(path)) == {"FINISHED"}
+    doc = json.loads(path.read_text())
+    assert set(doc["twins"]) == {"EULER", "QUATERNION", "SLERP", "SQUAD"}
+    assert (tmp_path / "m" / "bone_speed.png").exists()
+
+
+def test_cli_compare_takes_exactly_one_bone(tmp_path):
+    user = tmp_path / "user"
+    arm = tmp_path / "arm.blend"
+    assert run_cli(["samples", "build", "shoulder_swing", "--output", str(arm)], user).returncode == 0
+    r = run_cli(["compare", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm"], user)
+    assert r.returncode == 2 and r.stderr.strip() == \
+        "qflight compare: error: --bone is given 2 times: compare works on one bone; give --bone once"
+    r = run_cli(["compare", "--blend", str(arm), "--object", "Rig"], user)
+    assert r.returncode == 1 and r.stderr.strip().splitlines()[-1] == "qflight compare: error: --object 'Rig': " \
+        "is an armature; compare its bones with --bone NAME (animated: UpperArm)"
+    out = tmp_path / "cmp.blend"
+    r = run_cli(["compare", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm",
+                 "--metrics", str(tmp_path / "metrics.json"), "--save", str(out)], user)
+    assert r.returncode == 0, r.stderr
+    verdicts = r.stdout.strip().splitlines()[-4:]
+    assert [v.split(":")[0] for v in verdicts] == ["Euler", "Quaternion", "SLERP", "SQUAD"]
+    assert "|q| shrinks to 0.80" in verdicts[1]
+    assert json.loads((tmp_path / "metrics.json").read_text())["twins"]["SQUAD"]
