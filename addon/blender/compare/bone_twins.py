@@ -15,7 +15,7 @@ import bpy
 from ... import core
 from ..animation.actions import assign_action
 from ..animation.bone_target import BoneTarget
-from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, mark_part, mark_twin
+from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, is_twin, mark_part, mark_twin
 from ..stack import checks, sources
 from ..stack.original import user_action, user_rotation_mode
 from ..stack.readers import CHANGED
@@ -25,8 +25,8 @@ __all__ = ["copy_rig", "carried_objects"]
 
 def carried_objects(rig):
     """Objects ``rig`` carries (its children) or deforms (an Armature modifier on it), not twins."""
-    out = [o for o in bpy.data.objects if o.parent == rig and not o.get("qflight_twin")]
-    out += [o for o in bpy.data.objects if o not in out and o.parent != rig and not o.get("qflight_twin")
+    out = [o for o in bpy.data.objects if o.parent == rig and not is_twin(o)]
+    out += [o for o in bpy.data.objects if o not in out and o.parent != rig and not is_twin(o)
             and any(m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ()))]
     return out
 
