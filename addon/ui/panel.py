@@ -8,7 +8,9 @@ import textwrap
 
 import bpy
 
+from ..blender.animation.bone_target import BoneTarget
 from ..blender.animation.twin_marks import source_name
+from ..blender.stack.carrier import carried_target
 from . import panel_state
 
 WRAP = 40          # characters per line of a sentence in the sidebar (it cuts longer labels short)
@@ -40,10 +42,6 @@ def _refusal(layout, obj):
         else:
             layout.label(text=f"'{obj.name}' is a library override", icon="LIBRARY_DATA_OVERRIDE")
         layout.label(text="Make it local to fly it")
-        return True
-    if obj.type == "ARMATURE":
-        layout.label(text="Armature bones are not supported", icon="ERROR")
-        layout.label(text="Quaternion Flight flies a whole object: select the camera")
         return True
     source = source_name(obj)
     if source:
@@ -165,13 +163,56 @@ def _draw_comparison(layout, obj, stack):
         sentence(box, line, icon="ERROR")
 
 
+def _bone_of(layout, obj):
+    """The bone the tab flies for ``obj`` (an armature's active bone in Pose Mode, or the bone that
+    turns an object carried by a bone), None for the object itself; False after drawing why not."""
+    if obj.type == "ARMATURE":
+        active = obj.data.bones.active
+        if obj.mode != "POSE" or active is None or obj.pose.bones.get(active.name) is None:
+            layout.label(text=f"'{obj.name}' is an armature", icon="ARMATURE_DATA")
+            sentence(layout, "Enter Pose Mode and click a bone to fly it (its key poses, bake, compare)")
+            return False
+        return BoneTarget(obj, active.name)
+    try:
+        return carried_target(obj)
+    except ValueError as exc:
+        box = layout.box()
+        box.alert = True
+        sentence(box, str(exc), icon="ERROR")
+        return False
+
+
+def _draw_bone(layout, obj, target):
+    pb = target.owner
+    if obj.type == "ARMATURE":
+        layout.label(text=f"Bone '{target.bone_name}' of '{obj.name}'", icon="BONE_DATA")
+    else:
+        layout.label(text=f"'{obj.name}' rides bone '{target.bone_name}'", icon="BONE_DATA")
+        sentence(layout, f"Its world rotation is baked into that bone of '{target.id.name}'")
+    stack = panel_state.stack_view(obj, target)
+    _draw_keys(layout, pb)
+    _draw_stack(layout, stack)
+    _draw_bake(layout, pb, stack)
+    if obj.type == "ARMATURE":
+        row = layout.row(align=True)
+        row.operator("qflight.capture_keys", text="Capture Selected Bones", icon="IMPORT").selected_bones = True
+        row.operator("qflight.bake", text="Bake Selected Bones", icon="RENDER_ANIMATION").selected_bones = True
+    _draw_comparison(layout, pb, stack)
+
+
 def draw_flight(layout, context):
-    """Draw the Flight tab for ``context.active_object`` into ``layout``."""
+    """Draw the Flight tab for ``context.active_object`` (or its active pose bone) into ``layout``."""
     obj = context.active_object
     if obj is None:
         layout.label(text="Select the camera (or object) to fly", icon="INFO")
         return
     if _refusal(layout, obj):
+        return
+    bone = _bone_of(layout, obj)
+    if bone is False:
+        return
+    if bone is not None:
+        _draw_bone(layout, obj, bone)
         return
     if obj.type != "CAMERA":
         kind = obj.type.lower().replace("_", " ")

@@ -103,8 +103,29 @@ def _fingerprint(obj):
             s.is_baked, _pointer(s.original_action), s.original_rotation_mode, poses.tobytes())
 
 
-def _stack_of(obj):
-    target = Target(obj)
+def _bone_fingerprint(target):
+    """The fingerprint of a pose bone target: the armature's animation and the bone's own state."""
+    rig, pb = target.id, target.owner
+    s = pb.qflight
+    n = len(s.keys)
+    poses = np.empty(8 * n, dtype=np.float32)
+    if n:
+        frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
+        s.keys.foreach_get("frame", frames)
+        s.keys.foreach_get("location", loc)
+        s.keys.foreach_get("rotation", rot)
+        poses = np.concatenate([frames, loc, rot])
+    ad = rig.animation_data
+    anim = () if ad is None else (
+        _pointer(ad.action), ad.use_tweak_mode, ad.action_blend_type, ad.action_influence, len(ad.drivers),
+        tuple((t.mute, t.is_solo, len(t.strips)) for t in ad.nla_tracks))
+    return (anim, target.bone_name, pb.rotation_mode, tuple(pb.location), _pointer(rig.library),
+            _pointer(rig.override_library), tuple((c.type, c.mute, c.influence) for c in pb.constraints),
+            s.is_baked, _pointer(s.original_action), s.original_rotation_mode, poses.tobytes())
+
+
+def _stack_of(obj, target=None):
+    target = target or Target(obj)
     gimbal = near_gimbal_lock(target)
     try:
         _, locs, _, notes = key_poses(target)
@@ -114,12 +135,15 @@ def _stack_of(obj):
     return StackView(gimbal, plan.refusal, list(notes) + list(plan.warnings))
 
 
-def stack_view(obj):
-    """The :class:`StackView` of ``obj``, read again only when its fingerprint changes."""
-    key, fp = obj.as_pointer(), _fingerprint(obj)
+def stack_view(obj, target=None):
+    """The :class:`StackView` of ``obj`` (or of the pose bone ``target``), read again only when its
+    fingerprint changes."""
+    bone = target is not None and target.kind == "BONE"
+    key = (target.owner if bone else obj).as_pointer()
+    fp = _bone_fingerprint(target) if bone else _fingerprint(obj)
     hit = _stacks.get(key)
     if hit is None or hit[0] != fp:
-        hit = _stacks[key] = (fp, _stack_of(obj))
+        hit = _stacks[key] = (fp, _stack_of(obj, target))
     return hit[1]
 
 

@@ -194,12 +194,12 @@ def test_linked_object_is_refused_with_the_reason(registered, tmp_path):
     assert not tab.operators()
 
 
-def test_armature_says_bones_are_not_supported(registered):
+def test_armature_in_object_mode_points_to_pose_mode(registered):
     rig = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
     bpy.context.scene.collection.objects.link(rig)
     tab = draw(rig)
-    assert tab.labels() == ["Armature bones are not supported",
-                            "Quaternion Flight flies a whole object: select the camera"]
+    assert text(tab.items) == "'Rig' is an armature Enter Pose Mode and click a bone to fly it (its key " \
+                              "poses, bake, compare)"
     assert not tab.operators() and not tab.props()
 
 
