@@ -95,7 +95,7 @@ RANGES = [
     (["render", "--prepare", "{d}/f.blend", "--keep-panels"], "render",
      "--keep-panels is for a one-shot render and cannot go with --prepare"),
     (["samples", "build"], "samples", "samples build needs a sample NAME; accepted: gimbal_dive, barrel_roll, "
-     "flythrough, orbit"),
+     "flythrough, orbit, shoulder_swing, camera_crane"),
     (["samples", "list", "orbit"], "samples", "samples list takes no NAME and no --output (use samples build NAME "
      "--output F.blend)"),
     (["bake", "--method", "LERP"], "bake", "argument --method: invalid choice: 'LERP' (choose from 'SLERP', 'SQUAD')"),
