@@ -191,3 +191,29 @@ def test_bad_bones_are_one_line_and_change_nothing(registered):
     bpy.context.scene.collection.objects.link(cam)
     with pytest.raises(RuntimeError, match="'Cam' is a camera, not an armature"):
         run("bake", cam, bones=[{"name": "Lower"}])
+
+
+def test_add_remove_and_jump_to_a_bones_key_pose(registered):
+    obj = animated_rig()
+    obj.data.bones.active = obj.data.bones["Lower"]
+    bpy.context.scene.frame_set(13)
+    assert run("add_key", obj) == {"FINISHED"}
+    keys = obj.pose.bones["Lower"].qflight.keys
+    assert len(keys) == 1 and keys[0].frame == 13 and not obj.qflight.keys
+    basis = pose_matrices(obj, ["Lower"], [13.0])["Lower"][0]
+    assert angle_deg(np.array([tuple(keys[0].rotation)]), quats_of(basis)).max() < 1e-4   # the bone's own pose
+    bpy.context.scene.frame_set(1)
+    assert run("jump_to_key", obj) == {"FINISHED"} and bpy.context.scene.frame_current == 13
+    assert run("remove_key", obj) == {"FINISHED"} and not keys
+
+
+def test_several_bones_captured_in_one_pass_equal_one_by_one(registered):
+    obj = animated_rig(tilted=True, parent=True)
+    names = ["Upper", "Lower", "Other"]
+    assert run("capture_keys", obj, bones=[{"name": n} for n in names]) == {"FINISHED"}     # one pass
+    together = {n: [(k.frame, tuple(k.rotation), tuple(k.location), k.turn_deg) for k in obj.pose.bones[n].qflight.keys]
+                for n in names}
+    for n in names:
+        assert run("capture_keys", obj, bones=[{"name": n}]) == {"FINISHED"}
+        alone = [(k.frame, tuple(k.rotation), tuple(k.location), k.turn_deg) for k in obj.pose.bones[n].qflight.keys]
+        assert alone == together[n] and len(alone) == len(KEY_FRAMES)

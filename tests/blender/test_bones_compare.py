@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from addon.blender.animation.twin_marks import COLLECTION
-from addon.samples.scenes import build_sample
 from bone_rig import KEY_FRAMES, PARENT_POSES, angle_deg, key_bone, oracle, pose_matrices, quats_of, rig
 from conftest import run_cli
 from flight_scene import run

@@ -13,7 +13,7 @@ import numpy as np
 
 from ... import core
 
-__all__ = ["evaluated_rotations", "evaluated_matrices", "evaluated_values"]
+__all__ = ["evaluated_rotations", "evaluated_matrices", "evaluated_values", "evaluated_many"]
 
 
 @contextmanager
@@ -143,4 +143,18 @@ def evaluated_values(target, times, attr, shape):
         for i in steps:
             owner = target.evaluated(bpy.context.evaluated_depsgraph_get())
             out[i] = target.world_matrix(owner) if attr == "matrix_world" else getattr(owner, attr)
+    return out
+
+
+def evaluated_many(targets, times, attr, shape):
+    """The evaluated property ``attr`` (of ``shape``) of each of ``targets`` at each time, in one pass
+    over ``times``: list of arrays (n, *shape), one per target."""
+    t = np.asarray(times, dtype=np.float64)
+    out = [np.empty((len(t), *shape)) for _ in targets]
+    with _stepping(t) as steps:
+        for i in steps:
+            dg = bpy.context.evaluated_depsgraph_get()
+            for tg, rows in zip(targets, out):
+                owner = tg.evaluated(dg)
+                rows[i] = tg.world_matrix(owner) if attr == "matrix_world" else getattr(owner, attr)
     return out

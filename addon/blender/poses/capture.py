@@ -9,6 +9,7 @@ import numpy as np
 
 from ... import core
 from ...problems import raise_refusals
+from ..animation import depsgraph
 from ..animation.actions import ROTATION_PATHS
 from ..animation.curves import evaluate_channel, rotations_to_quaternions
 from ..stack import checks, planner, sources
@@ -50,6 +51,16 @@ def capture(target, warnings=None):
     target cannot be edited or read, has no such keys, or a keyed rotation is no rotation;
     the key poses are then left unchanged.
     """
+    frames, times = _key_times(target)
+    with evaluating_original(target):
+        scaled = sources.animated(target, ("scale", "delta_scale"))
+        signs = sources.signed_columns(target, times if scaled else None)
+        locs, quats = matrix_poses(sources.evaluated_basis(target, times), signs)
+    return _store(target, frames, times, locs, quats, warnings)
+
+
+def _key_times(target):
+    """``(key frames (K,), sweep times (n,))`` of ``target``, refused as :func:`capture` says."""
     raise_refusals(planner.capture_problems(target))
     curves, mode = user_curves(target), user_rotation_mode(target)
     path, length = target.rotation_path(mode)
@@ -60,11 +71,11 @@ def capture(target, warnings=None):
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
     span = frames[-1] - frames[0]
-    times = core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
-    with evaluating_original(target):
-        scaled = sources.animated(target, ("scale", "delta_scale"))
-        signs = sources.signed_columns(target, times if scaled else None)
-        locs, quats = matrix_poses(sources.evaluated_basis(target, times), signs)
+    return frames, core.sample_grid(frames, 1) if span <= _SWEEP_SPAN else frames
+
+
+def _store(target, frames, times, locs, quats, warnings):
+    """Store the key poses at ``frames`` from the local poses ``locs`` (n, 3), ``quats`` (n, 4) at ``times``."""
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     steps = np.concatenate([[0.0], np.degrees(core.angle_between(quats[1:], quats[:-1]))])
@@ -101,14 +112,30 @@ def _put_back(target, stored):
     target.settings.active_key = active
 
 
+def _one_sweep(targets):
+    """Whether ``targets`` (several bones of one armature, none baked, no animated scale) can be read
+    in one pass over the scene's frames."""
+    return (len(targets) > 1 and all(t.kind == "BONE" and t.id == targets[0].id for t in targets)
+            and not any(t.settings.is_baked or sources.animated(t, ("scale",)) for t in targets))
+
+
 def capture_all(targets, warnings=None):
-    """:func:`capture` each of ``targets`` (several selected bones in one step); when one is refused,
-    every target's key poses are put back as they were and the refusal is raised. Returns the counts."""
+    """:func:`capture` each of ``targets`` (several selected bones in one step, read in one pass over
+    the frames where they can be); when one is refused, every target's key poses are put back as
+    they were and the refusal is raised. Returns the counts."""
     stored = [_stored(t) for t in targets]
     counts = []
     try:
-        for t in targets:
-            counts.append(capture(t, warnings))
+        if _one_sweep(targets):
+            keyed = [_key_times(t) for t in targets]              # every refusal before anything is read
+            times = np.unique(np.concatenate([k[1] for k in keyed]))
+            bases = depsgraph.evaluated_many(targets, times, "matrix_basis", (4, 4))
+            for t, (frames, own), basis in zip(targets, keyed, bases):
+                locs, quats = matrix_poses(basis[np.searchsorted(times, own)], sources.signed_columns(t))
+                counts.append(_store(t, frames, own, locs, quats, warnings))
+        else:
+            for t in targets:
+                counts.append(capture(t, warnings))
     except ValueError:
         for t, kept in zip(targets, stored):
             _put_back(t, kept)

@@ -3,10 +3,9 @@
 import bpy
 
 from ... import options
-from ...blender.animation.target import Target
 from ...blender.poses import capture, placing
 from ...blender.stack.checks import editable_problem
-from . import operation_targets, poll_active_object, report_error, report_problems, twin_refused
+from . import operation_targets, poll_active_object, report_error, report_problems
 from ..properties import QFLIGHT_PG_bone_name
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
@@ -78,14 +77,16 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
         description="Aim at the Flight tab's Aim At object with a level horizon")
     frame: bpy.props.FloatProperty(**options.KEY_FRAME.op_prop(
         name="Frame", description=f"Frame of the pose (default: the current frame); {options.KEY_FRAME.accepted}"))
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The bone of the active armature to add the pose to (one)")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        obj = context.active_object
-        if twin_refused(self, obj):
+        targets = operation_targets(self, context, what="the object to add a key pose to")
+        if targets is None:
             return {"CANCELLED"}
         frame = self.frame if self.properties.is_property_set("frame") else context.scene.frame_current
-        target = Target(obj)
+        target = targets[0]
         try:
             frame = options.KEY_FRAME.check(frame)
             if self.source == "VIEW":
@@ -97,14 +98,14 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
                 location, quat = placing.current_pose(target)
             if self.aim:
                 aim = target.settings.aim_target
-                if aim is None or aim == obj:
+                if aim is None or aim == target.id:
                     raise ValueError("set an Aim At object (other than this one) in the Flight tab first")
                 quat = placing.aimed_rotation(target, location, aim)
             replaced = placing.add_pose(target, frame, location, quat)
         except ValueError as exc:
             return report_error(self, exc)
         verb = "Replaced the key pose" if replaced else "Added a key pose"
-        self.report({"INFO"}, f"{verb} at frame {frame:g} ({len(obj.qflight.keys)} in all)")
+        self.report({"INFO"}, f"{verb} at frame {frame:g} ({len(target.settings.keys)} in all)")
         return {"FINISHED"}
 
 
@@ -115,14 +116,19 @@ class QFLIGHT_OT_remove_key(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to remove (-1: the active one)")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The bone of the active armature whose pose to remove (one)")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        problem = editable_problem(Target(context.active_object))
+        targets = operation_targets(self, context, what="the object whose key pose to remove")
+        if targets is None:
+            return {"CANCELLED"}
+        problem = editable_problem(targets[0])
         if problem:
             report_problems(self, [problem])
             return {"CANCELLED"}
-        s = context.active_object.qflight
+        s = targets[0].settings
         i = _index(self, s)
         if i is None:
             return {"CANCELLED"}
@@ -140,10 +146,15 @@ class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to go to (-1: the active one)")
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The bone of the active armature whose pose to go to (one)")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        s = context.active_object.qflight
+        targets = operation_targets(self, context, what="the object whose key pose to go to")
+        if targets is None:
+            return {"CANCELLED"}
+        s = targets[0].settings
         i = _index(self, s)
         if i is None:
             return {"CANCELLED"}
