@@ -217,3 +217,17 @@ def test_several_bones_captured_in_one_pass_equal_one_by_one(registered):
         assert run("capture_keys", obj, bones=[{"name": n}]) == {"FINISHED"}
         alone = [(k.frame, tuple(k.rotation), tuple(k.location), k.turn_deg) for k in obj.pose.bones[n].qflight.keys]
         assert alone == together[n] and len(alone) == len(KEY_FRAMES)
+
+
+def test_measure_flight_of_a_bone(registered):
+    obj = animated_rig(parent=True)
+    obj.data.bones.active = obj.data.bones["Lower"]
+    assert run("measure", obj, method="SQUAD", samples_per_frame=8) == {"FINISHED"}
+    report = obj.pose.bones["Lower"].qflight.last_report
+    assert report.startswith("SQUAD through 5 keys") and not obj.qflight.last_report
+    keys = quats_of(pose_matrices(obj, ["Lower"], KEY_FRAMES)["Lower"][0])
+    t = times()
+    q = oracle(keys, np.array(KEY_FRAMES), t)
+    peak = (angle_deg(q[1:], q[:-1]) * SUBFRAMES).max()                 # °/frame of the bone's own turn
+    shown = float(report.split("peak ")[1].split("°")[0])
+    assert shown == pytest.approx(peak, rel=0.02)

@@ -3,9 +3,9 @@
 import bpy
 
 from ... import core, options
-from ...blender.animation.target import Target
 from ...blender.compare.flight_speed import measure_flight
-from . import poll_active_object, report_error
+from . import operation_targets, poll_active_object, report_error
+from ..properties import QFLIGHT_PG_bone_name
 
 __all__ = ["QFLIGHT_OT_measure"]
 
@@ -24,24 +24,29 @@ class QFLIGHT_OT_measure(bpy.types.Operator):
         name="Samples per Frame", default=4,
         description=f"More samples show shorter spikes of angular speed; {options.MEASURE_SAMPLES.accepted}"))
 
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The bone of the active armature to measure (one)")
     poll = classmethod(poll_active_object)
 
     def invoke(self, context, event):
-        self.method = context.active_object.qflight.method
+        targets = operation_targets(self, context, what="the camera to measure")
+        if targets is None:
+            return {"CANCELLED"}
+        self.method = targets[0].settings.method
         return self.execute(context)
 
     def execute(self, context):
-        obj = context.active_object
-        if obj is None:
-            self.report({"ERROR"}, "No active object: select the camera to measure")
+        targets = operation_targets(self, context, what="the camera to measure")
+        if targets is None:
             return {"CANCELLED"}
+        target = targets[0]
         if not self.properties.is_property_set("method"):
-            self.method = obj.qflight.method
+            self.method = target.settings.method
         try:
             n = options.MEASURE_SAMPLES.check(self.samples_per_frame)
-            _, message = measure_flight(Target(obj), self.method, n)
+            _, message = measure_flight(target, self.method, n)
         except ValueError as exc:
             return report_error(self, exc)
-        obj.qflight.last_report = message
+        target.settings.last_report = message
         self.report({"INFO"}, message)
         return {"FINISHED"}
