@@ -135,6 +135,8 @@ def parser():
     c.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
     common(r)
+    r.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one; "
+                   "one-shot render only)")
     r.add_argument("--output", type=_path("--output"), default="comparison.mp4", metavar="FILE.mp4",
                    help="the clip (default comparison.mp4); never a folder")
     r.add_argument("--engine", default="BLENDER_WORKBENCH", choices=["BLENDER_WORKBENCH", "EEVEE", "CYCLES"])
@@ -158,6 +160,7 @@ def parser():
     r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel (one-shot only)")
     rp = sub.add_parser("report", help="write the HTML report folder")
     common(rp)
+    rp.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one)")
     rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
     rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
     d = sub.add_parser("demo", help="build a sample, compare, render the clip and write the report")

@@ -1,10 +1,11 @@
 """``--bone NAME`` (repeatable) beside ``--object ARMATURE``: which bones a command works on."""
 
-from ..blender.animation.bone_target import animated_bones
+from ..blender.animation.bone_target import BoneTarget, animated_bones
+from ..blender.animation.target import Target
 from ..blender.stack.carrier import carried_target
 from .errors import CliError
 
-__all__ = ["LIMIT", "names_line", "bones_of", "flown"]
+__all__ = ["LIMIT", "names_line", "bones_of", "flown", "compared_target", "named"]
 
 LIMIT = 200          # characters of a refusal line
 
@@ -56,3 +57,21 @@ def flown(obj):
     if carrier is None:
         return obj.qflight, f"'{obj.name}'"
     return carrier.settings, f"'{obj.name}' (bone '{carrier.bone_name}' of '{carrier.id.name}')"
+
+
+def compared_target(obj, names, command):
+    """The target ``command`` (compare's outputs: render, report) works on: the bone ``--bone`` names,
+    the bone that turns an object carried by a bone, or the object."""
+    bones = bones_of(obj, names, command)
+    if bones:
+        return BoneTarget(obj, bones[0])
+    try:
+        carrier = carried_target(obj)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    return carrier or Target(obj)
+
+
+def named(target, names):
+    """The operator keyword naming ``target``'s bone when ``--bone`` was given (else {})."""
+    return {"bones": [{"name": target.bone_name}]} if names and target.kind == "BONE" else {}

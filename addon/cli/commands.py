@@ -16,7 +16,7 @@ import addon
 from .. import files
 from ..blender.compare.twins import twins_of
 from ..samples.flights import SAMPLES
-from .bones import bones_of, flown
+from .bones import bones_of, compared_target, flown, named
 from .errors import CliError
 from .render import cmd_render
 from .session import checked, object_of, op, open_blend, output, save_blend, say
@@ -100,23 +100,25 @@ def check_report_outputs(folder, clip_path=None, option="--output"):
         checked(files.check_output, os.path.join(folder, os.path.basename(clip_path)), option)
 
 
-def write_report(obj, folder, clip_path=None, clip_frames=None):
-    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
+def write_report(obj, folder, clip_path=None, clip_frames=None, target=None, bones=None):
+    """Export the metrics of ``obj``'s comparison (or ``target``'s: a bone, named by ``bones`` when
+    given on the command line) into ``folder`` and write index.html there.
 
     ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
     from ..blender.output import metrics_files, report_inputs
     from ..blender.animation.target import Target
     from ..render.report_html import write_report as write_html
-    if not obj.qflight.comparison:
-        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    target = target or Target(obj)
+    if not target.settings.comparison:
+        raise CliError(f"'{target.name}' has no comparison: run `compare` first")
     folder = checked(files.check_output, folder, "--output", folder=True)
     check_report_outputs(folder, clip_path)
     base = os.path.join(folder, "metrics.json")
-    op("export_metrics", obj, filepath=base)
+    op("export_metrics", obj, filepath=base, **named(target, bones))
     with open(base) as f:
         doc = json.load(f)
     plots = [os.path.join(folder, f"metrics_{n}.png") for n in metrics_files.PLOTS]
-    extras = report_inputs.report_inputs(Target(obj), twins_of(obj.name), *(clip_frames or ()))
+    extras = report_inputs.report_inputs(target, twins_of(target.name), *(clip_frames or ()))
     return write_html(folder, doc, clip_path, plots, title=f"Quaternion Flight: {bpy.context.scene.name}", **extras)
 
 
@@ -134,10 +136,11 @@ def cmd_report(args, folders):
     check_report_outputs(folder, clip_path)
     open_blend(args)
     obj = object_of(args)
-    if not obj.qflight.comparison:
-        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    target = compared_target(obj, args.bone, "report")
+    if not target.settings.comparison:
+        raise CliError(f"'{target.name}' has no comparison: run `compare` first")
     folders.make(folder)
-    print(write_report(obj, folder, clip_path))
+    print(write_report(obj, folder, clip_path, target=target, bones=args.bone))
 
 
 def cmd_demo(args, folders):

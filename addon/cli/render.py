@@ -8,6 +8,7 @@ from ..blender.compare.twins import twins_of
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
 from ..blender.output.report_inputs import clip_labels
+from .bones import compared_target, named
 from .errors import CliError
 from .session import checked, object_of, op, open_blend, output, save_blend, say
 
@@ -33,9 +34,13 @@ def cmd_render(args, folders):
     job = output(getattr(args, "job", None), "--job", (".yaml", ".yml"))
     open_blend(args)
     obj = object_of(args)
-    twins = twins_of(obj.name)
+    target = compared_target(obj, args.bone, "render")
+    twins = twins_of(target.name)
     if not twins:
-        raise CliError(f"'{obj.name}' has no comparison twins: run `compare` first")
+        raise CliError(f"'{target.name}' has no comparison twins: run `compare` first")
+    if target.kind == "BONE" and (args.panel or args.compose or args.prepare):
+        raise CliError(f"{'--panel' if args.panel else '--compose' if args.compose else '--prepare'}: a farm clip "
+                       f"of a bone ('{target.name}') is not supported yet; render it in one shot (no farm option)")
     if not (args.panel or args.compose or args.prepare):
         w, h = args.panel_size
         kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
@@ -47,7 +52,7 @@ def cmd_render(args, folders):
         if args.panels:
             kw["panels"] = args.panels
         folders.make_parent(out)
-        op("render_comparison", obj, **kw)
+        op("render_comparison", obj, **kw, **named(target, args.bone))
         print(out)
         return
     req = checked(_render_request, args, obj, twins)

@@ -11,13 +11,14 @@ from contextlib import contextmanager
 import bpy
 
 __all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "is_twin", "twin_kind", "source_name",
-           "source_of", "twins_in", "remove_comparison", "render_only"]
+           "source_of", "twins_in", "remove_comparison", "render_only", "TWIN_RIG", "parts_of", "panel_camera"]
 
 COLLECTION = "Flight Comparison"
 TWIN_ACTION = "qflight_twin_action"          # ID property marking actions made for twins
 _KIND, _OF = "qflight_twin", "qflight_twin_of"
 TWIN_BONE = "qflight_twin_bone"              # on a twin armature: the bone that is compared
 _PART = "qflight_twin_part_of"               # on a copy a twin armature carries: that twin's name
+TWIN_RIG = "qflight_twin_rig"                # on a twin armature: the user's armature's name
 
 
 def mark_twin(twin, source, kind):
@@ -80,10 +81,36 @@ def remove_comparison(source=None):
         bpy.data.collections.remove(coll)
 
 
+def parts_of(twin):
+    """The copies a twin armature carries (:func:`mark_part`)."""
+    return [o for o in twins_in() if o.get(_PART) == twin.name]
+
+
+def _user_parts(twin):
+    """The user's objects a bone twin stands in for: the armature's children and the meshes it deforms."""
+    rig = bpy.data.objects.get(twin.get(TWIN_RIG) or "")
+    if rig is None:
+        return []
+    return [o for o in bpy.data.objects if not is_twin(o) and (o.parent == rig or any(
+        m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ())))]
+
+
+def panel_camera(twin, scene):
+    """The camera a twin's clip panel renders from: the twin itself (a camera twin), the camera a bone
+    twin carries, else ``scene``'s camera (a bone twin seen as the user sees the rig)."""
+    if not twin.get(TWIN_RIG):
+        return twin
+    camera = next((o for o in parts_of(twin) if o.type == "CAMERA"), None) or scene.camera
+    if camera is None:
+        raise ValueError("the scene has no camera to show the bone's twins from: set the scene camera first")
+    return camera
+
+
 @contextmanager
 def render_only(twin):
-    """While in the block, ``twin`` is the one comparison twin that renders (for a clip panel)."""
-    others = twins_in()
+    """While in the block, ``twin`` (with the copies it carries) is the one comparison twin that renders
+    (for a clip panel); for a bone twin, the user's own copies of what it carries do not render."""
+    others = twins_in() + _user_parts(twin)
     keep = {o.name: o.hide_render for o in others}
     try:
         for o in others:

@@ -15,7 +15,7 @@ import bpy
 from ... import core
 from ..animation.actions import assign_action
 from ..animation.bone_target import BoneTarget
-from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, is_twin, mark_part, mark_twin
+from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, TWIN_RIG, is_twin, mark_part, mark_twin
 from ..stack import checks, sources
 from ..stack.original import user_action, user_rotation_mode
 from ..stack.readers import CHANGED
@@ -76,7 +76,7 @@ def copy_rig(target, kind, label, coll):
     twin.name = f"{target.name} {label}"
     coll.objects.link(twin)
     mark_twin(twin, target.name, kind)
-    twin[TWIN_BONE] = target.bone_name
+    twin[TWIN_BONE], twin[TWIN_RIG] = target.bone_name, rig.name
     twin.hide_render = True
     ad = twin.animation_data or twin.animation_data_create()
     copied = ad.action

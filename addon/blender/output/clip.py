@@ -26,7 +26,7 @@ import bpy
 from ... import files, options
 from ...render.images import png_size
 from ...render.layout import Layout, grid
-from ..animation.twin_marks import render_only
+from ..animation.twin_marks import panel_camera, render_only
 from .captions import compose_strips, frame_file, timecode
 from .vse import eevee_id, set_mp4, set_png
 
@@ -115,6 +115,7 @@ def prepare_panels(source, twins, req):
     scenes = {}
     for kind, twin in twins.items():
         name = PANEL_PREFIX + kind.title()
+        camera = panel_camera(twin, source)          # a bone twin: the camera it carries, or the scene's
         old = bpy.data.scenes.get(name)
         if old is not None:
             bpy.data.scenes.remove(old)
@@ -124,7 +125,8 @@ def prepare_panels(source, twins, req):
         for o in source.collection.objects:
             sc.collection.objects.link(o)
         sc.world = source.world
-        sc.camera = twin
+        sc.camera = camera
+        sc["qflight_panel_twin"] = twin.name
         sc.render.engine = req.engine
         sc.render.resolution_x, sc.render.resolution_y = req.panel_width, req.panel_height
         sc.render.resolution_percentage = 100
@@ -157,7 +159,7 @@ def render_chunk(scene, first, last):
     scene that is not the window's ignores its current frame). Only the panel's own twin
     renders (``twin_marks.render_only``).
     """
-    with render_only(scene.camera):
+    with render_only(bpy.data.objects.get(scene.get("qflight_panel_twin", "")) or scene.camera):
         _render_frames(scene, first, last)
 
 

@@ -5,12 +5,14 @@ import sys
 import bpy
 
 from ... import options
+from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import source_of
 from ...blender.compare.twins import TWINS, twins_of
 from ...blender.output import clip
 from ...blender.output.clip import clip_request
 from ...blender.output.report_inputs import clip_labels, frame_speeds
-from . import file_path_options, report_error
+from . import bone_names, file_path_options, operation_targets, report_error
+from ..properties import QFLIGHT_PG_bone_name
 
 __all__ = ["QFLIGHT_OT_render_comparison"]
 
@@ -55,26 +57,45 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                                        description="Show each twin's angular speed under its panel, frame by frame, "
                                                    "with a speed trace and a moving cursor")
 
+    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+                                        description="The compared bone of the active armature (one)")
+
     _steps = None
     _timer = None
 
     @classmethod
     def poll(cls, context):
-        src = source_of(context.active_object)
+        obj = context.active_object
+        if obj is not None and (obj.type == "ARMATURE" or obj.parent_type == "BONE"):
+            return True                              # the request finds the bone's comparison
+        src = source_of(obj)
         if src is None or not twins_of(src.name):
             cls.poll_message_set("Run Compare on the active object first")
             return False
         return True
 
-    def _request(self, context):
-        src = source_of(context.active_object)
+    def _source(self, context):
+        """The compared target: the active object's (or a twin's source), or a bone's."""
+        obj = context.active_object
+        src = source_of(obj)
         if src is None:
             raise ValueError("No active object: select the flight's camera")
+        if src is obj and (obj.type == "ARMATURE" or obj.parent_type == "BONE" or bone_names(self)):
+            targets = operation_targets(self, context, what="the compared object")
+            if targets is None:
+                raise ValueError("no bone to render: select the compared bone")
+            return targets[0]
+        return Target(src)
+
+    def _request(self, context):
+        src = self._source(context)
         twins = twins_of(src.name)
+        if not twins:
+            raise ValueError(f"'{src.name}' has no comparison twins: run Compare first")
         is_set = self.properties.is_property_set
         first, last = self.frame_start, self.frame_end
         if not (is_set("frame_start") and is_set("frame_end")):
-            frames = sorted(p.frame for p in src.qflight.keys)
+            frames = sorted(p.frame for p in src.settings.keys)
             if not frames:
                 raise ValueError(f"'{src.name}' has no key poses: capture them, or give a frame range")
             first = first if is_set("frame_start") else int(frames[0])
@@ -86,7 +107,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                            f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
         req.validate(twins)
         if self.show_speed:
-            req.key_frames = sorted(p.frame for p in src.qflight.keys)
+            req.key_frames = sorted(p.frame for p in src.settings.keys)
             key_range = (req.key_frames[0], req.key_frames[-1]) if req.key_frames else None
             req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last, key_range)
         return src, twins, req
