@@ -1,13 +1,15 @@
 """Pose bones: 60 bones × 1,000 frames, all selected, against Blender's own Bake Action and Decimate.
 
-Run with any bpy Python (``.venvs/bpy-5.0.1/bin/python bench/bench_bones.py [BONES FRAMES]``).
+Run with any bpy Python (``.venvs/bpy-5.0.1/bin/python bench/bench_bones.py [BONES FRAMES] [--times]``;
+``--times``: the timings only, no Decimate comparison).
 All in one process, on one rig: ``BONES`` bones (default 60) in chains of six, each keyed
 in quaternion mode (Blender's default for bones) at ten key poses over ``FRAMES`` frames
 (default 1,000), random turns of up to 120° between poses.
 
 - ours: ``qflight.bake(selected_bones=True, tolerance_deg=0)``, every frame, SQUAD: the
   whole bake (curve, Bezier keys, write, Blender's evaluation of the written curves at 8
-  check times per frame), median of 3; and the sparse bake at 0.05°;
+  check times per frame), median of 3; the same with the error measurement switched off
+  (the keying alone: curve, handles, write); and the sparse bake at 0.05°;
 - ``nla.bake`` (Bake Action): pose, only selected, visual keying, rotation only, the same
   frames, median of 3 (run on the user's action each time, after Restore);
 - keys per bone: ours at 0.05° against Graph Editor ▸ Key ▸ Decimate (Error Margin) on our
@@ -30,6 +32,7 @@ import addon  # noqa: E402
 from addon import core  # noqa: E402
 from addon.blender.animation import actions  # noqa: E402
 from addon.blender.animation.bone_target import bone_path_prefix  # noqa: E402
+from addon.blender.bake import rotation_keys  # noqa: E402
 
 CHECK = 8
 TOL = 0.05
@@ -139,7 +142,7 @@ def timed(fn, runs=3):
     return statistics.median(out)
 
 
-def main(n_bones=60, n_frames=1000):
+def main(n_bones=60, n_frames=1000, times_only=False):
     addon.register()
     rig, frames = build(n_bones, n_frames)
     t0 = time.perf_counter()
@@ -157,6 +160,12 @@ def main(n_bones=60, n_frames=1000):
         return time.perf_counter() - t
     restore_s = restore_only()
     ours_s = timed(ours) - restore_s
+    measure = rotation_keys.measure_error_deg
+    rotation_keys.measure_error_deg = lambda *a, **kw: 0.0          # the keying alone
+    try:
+        keying_s = timed(ours) - restore_s
+    finally:
+        rotation_keys.measure_error_deg = measure
     user = rig.animation_data.action
 
     def native():
@@ -174,6 +183,17 @@ def main(n_bones=60, n_frames=1000):
     sparse_s = time.perf_counter() - t0
     ours_keys = {pb.name: pb.qflight.last_keys for pb in rig.pose.bones}
     op("restore_keys", rig, selected_bones=True)
+    print(f"\nBlender {bpy.app.version_string}, {n_bones} bones × {n_frames} frames, all selected")
+    print("\n| | time |\n|---|---|")
+    print(f"| Capture Key Poses, selected bones | {capture_s * 1e3:.0f} ms |")
+    print(f"| `qflight.bake`, selected bones, SQUAD, every frame (keying, measuring) | {ours_s * 1e3:.0f} ms |")
+    print(f"| the same, keying alone (no error measurement) | {keying_s * 1e3:.0f} ms |")
+    print(f"| `nla.bake` (Bake Action), pose, only selected, rotation, visual keying | {native_s * 1e3:.0f} ms "
+          f"({native_s / ours_s:.1f}× the whole bake, {native_s / keying_s:.1f}× the keying) |")
+    print(f"| `qflight.bake`, selected bones, sparse at {TOL}° | {sparse_s * 1e3:.0f} ms |", flush=True)
+    if times_only:
+        addon.unregister()
+        return
     tc = core.sample_grid(frames, CHECK)
     rows = []
     for pb in rig.pose.bones:
@@ -187,13 +207,6 @@ def main(n_bones=60, n_frames=1000):
         print(f"{pb.name}: ours {ours_keys[pb.name]} keys ({ours_err:.4f}°), Decimate {dec[0]} keys ({dec[1]:.4f}°)",
               flush=True)
     ours_k, dec_k = np.array([r[1] for r in rows]), np.array([r[3] for r in rows])
-    print(f"\nBlender {bpy.app.version_string}, {n_bones} bones × {n_frames} frames, all selected")
-    print("\n| | time |\n|---|---|")
-    print(f"| Capture Key Poses, selected bones | {capture_s * 1e3:.0f} ms |")
-    print(f"| `qflight.bake`, selected bones, SQUAD, every frame (keying, measuring) | {ours_s * 1e3:.0f} ms |")
-    print(f"| `nla.bake` (Bake Action), pose, only selected, rotation, visual keying | {native_s * 1e3:.0f} ms "
-          f"({native_s / ours_s:.1f}× ours) |")
-    print(f"| `qflight.bake`, selected bones, sparse at {TOL}° | {sparse_s * 1e3:.0f} ms |")
     print(f"\n| keys per bone at {TOL}° | ours | Decimate on our dense bake |\n|---|---|---|")
     print(f"| total over {n_bones} bones | {ours_k.sum()} | {dec_k.sum()} |")
     print(f"| per bone: min / median / max | {ours_k.min()} / {int(np.median(ours_k))} / {ours_k.max()} "
@@ -204,4 +217,5 @@ def main(n_bones=60, n_frames=1000):
 
 
 if __name__ == "__main__":
-    main(*map(int, sys.argv[1:3]))
+    numbers = [int(a) for a in sys.argv[1:] if a.isdigit()]
+    main(*numbers[:2], times_only="--times" in sys.argv)
