@@ -87,3 +87,9 @@ def test_cli_compare_takes_exactly_one_bone(tmp_path):
     assert [v.split(":")[0] for v in verdicts] == ["Euler", "Quaternion", "SLERP", "SQUAD"]
     assert "|q| shrinks to 0.80" in verdicts[1]
     assert json.loads((tmp_path / "metrics.json").read_text())["twins"]["SQUAD"]
+
+
+def test_remove_comparison_of_the_active_bone(compared):
+    compared.data.bones.active = compared.data.bones["Lower"]
+    assert run("remove_comparison", compared, only_active=True) == {"FINISHED"}
+    assert COLLECTION not in bpy.data.collections

@@ -100,7 +100,14 @@ class QFLIGHT_OT_remove_comparison(bpy.types.Operator):
         if self.only_active and obj is None:
             self.report({"ERROR"}, "No active object: select the object whose twins to remove")
             return {"CANCELLED"}
-        name = (source_name(obj) or obj.name) if self.only_active else None
+        name = None
+        if self.only_active:                     # a twin's source, else the active object's (or bone's) own
+            name = source_name(obj)
+            if name is None:
+                targets = operation_targets(self, context, what="the object whose twins to remove")
+                if targets is None:
+                    return {"CANCELLED"}
+                name = targets[0].name
         n = len(twins_in(name))
         remove_comparison(name)
         self.report({"INFO"}, f"Removed {n} comparison twin{'s' if n != 1 else ''}")
