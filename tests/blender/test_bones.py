@@ -231,3 +231,28 @@ def test_measure_flight_of_a_bone(registered):
     peak = (angle_deg(q[1:], q[:-1]) * SUBFRAMES).max()                 # °/frame of the bone's own turn
     shown = float(report.split("peak ")[1].split("°")[0])
     assert shown == pytest.approx(peak, rel=0.02)
+
+
+def test_restore_of_one_bone_brings_back_its_curve_modifiers(registered):
+    obj = animated_rig(parent=True)
+    fc = next(fc for fc in actions.object_fcurves(obj) if fc.data_path == 'pose.bones["Upper"].rotation_euler')
+    mod = fc.modifiers.new("NOISE")
+    mod.strength, mod.scale, mod.phase = 0.3, 4.0, 2.5
+    fc.color_mode, fc.mute = "AUTO_RAINBOW", False
+
+    def described():
+        out = []
+        for c in actions.object_fcurves(obj):
+            if "Upper" in c.data_path:
+                out.append((c.data_path, c.array_index, c.color_mode, c.mute, c.hide, c.lock,
+                            c.group.name if c.group else None,
+                            [(m.type, m.mute, getattr(m, "strength", None), getattr(m, "scale", None),
+                              getattr(m, "phase", None)) for m in c.modifiers]))
+        return sorted(out)
+    before = described()
+    names = [{"name": "Upper"}, {"name": "Lower"}]
+    run("capture_keys", obj, bones=names)
+    run("bake", obj, bones=names)
+    assert run("restore_keys", obj, bones=[{"name": "Upper"}]) == {"FINISHED"}      # Lower stays baked
+    assert obj.pose.bones["Lower"].qflight.is_baked
+    assert described() == before

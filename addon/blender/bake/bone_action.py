@@ -10,7 +10,7 @@ others stay baked copies that bone's curves back from it.
 
 import bpy
 
-from ..animation.actions import action_fcurves, assign_action, remove_fcurves
+from ..animation.actions import SLOTTED, action_fcurves, assign_action, remove_fcurves
 from ..animation.keyframes import copy_curves
 
 __all__ = ["ensure_bone_flight_action", "restore_bone", "baked_siblings"]
@@ -67,11 +67,27 @@ def _copy_back(target):
     own = [fc for fc in action_fcurves(s.original_action, s.original_slot or None)
            if target.prop_of(fc) in _WRITTEN]
     for path in sorted({fc.data_path for fc in own}):
-        copy_curves(own, target.id, path, target.group)
+        grouped = [fc.group.name for fc in own if fc.data_path == path and fc.group]
+        group = grouped[0] if grouped else "" if not SLOTTED else target.group   # 4.2: "" makes no group
+        copy_curves(own, target.id, path, group)
     for src in own:                                  # what copy_curves does not carry
         dst = next(fc for fc in action_fcurves(s.flight_action, s.original_slot or None)
                    if fc.data_path == src.data_path and fc.array_index == src.array_index)
-        dst.mute, dst.hide, dst.lock = src.mute, src.hide, src.lock
+        _copy_rna(src, dst, skip=("data_path", "array_index", "group", "extrapolation"))
+        for mod in src.modifiers:
+            _copy_rna(mod, dst.modifiers.new(mod.type), skip=("type",))
+
+
+def _copy_rna(src, dst, skip=()):
+    """Copy the writable plain properties (numbers, booleans, enums, strings, arrays) of ``src`` to ``dst``."""
+    for prop in src.bl_rna.properties:
+        name = prop.identifier
+        if prop.is_readonly or name in skip or name == "rna_type" or prop.type in ("POINTER", "COLLECTION"):
+            continue
+        try:
+            setattr(dst, name, getattr(src, name))
+        except (AttributeError, TypeError, ValueError):
+            pass                                     # a property this curve or modifier does not take
 
 
 def restore_bone(target):
