@@ -104,6 +104,14 @@ class BoneTarget(Target):
         path = fcurve.data_path
         return path[len(self._prefix):] if path.startswith(self._prefix) else None
 
+    def own(self, curves, *props):
+        """The ``curves`` that animate this bone (only those on ``props``, when given): a list (one
+        read of each curve's path: an armature's action holds every bone's curves)."""
+        if props:
+            paths = {self._prefix + p for p in props}
+            return [fc for fc in curves if fc.data_path in paths]
+        return [fc for fc in curves if fc.data_path.startswith(self._prefix)]
+
     # evaluation ---------------------------------------------------------------------------
     def evaluated(self, depsgraph):
         """The evaluated armature's pose bone."""
