@@ -9,7 +9,7 @@ import os
 import re
 
 from .. import options
-from ..samples.flights import FLIGHTS
+from ..samples.flights import FLIGHTS, SAMPLES
 from .errors import CliError
 
 __all__ = ["parser", "check_command_line", "join_signed"]
@@ -104,7 +104,7 @@ def parser():
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("samples", help="list or build the sample scenes")
     s.add_argument("action", choices=["list", "build"])
-    s.add_argument("name", nargs="?", choices=list(FLIGHTS), help="sample to build (with build)")
+    s.add_argument("name", nargs="?", choices=list(SAMPLES), help="sample to build (with build)")
     s.add_argument("--output", type=_path("--output"), metavar="FILE.blend", help="save the built scene as this .blend")
 
     def common(sp):
@@ -113,6 +113,8 @@ def parser():
         sp.add_argument("--object", help="the flight's object (default: the scene camera)")
     b = sub.add_parser("bake", help="bake SLERP/SQUAD into keyframes")
     common(b)
+    b.add_argument("--bone", action="append", metavar="NAME",
+                   help="a bone of --object ARMATURE to bake (repeat for several bones, baked in one step)")
     b.add_argument("--method", choices=["SLERP", "SQUAD"])
     b.add_argument("--timing", choices=["KEYED", "CONSTANT_SPEED"])
     b.add_argument("--tolerance", type=_range(o.TOLERANCE, "--tolerance"), metavar="DEG",
@@ -125,6 +127,7 @@ def parser():
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
+    c.add_argument("--bone", action="append", metavar="NAME", help="the bone of --object ARMATURE to compare (one)")
     c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
     c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
     c.add_argument("--metrics", type=_path("--metrics"), metavar="FILE.json|DIR",
@@ -134,6 +137,8 @@ def parser():
     c.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
     common(r)
+    r.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one; "
+                   "one-shot render only)")
     r.add_argument("--output", type=_path("--output"), default="comparison.mp4", metavar="FILE.mp4",
                    help="the clip (default comparison.mp4); never a folder")
     r.add_argument("--engine", default="BLENDER_WORKBENCH", choices=["BLENDER_WORKBENCH", "EEVEE", "CYCLES"])
@@ -157,6 +162,7 @@ def parser():
     r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel (one-shot only)")
     rp = sub.add_parser("report", help="write the HTML report folder")
     common(rp)
+    rp.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one)")
     rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
     rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
     f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
@@ -179,9 +185,11 @@ def check_command_line(args):
     """Refuse contradictory or incomplete command lines (no bpy needed). Raises ``CliError``."""
     if args.command == "samples":
         if args.action == "build" and not args.name:
-            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(FLIGHTS)}")
+            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(SAMPLES)}")
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
+    if args.command != "bake" and len(getattr(args, "bone", None) or ()) > 1:
+        raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
     if args.command == "render":
         farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None
         one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels),

@@ -16,7 +16,8 @@ import addon
 from .. import console, files, progress
 from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
-from ..samples.flights import FLIGHTS
+from ..samples.flights import SAMPLES
+from .bones import bones_of, compared_target, flown, named
 from .errors import CliError, error_line
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
@@ -26,35 +27,54 @@ __all__ = ["run", "write_report"]
 
 def cmd_samples(args, folders):
     if args.action == "list":
-        for name, fn in FLIGHTS.items():
+        for name, fn in SAMPLES.items():
             print(f"{name:15s} {fn().description}")
         return
+    from ..samples.rigs import sample_key_count
     from ..samples.scenes import build_sample
     out = output(args.output, "--output")
     bpy.ops.wm.read_homefile(use_empty=True)
     scene, cam = build_sample(args.name, bpy.context.scene)
     scene.name = args.name
-    say(f"built sample {args.name}: camera '{cam.name}' with {len(cam.qflight.keys)} key poses")
+    say(f"built sample {args.name}: {cam.type.lower()} '{cam.name}' with {sample_key_count(cam)} key poses")
     if out:
         save_blend(out, folders)
 
 
 def cmd_bake(args, folders):
     save = output(args.save, "--save")
-    obj = flight_object(args)
     kw = {k: v for k, v in dict(method=args.method, timing=args.timing, tolerance_deg=args.tolerance,
                                 subframes=args.subframes, smooth_deg=args.smooth).items() if v is not None}
+    open_blend(args)
+    obj = object_of(args)
+    bones = bones_of(obj, args.bone)
+    if bones:                                        # the armature's bones, in one step
+        new = [{"name": n} for n in bones if not obj.pose.bones[n].qflight.keys]
+        if new:
+            op("capture_keys", obj, bones=new)
+        op("bake", obj, bones=[{"name": n} for n in bones], **kw)
+        for n in bones:
+            _say_baked(f"'{obj.name}' bone '{n}'", obj.pose.bones[n].qflight, args.smooth)
+        if save:
+            save_blend(save, folders)
+        return
+    settings, label = flown(obj)
+    if not settings.keys:
+        op("capture_keys", obj)
     op("bake", obj, **kw)
-    s = obj.qflight
-    smooth = s.smooth_deg if args.smooth is None else args.smooth
+    _say_baked(label, settings, args.smooth)
+    if save:
+        save_blend(save, folders)
+
+
+def _say_baked(label, s, smooth=None):
+    smooth = s.smooth_deg if smooth is None else smooth
     if smooth > 0:
-        say(f"baked '{obj.name}' smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
+        say(f"baked {label} smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
             f"from the recording {s.last_error_deg:.4f}°, jitter {s.last_jitter_before:.4f} → "
             f"{s.last_jitter_after:.4f}°/frame²")
     else:
-        say(f"baked '{obj.name}': {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°")
-    if save:
-        save_blend(save, folders)
+        say(f"baked {label}: {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°")
 
 
 def cmd_fix_flips(args, folders):
@@ -73,18 +93,24 @@ def cmd_fix_flips(args, folders):
 def cmd_compare(args, folders):
     save = output(args.save, "--save")
     metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
-    obj = flight_object(args)
-    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter)
-    _print_verdicts(obj)
+    open_blend(args)
+    obj = object_of(args)
+    bones = bones_of(obj, args.bone, "compare")
+    named = {"bones": [{"name": bones[0]}]} if bones else {}
+    settings = obj.pose.bones[bones[0]].qflight if bones else flown(obj)[0]
+    if not settings.keys:
+        op("capture_keys", obj, **named)
+    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter, **named)
+    _print_verdicts(settings)
     if metrics:
         folders.make_parent(metrics[0])
-        op("export_metrics", obj, filepath=metrics[0])
+        op("export_metrics", obj, filepath=metrics[0], **named)
     if save:
         save_blend(save, folders)
 
 
-def _print_verdicts(obj):
-    doc = json.loads(obj.qflight.comparison)
+def _print_verdicts(settings):
+    doc = json.loads(settings.comparison)
     for m in doc["twins"].values():
         print(m["verdict"])
     if "smoothing" in doc:
@@ -99,23 +125,25 @@ def check_report_outputs(folder, clip_path=None, option="--output"):
         checked(files.check_output, os.path.join(folder, os.path.basename(clip_path)), option)
 
 
-def write_report(obj, folder, clip_path=None, clip_frames=None):
-    """Export the metrics of ``obj``'s comparison into ``folder`` and write index.html there.
+def write_report(obj, folder, clip_path=None, clip_frames=None, target=None, bones=None):
+    """Export the metrics of ``obj``'s comparison (or ``target``'s: a bone, named by ``bones`` when
+    given on the command line) into ``folder`` and write index.html there.
 
     ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
     from ..blender.output import metrics_files, report_inputs
     from ..blender.animation.target import Target
     from ..render.report_html import write_report as write_html
-    if not obj.qflight.comparison:
-        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    target = target or Target(obj)
+    if not target.settings.comparison:
+        raise CliError(f"'{target.name}' has no comparison: run `compare` first")
     folder = checked(files.check_output, folder, "--output", folder=True)
     check_report_outputs(folder, clip_path)
     base = os.path.join(folder, "metrics.json")
-    op("export_metrics", obj, filepath=base)
+    op("export_metrics", obj, filepath=base, **named(target, bones))
     with open(base) as f:
         doc = json.load(f)
     plots = [os.path.join(folder, f"metrics_{n}.png") for n in metrics_files.PLOTS]
-    extras = report_inputs.report_inputs(Target(obj), twins_of(obj.name), *(clip_frames or ()))
+    extras = report_inputs.report_inputs(target, twins_of(target.name), *(clip_frames or ()))
     return write_html(folder, doc, clip_path, plots, title=f"Quaternion Flight: {bpy.context.scene.name}", **extras)
 
 
@@ -133,10 +161,11 @@ def cmd_report(args, folders):
     check_report_outputs(folder, clip_path)
     open_blend(args)
     obj = object_of(args)
-    if not obj.qflight.comparison:
-        raise CliError(f"'{obj.name}' has no comparison: run `compare` first")
+    target = compared_target(obj, args.bone, "report")
+    if not target.settings.comparison:
+        raise CliError(f"'{target.name}' has no comparison: run `compare` first")
     folders.make(folder)
-    print(write_report(obj, folder, clip_path))
+    print(write_report(obj, folder, clip_path, target=target, bones=args.bone))
 
 
 def cmd_demo(args, folders):
@@ -150,7 +179,7 @@ def cmd_demo(args, folders):
     scene.name = args.sample
     say(f"built sample {args.sample}; comparing: four twins, measured on Blender's evaluation")
     op("compare", cam)
-    _print_verdicts(cam)
+    _print_verdicts(cam.qflight)
     clip_path = os.path.join(out, "comparison.mp4")
     w, h = args.panel_size
     folders.make(out)

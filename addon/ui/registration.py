@@ -11,7 +11,7 @@ from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGH
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
 from .operators.flips import QFLIGHT_OT_fix_flips, graph_channel_menu
-from .properties import QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object
 from . import panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
@@ -19,6 +19,7 @@ __all__ = ["classes", "register", "unregister"]
 
 # PropertyGroups first, the key pose before the group that holds a collection of it.
 classes = (
+    QFLIGHT_PG_bone_name,
     QFLIGHT_PG_key_pose,
     QFLIGHT_PG_object,
     QFLIGHT_OT_capture_keys,
@@ -46,6 +47,7 @@ _register_classes, _unregister_classes = bpy.utils.register_classes_factory(clas
 def register():
     _register_classes()
     bpy.types.Object.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
+    bpy.types.PoseBone.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
     bpy.types.VIEW3D_MT_add.append(menu_func)
     bpy.types.GRAPH_MT_channel.append(graph_channel_menu)
 
@@ -53,6 +55,7 @@ def register():
 def unregister():
     bpy.types.GRAPH_MT_channel.remove(graph_channel_menu)
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
+    del bpy.types.PoseBone.qflight
     del bpy.types.Object.qflight
     _unregister_classes()
     panel_state.clear()

@@ -5,7 +5,7 @@ import numpy as np
 from ... import core
 from ...core.metrics import flight_metrics, key_probe_times, travel_figures
 from ..animation import depsgraph
-from ..animation.target import target_of
+from ..animation.bone_target import twin_target
 from ..stack import sources
 
 __all__ = ["evaluate_twin", "evaluate_twins", "measure_twins"]
@@ -25,7 +25,7 @@ def evaluate_twin(twin, times):
 def evaluate_twins(twins, times):
     """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``."""
     out = {}
-    targets = [target_of(t) for t in twins.values()]
+    targets = [twin_target(t) for t in twins.values()]
     for kind, (q, channel, path) in zip(twins, depsgraph.evaluated_rotations(targets, times)):
         euler = channel if path == "rotation_euler" else None
         norms = np.linalg.norm(channel, axis=1) if path == "rotation_quaternion" else None
@@ -57,7 +57,7 @@ def measure_twins(twins, key_frames, options, key_turns_deg=None):
     out = {}
     for kind, (q, euler, norms) in evaluated.items():
         # |q| shrinking between keys is only seen where the curves decide the rotation
-        shrink = kind == "QUATERNION" and not sources.overriding_constraints(target_of(twins[kind]))
+        shrink = kind == "QUATERNION" and not sources.overriding_constraints(twin_target(twins[kind]))
         m = flight_metrics(q, t, kf, reference, options.euler_order, options.margin_deg, euler,
                            norms if shrink else None,
                            key_probes=both[kind][0][n:].reshape(probes.shape + (4,)))

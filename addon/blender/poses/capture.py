@@ -9,6 +9,7 @@ import numpy as np
 
 from ... import core
 from ...problems import Refused, raise_refusals, refusal
+from ..animation import depsgraph
 from ..animation.actions import ROTATION_PATHS
 from ..animation.curves import evaluate_channel, rotations_to_quaternions
 from ..stack import checks, planner, sources
@@ -17,7 +18,7 @@ from .fingerprint import hand_edit_warning
 from .key_list import turn_warnings
 from .turns import encoded_turns, flipped_segments, measure_turns
 
-__all__ = ["capture", "matrix_poses"]
+__all__ = ["capture", "capture_all", "matrix_poses"]
 
 # Longest span (frames) over which capture follows the animation frame by frame to
 # find turns of more than 180° between key poses.
@@ -80,6 +81,19 @@ def capture(target, warnings=None):
     target cannot be edited or read, has no such keys, or a keyed rotation is no rotation;
     the key poses are then left unchanged.
     """
+    frames, times, keyed = _key_times(target)
+    with evaluating_original(target):
+        scaled = sources.animated(target, ("scale", "delta_scale"))
+        signs = sources.signed_columns(target, times if scaled else None)
+        basis = sources.evaluated_basis(target, times)
+    times, basis, signs = _readable(target, frames, times, basis, signs)
+    locs, quats = matrix_poses(basis, signs)
+    return _store(target, frames, times, locs, quats, keyed, warnings)
+
+
+def _key_times(target):
+    """``(key frames (K,), sweep times (n,), (mode, keyed values (K, L), keyed mode))`` of ``target``,
+    refused as :func:`capture` says."""
     raise_refusals(planner.capture_problems(target))
     curves, mode = user_curves(target), user_rotation_mode(target)
     path, length = target.rotation_path(mode)
@@ -91,18 +105,19 @@ def capture(target, warnings=None):
     frames = np.array(frames)
     span = frames[-1] - frames[0]
     times = core.sample_grid(frames, _per_frame(mode, values, frames)) if span <= _SWEEP_SPAN else frames
-    with evaluating_original(target):
-        scaled = sources.animated(target, ("scale", "delta_scale"))
-        signs = sources.signed_columns(target, times if scaled else None)
-        basis = sources.evaluated_basis(target, times)
-    times, basis, signs = _readable(target, frames, times, basis, signs)
-    locs, quats = matrix_poses(basis, signs)
+    return frames, times, (mode, values, checks.keyed_mode(target, curves))
+
+
+def _store(target, frames, times, locs, quats, keyed, warnings):
+    """Store the key poses at ``frames`` from the local poses ``locs`` (n, 3), ``quats`` (n, 4) at
+    ``times``; ``keyed`` as :func:`_key_times` gives it (what the user's keys encode)."""
+    mode, values, keyed_mode = keyed
     quats = core.make_continuous(quats)
     at_keys = np.searchsorted(times, frames)
     turns, vectors = measure_turns(quats, at_keys)
     # the flight follows the turns the user's keys encode (quaternion keys: none; a flip is marked)
     flips = flipped_segments(values) if mode == "QUATERNION" else np.zeros(len(frames), bool)
-    kept = encoded_turns(mode, values) & (not checks.keyed_mode(target, curves))
+    kept = encoded_turns(mode, values) & (not keyed_mode)
     vectors[~kept] = 0.0
     keys = target.settings.keys
     keys.clear()
@@ -120,3 +135,52 @@ def capture(target, warnings=None):
         if edited:
             warnings.append(edited)
     return len(frames)
+
+
+def _stored(target):
+    return [(k.frame, tuple(k.location), tuple(k.rotation), k.turn_deg, tuple(k.turn_vector), k.flipped)
+            for k in target.settings.keys], target.settings.active_key
+
+
+def _put_back(target, stored):
+    poses, active = stored
+    keys = target.settings.keys
+    keys.clear()
+    for f, loc, q, turn, vec, flip in poses:
+        pose = keys.add()
+        pose.frame, pose.location, pose.rotation, pose.turn_deg = f, loc, q, turn
+        pose.turn_vector, pose.flipped = vec, flip
+    target.settings.active_key = active
+
+
+def _one_sweep(targets):
+    """Whether ``targets`` (several bones of one armature, none baked, no animated scale) can be read
+    in one pass over the scene's frames."""
+    return (len(targets) > 1 and all(t.kind == "BONE" and t.id == targets[0].id for t in targets)
+            and not any(t.settings.is_baked or sources.animated(t, ("scale",)) for t in targets))
+
+
+def capture_all(targets, warnings=None):
+    """:func:`capture` each of ``targets`` (several selected bones in one step, read in one pass over
+    the frames where they can be); when one is refused, every target's key poses are put back as
+    they were and the refusal is raised. Returns the counts."""
+    stored = [_stored(t) for t in targets]
+    counts = []
+    try:
+        if _one_sweep(targets):
+            keyed = [_key_times(t) for t in targets]              # every refusal before anything is read
+            times = np.unique(np.concatenate([k[1] for k in keyed]))
+            bases = depsgraph.evaluated_many(targets, times, "matrix_basis", (4, 4))
+            for t, (frames, own, info), basis in zip(targets, keyed, bases):
+                own, basis, signs = _readable(t, frames, own, basis[np.searchsorted(times, own)],
+                                              sources.signed_columns(t))
+                locs, quats = matrix_poses(basis, signs)
+                counts.append(_store(t, frames, own, locs, quats, info, warnings))
+        else:
+            for t in targets:
+                counts.append(capture(t, warnings))
+    except ValueError:
+        for t, kept in zip(targets, stored):
+            _put_back(t, kept)
+        raise
+    return counts

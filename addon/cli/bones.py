@@ -1,0 +1,78 @@
+"""``--bone NAME`` (repeatable) beside ``--object ARMATURE``: which bones a command works on."""
+
+from ..blender.animation.bone_target import BoneTarget, animated_bones
+from ..blender.animation.target import Target
+from ..blender.stack.carrier import carried_target
+from ..names import unknown_name
+from .errors import CliError
+
+__all__ = ["LIMIT", "names_line", "bones_of", "flown", "compared_target", "named"]
+
+LIMIT = 200          # characters of a refusal line
+
+
+def names_line(head, names, tail=""):
+    """``head`` + as many of ``names`` as fit in :data:`LIMIT` characters (``…`` for the rest) + ``tail``."""
+    shown = []
+    for n in names:
+        cut = len(names) - len(shown) - 1
+        rest = f", … ({cut} more)" if cut else ""
+        if len(head) + len(", ".join(shown + [n])) + len(rest) + len(tail) + 2 > LIMIT:
+            break
+        shown.append(n)
+    more = len(names) - len(shown)
+    text = ", ".join(shown) + (f", … ({more} more)" if more and shown else f"{more} bones" if more else "")
+    return (head + text + tail)[:LIMIT]
+
+
+def bones_of(obj, names, command="bake"):
+    """The checked bone names for ``obj`` (None: the object itself is the target). Raises ``CliError``:
+    ``--bone`` on an object that is not an armature, a bone that does not exist, an armature
+    without ``--bone``."""
+    if names:
+        if obj.type != "ARMATURE":
+            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; "
+                           "--bone names a bone of --object ARMATURE")
+        for n in names:
+            if obj.pose.bones.get(n) is None:
+                said = unknown_name("bone", "--bone", n, [pb.name for pb in obj.pose.bones], limit=150)
+                raise CliError(said.replace(": no such bone", f": '{obj.name}' has no such bone", 1))
+        return list(dict.fromkeys(names))
+    if obj.type == "ARMATURE":
+        animated = animated_bones(obj)
+        if not animated:
+            raise CliError(f"--object {obj.name!r}: is an armature with no animated bones; key a bone and "
+                           f"{command} it with --bone NAME")
+        raise CliError(names_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME "
+                                  "(animated: ", animated, ")"))
+    return None
+
+
+def flown(obj):
+    """``(settings, label)`` of what a command on ``obj`` flies: the object's own, or, for an object
+    carried by a bone, that bone's (a refusal there is a ``CliError``)."""
+    try:
+        carrier = carried_target(obj)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    if carrier is None:
+        return obj.qflight, f"'{obj.name}'"
+    return carrier.settings, f"'{obj.name}' (bone '{carrier.bone_name}' of '{carrier.id.name}')"
+
+
+def compared_target(obj, names, command):
+    """The target ``command`` (compare's outputs: render, report) works on: the bone ``--bone`` names,
+    the bone that turns an object carried by a bone, or the object."""
+    bones = bones_of(obj, names, command)
+    if bones:
+        return BoneTarget(obj, bones[0])
+    try:
+        carrier = carried_target(obj)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    return carrier or Target(obj)
+
+
+def named(target, names):
+    """The operator keyword naming ``target``'s bone when ``--bone`` was given (else {})."""
+    return {"bones": [{"name": target.bone_name}]} if names and target.kind == "BONE" else {}
