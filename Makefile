@@ -53,7 +53,11 @@ build: $(call ready,bpy-$(DEMO_BPY))
 
 bench: $(call ready,bench)
 	$(call py,bench) bench/bench_sample.py
+	$(call py,bench) bench/bench_fcurve_eval.py
 	$(call py,bench) bench/bench_bake.py
+	$(call py,bench) bench/bench_rotation_keys.py
+	$(call py,bench) bench/bench_bones.py
+	$(call py,bench) bench/bench_smooth.py
 	$(call py,bench) bench/bench_metrics.py
 	$(call py,bench) bench/bench_compose.py
 
