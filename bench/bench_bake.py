@@ -178,7 +178,8 @@ def main():
         print(f"  rotation: bare bulk write of the Bezier keys {t_bare_rot * 1e3:6.1f} ms, keying (curve, derivative, "
               f"handles, write) {t_keying * 1e3:6.1f} ms: {r_keying:4.2f}x (median of paired ratios; target <= 1.5x)")
         print(f"  measuring Blender's evaluation at {len(tc):,} check times x 4 channels {t_measure * 1e3:6.1f} ms "
-              f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms)")
+              f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms): {t_measure / t_bare_rot:4.2f}x the bare write "
+              "(target about 0.5x)")
         print(f"  timed alternately: the whole dense qflight.bake {t_bake_p * 1e3:6.1f} ms, of which measuring "
               f"{t_meas_p * 1e3:6.1f} ms")
         for tol, (secs, nk) in fits.items():
@@ -187,7 +188,7 @@ def main():
         for m in ("SMOOTH", "LINEAR"):
             print(f"  location {m}: bare bulk write of the same keys {t_bare[m] * 1e3:6.1f} ms, qflight.bake "
                   f"{t_bake[m] * 1e3:6.1f} ms = {t_bake[m] / t_bare[m]:4.2f}x (target <= 1.5x); "
-                  f"nla.bake {t_nla / t_bake[m]:5.1f}x slower (target >= 30x); nla.bake / keying alone "
+                  f"nla.bake {t_nla / t_bake[m]:5.1f}x slower (target >= 10x); nla.bake / keying alone "
                   f"{t_nla / t_keying:5.1f}x")
         print(f"  nla.bake (Bake Action), location+rotation {t_nla * 1e3:.1f} ms; "
               f"its default channels {t_nla_default * 1e3:.1f} ms")
