@@ -66,11 +66,12 @@ def trace_chart(directions, labels, times=None, key_frames=(),
     hx, hy = px(far)
     c.text(int(hx), int(hy) + 3 * scale, "horizon", _KEY, scale, "center", halo=_WHITE)
     taken = []                                   # label boxes drawn so far: key labels keep clear of them
+    axis_labels = []                             # drawn last, over the paths and marks
     for axis, name in (((1, 0, 0), "+X"), ((0, 1, 0), "+Y"), ((0, 0, 1), "+Z up")):
         ex, ey = px(np.array(axis) * 1.18)
         c.polyline([cx, ex], [cy, ey], _KEY, 1)
         c.arrowhead(ex, ey, ex - cx, ey - cy, 5 * scale, _KEY)
-        c.text(int(ex) + 4 * scale, int(ey) - 4 * scale, name, _INK, scale, halo=_WHITE)
+        axis_labels.append((int(ex) + 4 * scale, int(ey) - 4 * scale, name))
         taken.append(_box(c, int(ex) + 4 * scale, int(ey) - 4 * scale, name, scale))
     for kind, d in directions.items():
         d = np.asarray(d, dtype=np.float64)
@@ -111,6 +112,8 @@ def trace_chart(directions, labels, times=None, key_frames=(),
     tag(sx, sy, "Start (key 1)")
     c.rect(ex - 5 * scale, ey - 5 * scale, ex + 5 * scale, ey + 5 * scale, _INK)
     tag(ex, ey, f"End (key {n_keys})" if len(key_frames) else "End")
+    for x, y, name in axis_labels:
+        c.text(x, y, name, _INK, scale, halo=_WHITE)
     c.text(14 * scale, 8 * scale, title, _INK, scale)
     c.text(14 * scale, 19 * scale, "numbers: key poses; arrows: direction of travel", _KEY, scale)
     c.text(14 * scale, 30 * scale, "seen from front right, above; faint: far side", _KEY, scale)
