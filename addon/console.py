@@ -51,7 +51,17 @@ _FRAME_LOG = re.compile(r"""^(?:
 
 _settings = {"verbose": False, "log": None}
 _recent = collections.deque(maxlen=TAIL)      # held-back lines of the current outermost capture
-_state = {"depth": 0, "failed_tail": []}
+_state = {"depth": 0, "failed_tail": [], "warned": set()}
+
+
+def _warn_once(text):
+    """``qflight: warning: TEXT`` on stderr, once per command (Capture and Bake in one command
+    find the same things: each is said once)."""
+    if text in _state["warned"]:
+        return
+    _state["warned"].add(text)
+    progress.clear_line()
+    print(f"qflight: warning: {text}", file=sys.stderr, flush=True)
 
 
 def configure(verbose=False, log=None, option="--log"):
@@ -69,6 +79,7 @@ def configure(verbose=False, log=None, option="--log"):
             pass
     _settings.update(verbose=bool(verbose), log=log)
     _state["failed_tail"] = []                 # a new command: no tail left from an earlier one
+    _state["warned"] = set()
 
 
 def settings():
@@ -178,7 +189,7 @@ def blender_reports(warn=None, verbose=None, log=None, keep=TAIL):
     block propagates unchanged; the held-back lines are then in the capture's ``tail`` and
     in :func:`take_tail`.
     """
-    warn = warn or (lambda w: print(f"qflight: warning: {w}", file=sys.stderr, flush=True))
+    warn = warn or _warn_once
     verbose = _settings["verbose"] if verbose is None else verbose
     log = _settings["log"] if log is None else log
     cap = Capture(keep)

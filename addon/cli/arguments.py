@@ -123,7 +123,8 @@ def parser():
     b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
                    help=o.BAKE_SUBFRAMES.help("samples per frame"))
     b.add_argument("--smooth", type=_range(o.SMOOTH, "--smooth"), metavar="DEG",
-                   help=o.SMOOTH.help("a recorded camera: a smooth flight within DEG of the recording, as few keys"))
+                   help=o.SMOOTH.help("a recorded camera: a smooth flight within DEG of the recording, as few "
+                                      "keys; default: the object's Smooth setting"))
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
@@ -167,6 +168,7 @@ def parser():
     rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
     f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
     common(f)
+    f.add_argument("--bone", action="append", metavar="NAME", help="a bone of --object ARMATURE to fix (repeatable)")
     f.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     d = sub.add_parser("demo", help="build a sample, compare, render the clip and write the report")
     d.add_argument("--sample", default=next(iter(FLIGHTS)), choices=list(FLIGHTS))
@@ -177,7 +179,8 @@ def parser():
         sp.add_argument("--verbose", action="store_true",
                         help="show Blender's own log (a line per rendered frame, saved file, ...)")
         sp.add_argument("--log", type=_path("--log"), metavar="FILE",
-                        help="write Blender's own log to FILE instead (the terminal stays quiet)")
+                        help="write Blender's own log to FILE (all of it; on the terminal only its "
+                             "'Read blend' line stays)")
     return p
 
 

@@ -79,13 +79,21 @@ def _say_baked(label, s, smooth=None):
 
 def cmd_fix_flips(args, folders):
     save = output(args.save, "--save")
-    obj = flight_object(args)
+    open_blend(args)
+    obj = object_of(args)
+    bones = bones_of(obj, args.bone, "fix")
+    from ..blender.animation.bone_target import BoneTarget
     from ..blender.animation.target import Target
     from ..blender.stack.flips import flipped_keys
-    frames = flipped_keys(Target(obj))
-    op("fix_flips", obj)
-    say(f"fixed the quaternion flips of '{obj.name}': negated the keys at frames {', '.join(f'{f:g}' for f in frames)}"
-        if frames else f"'{obj.name}' has no quaternion flips: its keys were already continuous")
+    targets = [BoneTarget(obj, n) for n in bones] if bones else [Target(obj)]
+    frames = [flipped_keys(t) for t in targets]
+    op("fix_flips", obj, **({"bones": [{"name": n} for n in bones]} if bones else {}))
+    for t, fixed in zip(targets, frames):
+        what = f"'{obj.name}'" + (f" bone '{t.bone_name}'" if t.kind == "BONE" else "")
+        many = "s" if len(fixed) != 1 else ""
+        say(f"fixed the quaternion flips of {what}: negated the key{many} at frame{many} "
+            f"{', '.join(f'{f:g}' for f in fixed)}" if fixed else
+            f"{what} has no quaternion flips: its keys were already continuous")
     if save:
         save_blend(save, folders)
 

@@ -268,9 +268,9 @@ def case_quaternion_odd(tmp):
     for (a, b), deg in zip(((12, 25), (25, 40)), (209, 317)):
         qs = [m.to_quaternion() for m in world(obj, range(a, b + 1))]
         assert round(sum(angle_deg(p, q) for p, q in zip(qs, qs[1:]))) == deg
-    turns = [f"the quaternion keys at frames {a} and {b} sit on opposite hemispheres: Blender's own curves turn "
-             f"{deg}° between them, the flight {short}° (the short way); Fix Quaternion Flips makes your keys turn "
-             "the short way too" for (a, b), deg, short in zip(((12, 25), (25, 40)), (209, 317), (151, 43))]
+    turns = [f"quaternion flip between frames {a} and {b}: Blender's own curves turn {deg}°, the flight {short}° "
+             "(the short way); Fix Quaternion Flips fixes your keys"
+             for (a, b), deg, short in zip(((12, 25), (25, 40)), (209, 317), (151, 43))]
     for (a, b), short in zip(((12, 25), (25, 40)), (151, 43)):     # the flight's angle: mathutils agrees
         pa, pb = (world(obj, [f])[0].to_quaternion() for f in (a, b))
         assert round(angle_deg(pa, pb)) == short

@@ -57,9 +57,8 @@ def test_a_flip_is_flown_the_short_way_and_said(registered, capfd):
     blender = travel(obj, 1, 25)
     apart = angle_deg(at_keys[0].to_quaternion(), at_keys[1].to_quaternion())
     assert round(apart) == 57 and blender > 250                      # Blender's own curves: the long way
-    said = (f"the quaternion keys at frames 1 and 25 sit on opposite hemispheres: Blender's own curves turn "
-            f"{blender:.0f}° between them, the flight {apart:.0f}° (the short way); Fix Quaternion Flips makes "
-            "your keys turn the short way too")
+    said = (f"quaternion flip between frames 1 and 25: Blender's own curves turn {blender:.0f}°, the flight "
+            f"{apart:.0f}° (the short way); Fix Quaternion Flips fixes your keys")
     capfd.readouterr()
     assert run("capture_keys", obj) == {"FINISHED"}
     assert_said(capfd.readouterr().out, [said])
@@ -160,3 +159,39 @@ def test_fix_flips_refuses_linked_data_and_changes_nothing(registered, tmp_path)
     from fidelity_scenes import linked_object
     obj = linked_object(tmp_path)
     refused(obj, "fix_flips", "'Lib' is linked from a library and cannot be edited: make it local first")
+
+
+def test_fix_flips_on_a_pose_bone_from_the_cli(tmp_path):
+    """`fix-flips --object RIG --bone NAME`: the bone's own W/X/Y/Z keys made continuous; its rotation at
+    every key unchanged and Blender's own curves then take the short way; other bones untouched."""
+    from bone_rig import pose_matrices, quats_of, rig
+    arm = rig()
+    pb = arm.pose.bones["Upper"]
+    pb.rotation_mode = "QUATERNION"
+    q0 = Quaternion((0.3, 1.0, 0.2), 0.7)
+    q1 = Quaternion((0.2, -0.4, 1.0), math.radians(57)) @ q0
+    for f, q in zip((1, 25), (q0, -q1)):                          # the second key stored on the far side
+        pb.rotation_quaternion = q
+        pb.keyframe_insert("rotation_quaternion", frame=f)
+    other = arm.pose.bones["Other"]
+    other.rotation_quaternion = Quaternion((0, 0, 1), 0.4)
+    other.keyframe_insert("rotation_quaternion", frame=1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    src, out = str(tmp_path / "rig.blend"), str(tmp_path / "fixed.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=src, copy=True)
+    t = np.arange(1, 25.01, 0.25)
+
+    def bone_steps():
+        q = quats_of(pose_matrices(bpy.data.objects["Rig"], ["Upper"], t)["Upper"][0])
+        return np.degrees([Quaternion(a).rotation_difference(Quaternion(b)).angle for a, b in zip(q, q[1:])])
+    before_steps, before_keys = bone_steps().sum(), quats_of(pose_matrices(arm, ["Upper"], [1, 25])["Upper"][0])
+    assert before_steps > 250                                      # Blender's own curves: the long way
+    r = run_cli(["fix-flips", "--blend", src, "--object", "Rig", "--bone", "Upper", "--save", out], tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "fixed the quaternion flips of 'Rig' bone 'Upper': negated the key at frame 25" in r.stderr
+    bpy.ops.wm.open_mainfile(filepath=out)
+    arm = bpy.data.objects["Rig"]
+    after_keys = quats_of(pose_matrices(arm, ["Upper"], [1, 25])["Upper"][0])
+    assert all(Quaternion(a).rotation_difference(Quaternion(b)).angle < 1e-5 for a, b in zip(before_keys, after_keys))
+    assert bone_steps().sum() == pytest.approx(57, abs=1.0)        # now the short way
+    assert tuple(arm.pose.bones["Other"].rotation_quaternion) == pytest.approx(tuple(Quaternion((0, 0, 1), 0.4)))

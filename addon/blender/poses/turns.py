@@ -91,6 +91,5 @@ def flipped_segments(values):
 
 def flip_warning(frame0, frame1, blender_deg, flight_deg):
     """The sentence for a quaternion flip between two key poses."""
-    return (f"the quaternion keys at frames {frame0:g} and {frame1:g} sit on opposite hemispheres: "
-            f"Blender's own curves turn {blender_deg:.0f}° between them, the flight {flight_deg:.0f}° "
-            "(the short way); Fix Quaternion Flips makes your keys turn the short way too")
+    return (f"quaternion flip between frames {frame0:g} and {frame1:g}: Blender's own curves turn "
+            f"{blender_deg:.0f}°, the flight {flight_deg:.0f}° (the short way); Fix Quaternion Flips fixes your keys")

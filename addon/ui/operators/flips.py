@@ -3,7 +3,8 @@
 import bpy
 
 from ...blender.stack.flips import fix_flips
-from . import active_target, poll_active_object, report_error
+from ..properties import QFLIGHT_PG_bone_name
+from . import operation_targets, poll_active_object, report_error
 
 __all__ = ["QFLIGHT_OT_fix_flips", "graph_channel_menu"]
 
@@ -13,22 +14,28 @@ class QFLIGHT_OT_fix_flips(bpy.types.Operator):
     bl_idname = "qflight.fix_flips"
     bl_label = "Fix Quaternion Flips"
     bl_options = {"REGISTER", "UNDO"}
+    bones: bpy.props.CollectionProperty(
+        type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+        description="Bones of the active armature to fix (a script's or the CLI's; default: Pose Mode's active bone)")
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        target = active_target(self, context, "the object whose quaternion keys to fix")
-        if target is None:
+        targets = operation_targets(self, context, what="the object whose quaternion keys to fix")
+        if targets is None:
             return {"CANCELLED"}
         try:
-            frames = fix_flips(target)
+            fixed = [(t, fix_flips(t)) for t in targets]
         except ValueError as exc:
             return report_error(self, exc)
-        if frames:
-            shown = ", ".join(f"{f:g}" for f in frames[:12]) + (", …" if len(frames) > 12 else "")
-            self.report({"INFO"}, f"Fixed the quaternion flips of '{target.name}': negated the "
-                                  f"key{'s' if len(frames) != 1 else ''} at frame{'s' if len(frames) != 1 else ''} {shown}")
-        else:
-            self.report({"INFO"}, f"'{target.name}' has no quaternion flips: its keys were already continuous")
+        for target, frames in fixed:
+            what = f"'{target.name}'" + (f" bone '{target.bone_name}'" if target.kind == "BONE" else "")
+            if frames:
+                shown = ", ".join(f"{f:g}" for f in frames[:12]) + (", …" if len(frames) > 12 else "")
+                many = "s" if len(frames) != 1 else ""
+                self.report({"INFO"}, f"Fixed the quaternion flips of {what}: negated the key{many} at "
+                                      f"frame{many} {shown}")
+            else:
+                self.report({"INFO"}, f"{what} has no quaternion flips: its keys were already continuous")
         return {"FINISHED"}
 
 
