@@ -93,3 +93,29 @@ def test_remove_comparison_of_the_active_bone(compared):
     compared.data.bones.active = compared.data.bones["Lower"]
     assert run("remove_comparison", compared, only_active=True) == {"FINISHED"}
     assert COLLECTION not in bpy.data.collections
+
+
+def test_a_bone_spun_twice_bakes_and_compares_as_two_spins(registered):
+    """A bone keyed in Euler at 0°, 360°, 720° about its own Z: the bake and Compare's SLERP and SQUAD
+    twin rigs turn the bone 720° (the key poses carry the turns into the twins), measured here on the
+    depsgraph's pose matrices, step by step."""
+    obj = rig()
+    pb = obj.pose.bones["Other"]
+    pb.rotation_mode = "XYZ"
+    for f, deg in ((1, 0), (25, 360), (49, 720)):
+        pb.rotation_euler = (0.0, 0.0, np.radians(deg))
+        pb.keyframe_insert("rotation_euler", frame=f)
+    names = [{"name": "Other"}]
+    t = np.arange(1, 49.001, 0.5)
+
+    def travel(o):
+        q = quats_of(pose_matrices(o, ["Other"], t)["Other"][0])
+        return angle_deg(q[:-1], q[1:]).sum()
+    assert travel(obj) == pytest.approx(720, abs=1)                # Blender's own Euler curves: two spins
+    assert run("capture_keys", obj, bones=names) == {"FINISHED"}
+    assert run("compare", obj, bones=names) == {"FINISHED"}
+    coll = bpy.data.collections[COLLECTION]
+    for kind in ("SLERP", "SQUAD"):
+        assert travel(coll.objects[f"Rig:Other {kind}"]) == pytest.approx(720, abs=1), kind
+    assert run("bake", obj, bones=names) == {"FINISHED"}
+    assert travel(obj) == pytest.approx(720, abs=1)

@@ -18,6 +18,7 @@ from ..animation.bone_target import BoneTarget
 from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, TWIN_RIG, is_twin, mark_part, mark_twin
 from ..stack import checks, sources
 from ..stack.original import user_action, user_rotation_mode
+from ..poses.key_list import copy_key_poses
 from ..stack.readers import CHANGED
 
 __all__ = ["copy_rig", "carried_objects"]
@@ -61,10 +62,7 @@ def _fresh_settings(twin, target):
         ts.is_baked, ts.flight_action, ts.original_action, ts.original_slot = False, None, None, ""
         ts.comparison, ts.flight_fingerprint = "", ""
         ts.keys.clear()
-    pb = twin.pose.bones[target.bone_name]
-    for pose in s.keys:
-        p = pb.qflight.keys.add()
-        p.frame, p.location, p.rotation, p.turn_deg = pose.frame, pose.location, pose.rotation, pose.turn_deg
+    copy_key_poses(s.keys, twin.pose.bones[target.bone_name].qflight.keys)
 
 
 def copy_rig(target, kind, label, coll):

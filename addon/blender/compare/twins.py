@@ -17,6 +17,7 @@ from ..animation.target import Target
 from ..animation.twin_marks import COLLECTION, TWIN_ACTION, mark_twin, source_name, twin_kind
 from ..stack import checks, sources
 from ..stack.original import delta_quaternion, user_action, user_rotation_mode
+from ..poses.key_list import copy_key_poses
 from ..stack.readers import CHANGED
 from ...problems import warning
 from .bone_twins import copy_rig
@@ -89,11 +90,7 @@ def copy_object(target, kind, label, coll):
         tt.owner.rotation_quaternion = tuple(s.original_rotation_quaternion)
     ts.is_baked, ts.flight_action, ts.original_action, ts.original_slot = False, None, None, ""
     ts.comparison = ""
-    ts.keys.clear()
-    for pose in s.keys:
-        p = ts.keys.add()
-        p.frame, p.location, p.rotation, p.turn_deg = pose.frame, pose.location, pose.rotation, pose.turn_deg
-        p.turn_vector, p.flipped = pose.turn_vector, pose.flipped
+    copy_key_poses(s.keys, ts.keys)
     return tt
 
 

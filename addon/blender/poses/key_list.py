@@ -6,7 +6,19 @@ from ... import core
 from ...core.turns import wind_keys
 from .turns import flip_warning
 
-__all__ = ["key_poses", "key_poses_with_turns", "turn_warnings", "flight_turns_deg"]
+__all__ = ["POSE_FIELDS", "copy_key_poses", "key_poses", "key_poses_with_turns", "turn_warnings", "flight_turns_deg"]
+
+# Every field of a stored key pose (``QFLIGHT_PG_key_pose``): what a copy of the list carries.
+POSE_FIELDS = ("frame", "location", "rotation", "turn_deg", "turn_vector", "flipped")
+
+
+def copy_key_poses(source, dest):
+    """Replace the key pose list ``dest`` (a ``qflight.keys`` collection) by a copy of ``source``."""
+    dest.clear()
+    for pose in source:
+        p = dest.add()
+        for name in POSE_FIELDS:
+            setattr(p, name, getattr(pose, name))
 
 # Consecutive key poses at least this far apart (degrees) have no clear short way round.
 _HALF_TURN_DEG = 179.5
