@@ -101,6 +101,9 @@ def assert_said(out, messages):
     warnings = [line for line in out.splitlines() if line.startswith("Warning: ")]
     unexpected = [w for w in warnings if not any(m in w for m in messages)]
     assert not unexpected, f"unexpected warnings {unexpected} (expected only {list(messages)})"
+    for m in messages:                                   # said once, not once per check that found it
+        said = [w for w in warnings if m in w]
+        assert len(said) <= 1, f"the warning {m!r} is said {len(said)} times:\n{out}"
 
 
 def frames_around(times):

@@ -53,6 +53,12 @@ def test_bone_twins_are_rig_copies_equal_at_the_keys(compared):
         assert lamp.parent == twin and lamp.parent_bone == "Lower"
     squad = quats_of(pose_matrices(twins["SQUAD"], ["Lower"], t)["Lower"][0])
     assert angle_deg(squad, oracle(keys, np.array(KEY_FRAMES), t)).max() < 0.01
+    slerp = quats_of(pose_matrices(twins["SLERP"], ["Lower"], t)["Lower"][0])            # between keys too
+    assert angle_deg(slerp, oracle(keys, np.array(KEY_FRAMES), t, "SLERP")).max() < 0.01
+    assert angle_deg(slerp, squad).max() > 0.5                                          # the two differ here
+    own = quats_of(pose_matrices(obj, ["Lower"], t)["Lower"][0])          # the user's own W/X/Y/Z curves ...
+    native = quats_of(pose_matrices(twins["Quaternion"], ["Lower"], t)["Lower"][0])
+    assert angle_deg(native, own).max() < 1e-4                            # ... are the Quaternion twin's
     doc = json.loads(obj.pose.bones["Lower"].qflight.comparison)
     assert list(doc["twins"]) == ["EULER", "QUATERNION", "SLERP", "SQUAD"]
     assert doc["twins"]["SQUAD"]["verdict"].startswith("SQUAD:")

@@ -187,3 +187,20 @@ def test_flight_tab_lists_kept_turns_and_flips(registered):
     rows = [i for i in tab.items if i.kind == "label" and any(lay.kind == "list_item" for lay in i.layout.chain())]
     assert [(i.text, i.icon) for i in rows if i.text == "flip"] == [("flip", "ERROR")]
     assert tab.operators()["qflight.fix_flips"][0].enabled
+
+
+def test_compare_slerp_and_squad_twins_differ_on_an_uneven_spin(registered):
+    """On the 214° step then a 36° one (uneven), the SLERP twin turns at one rate per segment (the test's
+    own signed steps about the spin axis), the SQUAD twin does not, and both keep the user's turn."""
+    cam, axis, frames = spinning("XYZ", "step214")
+    times = np.arange(frames[0], frames[-1] + 1e-9, 0.5)
+    user = signed_steps(world_quats(cam, times), axis)
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("compare", cam, euler_order="XYZ") == {"FINISHED"}
+    twins = twin_lib.twins_of(cam.name)
+    slerp = signed_steps(assert_follows(twins["SLERP"], axis, frames, user, times, keyed=True), axis)
+    squad = signed_steps(assert_follows(twins["SQUAD"], axis, frames, user, times, keyed=True), axis)
+    for a, b in zip(frames[:-1], frames[1:]):
+        span = (times[:-1] >= a) & (times[:-1] < b)
+        assert np.ptp(slerp[span]) < 0.01                              # SLERP: one rate a segment
+    assert np.abs(slerp - squad).max() > 0.5                           # SQUAD eases across the key
