@@ -13,7 +13,7 @@ import bpy
 from ..animation.actions import SLOTTED, action_fcurves, assign_action, remove_fcurves
 from ..animation.keyframes import copy_curves
 
-__all__ = ["ensure_bone_flight_action", "restore_bone", "baked_siblings"]
+__all__ = ["ensure_bone_flight_action", "copy_back", "baked_siblings"]
 
 # The bone channels a bake writes or removes in the flight action.
 _WRITTEN = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle", "rotation_mode", "location")
@@ -58,7 +58,7 @@ def ensure_bone_flight_action(target):
     target.set_rotation_mode("QUATERNION")
 
 
-def _copy_back(target):
+def copy_back(target):
     """Put ``target``'s own curves of the user's action back into the shared flight action."""
     s = target.settings
     if target.action != s.flight_action:
@@ -88,26 +88,3 @@ def _copy_rna(src, dst, skip=()):
             setattr(dst, name, getattr(src, name))
         except (AttributeError, TypeError, ValueError):
             pass                                     # a property this curve or modifier does not take
-
-
-def restore_bone(target):
-    """Put back the bone's animation, rotation mode and static values (see the module's text)."""
-    s, o = target.settings, target.owner
-    flight = s.flight_action
-    if baked_siblings(target):
-        _copy_back(target)
-    else:
-        assign_action(target.id, s.original_action, s.original_slot or None)
-        if s.original_action is None and target.animation_data is not None:
-            target.animation_data.action = None
-        if s.original_action is not None:
-            s.original_action.use_fake_user = s.original_fake_user
-    target.set_rotation_mode(s.original_rotation_mode or target.rotation_mode)
-    o.rotation_quaternion = tuple(s.original_rotation_quaternion)
-    o.location = tuple(s.original_location)
-    s.is_baked = False
-    s.flight_fingerprint = ""
-    s.flight_action = None
-    s.original_action = None
-    if flight is not None and flight.users == 0:
-        bpy.data.actions.remove(flight)

@@ -11,7 +11,7 @@ from ...problems import raise_refusals
 from ..animation.actions import assign_action, remove_fcurves
 from ..animation.twin_marks import remove_comparison
 from ..stack import checks
-from .bone_action import ensure_bone_flight_action, restore_bone
+from .bone_action import baked_siblings, copy_back, ensure_bone_flight_action
 
 __all__ = ["ensure_flight_action", "restore"]
 
@@ -51,23 +51,25 @@ def ensure_flight_action(target, delta):
 
 def restore(target):
     """Put back the animation, rotation mode, static rotation values, quaternion delta and
-    fake-user state the first bake replaced; the target's comparison twins are removed."""
+    fake-user state the first bake replaced; the target's comparison twins are removed. A bone
+    whose armature has other bones still baked gets its own curves copied back into the shared
+    flight action (:func:`.bone_action.copy_back`); the last one gives the armature its action back."""
     s, o = target.settings, target.owner
     if not s.is_baked:
         raise ValueError(f"'{target.name}' has no bake to restore")
     raise_refusals([checks.editable_problem(target)])
-    if target.kind == "BONE":
-        restore_bone(target)
-        remove_comparison(target.name)
-        return
     original, flight = s.original_action, s.flight_action
-    assign_action(target.id, original, s.original_slot or None)
-    if original is None and target.animation_data is not None:
-        target.animation_data.action = None
-    if original is not None:
-        original.use_fake_user = s.original_fake_user
+    if target.kind == "BONE" and baked_siblings(target):
+        copy_back(target)
+    else:
+        assign_action(target.id, original, s.original_slot or None)
+        if original is None and target.animation_data is not None:
+            target.animation_data.action = None
+        if original is not None:
+            original.use_fake_user = s.original_fake_user
     target.set_rotation_mode(s.original_rotation_mode or target.rotation_mode)
-    o.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
+    if target.kind != "BONE":                    # pose bones have no delta rotation
+        o.delta_rotation_quaternion = tuple(s.original_delta_quaternion)
     o.rotation_quaternion = tuple(s.original_rotation_quaternion)
     o.location = tuple(s.original_location)
     s.is_baked = False

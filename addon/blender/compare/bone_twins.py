@@ -13,13 +13,13 @@ carries :data:`..animation.twin_marks.TWIN_BONE` (the compared bone), the copies
 import bpy
 
 from ... import core
-from ..animation.actions import assign_action
 from ..animation.bone_target import BoneTarget
-from ..animation.twin_marks import TWIN_ACTION, TWIN_BONE, TWIN_RIG, is_twin, mark_part, mark_twin
-from ..stack import checks, sources
-from ..stack.original import user_action, user_rotation_mode
+from ..animation.twin_marks import TWIN_BONE, TWIN_RIG, is_twin, mark_part
 from ..poses.key_list import copy_key_poses
+from ..stack import checks, sources
+from ..stack.original import user_rotation_mode
 from ..stack.readers import CHANGED
+from .twin_copy import copy_with_own_action
 
 __all__ = ["copy_rig", "carried_objects"]
 
@@ -30,13 +30,6 @@ def carried_objects(rig):
     out += [o for o in bpy.data.objects if o not in out and o.parent != rig and not is_twin(o)
             and any(m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ()))]
     return out
-
-
-def _own_action(action, name):
-    own = action.copy() if action is not None else bpy.data.actions.new(name)
-    own.name, own.use_fake_user = name, False
-    own[TWIN_ACTION] = True
-    return own
 
 
 def _copy_parts(rig, twin, coll):
@@ -70,19 +63,8 @@ def copy_rig(target, kind, label, coll):
     ``coll``, in the user's original state, with copies of what the armature carries; a
     :class:`BoneTarget`."""
     rig, s = target.id, target.settings
-    twin = rig.copy()
-    twin.name = f"{target.name} {label}"
-    coll.objects.link(twin)
-    mark_twin(twin, target.name, kind)
+    twin, ad = copy_with_own_action(target, kind, label, coll)
     twin[TWIN_BONE], twin[TWIN_RIG] = target.bone_name, rig.name
-    twin.hide_render = True
-    ad = twin.animation_data or twin.animation_data_create()
-    copied = ad.action
-    source, slot = user_action(target)
-    own = _own_action(source, f"{twin.name} Action")
-    assign_action(twin, own, slot)
-    if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
-        bpy.data.actions.remove(copied)
     tt = BoneTarget(twin, target.bone_name)
     rotation = tuple(tt.path(p) for p in (*sources.ROTATION_PATHS, "rotation_mode"))
     for d in [d for d in ad.drivers if d.data_path in rotation]:

@@ -12,15 +12,15 @@ import bpy
 import numpy as np
 
 from ... import core
-from ..animation.actions import assign_action
-from ..animation.target import Target
-from ..animation.twin_marks import COLLECTION, TWIN_ACTION, mark_twin, source_name, twin_kind
-from ..stack import checks, sources
-from ..stack.original import delta_quaternion, user_action, user_rotation_mode
-from ..poses.key_list import copy_key_poses
-from ..stack.readers import CHANGED
 from ...problems import warning
+from ..animation.target import Target
+from ..animation.twin_marks import COLLECTION, source_name, twin_kind
+from ..poses.key_list import copy_key_poses
+from ..stack import checks, sources
+from ..stack.original import delta_quaternion, user_rotation_mode
+from ..stack.readers import CHANGED
 from .bone_twins import copy_rig
+from .twin_copy import copy_with_own_action
 
 __all__ = ["TWINS", "twins_of", "copy_object", "set_delta", "comparison_notes"]
 
@@ -37,15 +37,6 @@ def twins_of(source):
     return {k: found[k] for k in TWINS if k in found}
 
 
-def _own_action(action, name):
-    """A copy of ``action`` (or a new empty action) marked as the twin's own."""
-    own = action.copy() if action is not None else bpy.data.actions.new(name)
-    own.name = name
-    own.use_fake_user = False
-    own[TWIN_ACTION] = True
-    return own
-
-
 def copy_object(target, kind, label, coll):
     """A twin of ``target``'s object named ``"<name> <label>"`` in ``coll``, in the user's original
     state: a :class:`~..animation.target.Target`.
@@ -57,18 +48,7 @@ def copy_object(target, kind, label, coll):
     if target.kind == "BONE":
         return copy_rig(target, kind, label, coll)
     obj, s = target.id, target.settings
-    twin = obj.copy()
-    twin.name = f"{obj.name} {label}"
-    coll.objects.link(twin)
-    mark_twin(twin, obj, kind)
-    twin.hide_render = True
-    ad = twin.animation_data or twin.animation_data_create()
-    copied = ad.action
-    source, slot = user_action(target)
-    own = _own_action(source, f"{twin.name} Action")
-    assign_action(twin, own, slot)
-    if copied is not None and copied not in (source, s.flight_action, own) and copied.users == 0:
-        bpy.data.actions.remove(copied)           # an action Object.copy() duplicated
+    twin, ad = copy_with_own_action(target, kind, label, coll)
     for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
         ad.drivers.remove(d)
     for d in ad.drivers:                         # copied drivers read the user's rotation, not the twin's
