@@ -3,13 +3,15 @@
 As ``fcurve_eval_keyframes`` in ``blenkernel/intern/fcurve.cc`` (../shared/blender-api-notes.md
 section 13): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-4-frame threshold;
 extrapolation; the handle correction; the frame cubic built in float, solved in closed form in
-double (first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
+double (:mod:`._cubic`: first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
 multiply-adds. CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
 double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked; numpy's own SIMD
 kernels on other CPUs may differ).
 """
 
 import numpy as np
+
+from ._cubic import findzero
 
 __all__ = ["CurveKeys", "evaluate", "evaluate_shared", "INTERPOLATIONS", "EXTRAPOLATIONS"]
 
@@ -19,7 +21,6 @@ EXTRAPOLATIONS = ("CONSTANT", "LINEAR")
 _F = np.float32
 _THRESH = _F(0.0001)                     # the key search's threshold, a C float
 _EPS = _F(np.finfo(np.float32).eps)      # FLT_EPSILON: the flat-segment shortcut
-_LO, _HI = _F(-1.0e-10), _F(1.000001)    # the roots solve_cubic accepts
 _TWO, _THREE = _F(2.0), _F(3.0)
 _CONST, _LIN, _BEZ = 0, 1, 2
 
@@ -145,6 +146,8 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
         before = t <= x[0]
         after = ~before & (x[-1] <= t)
         inside = ~(before | after | np.isnan(t))
+        if inside.all():
+            return _interpolate(x, lx, rx, Y, LY, RY, ipo, t).T.astype(np.float64, order="C")
         for mask, e, step in ((before, 0, 1), (after, n - 1, -1)):
             if mask.any():
                 out[:, mask] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t[mask], e, step)
@@ -201,20 +204,32 @@ def _interpolate(x, lx, rx, Y, LY, RY, ipo, t):
         a[at_prev & ~at_next] -= 1
     else:
         a, exact = _search(x, t)
+    if not exact.any():
+        return _segment_values(x, lx, rx, Y, LY, RY, ipo, a, t)
     out = np.empty((len(Y), len(t)), dtype=np.float32)
     out[:, exact] = Y[:, a[exact]]
     k = np.flatnonzero(~exact)
-    nx = a[k]
-    j = np.maximum(nx - 1, 0)                      # segment j .. nx (zero-length at key 0)
+    if k.size:
+        out[:, k] = _segment_values(x, lx, rx, Y, LY, RY, ipo, a[k], t[k])
+    return out
+
+
+def _segment_values(x, lx, rx, Y, LY, RY, ipo, nx, t):
+    """Values inside the segments ending at keys ``nx`` (zero-length at key 0): (C, k) float32."""
+    j = np.maximum(nx - 1, 0)                      # segment j .. nx
     dur = x[nx] - x[j]
     kind = np.where(dur == 0, _CONST, ipo[j])
+    bez = kind == _BEZ
+    if bez.all():
+        return _bezier(_segments(x, lx, rx, Y, LY, RY), j, t)
+    out = np.empty((len(Y), len(t)), dtype=np.float32)
     i = np.flatnonzero(kind == _LIN)               # BLI_easing_linear_ease: c t / d + b
-    out[:, k[i]] = (Y[:, nx[i]] - Y[:, j[i]]) * (t[k[i]] - x[j[i]]) / dur[i] + Y[:, j[i]]
+    out[:, i] = (Y[:, nx[i]] - Y[:, j[i]]) * (t[i] - x[j[i]]) / dur[i] + Y[:, j[i]]
     i = np.flatnonzero(kind == _CONST)
-    out[:, k[i]] = Y[:, j[i]]
-    i = np.flatnonzero(kind == _BEZ)
+    out[:, i] = Y[:, j[i]]
+    i = np.flatnonzero(bez)
     if i.size:
-        out[:, k[i]] = _bezier(_segments(x, lx, rx, Y, LY, RY), j[i], t[k[i]])
+        out[:, i] = _bezier(_segments(x, lx, rx, Y, LY, RY), j[i], t[i])
     return out
 
 
@@ -245,7 +260,7 @@ def _segments(x, lx, rx, Y, LY, RY):
 
 def _bezier(seg, j, t):
     """Bezier segments ``j`` at times ``t``: (C, k) float32."""
-    u, found = _findzero(seg, j, t)
+    u, found = findzero(seg, j, t)
     d0, d1, d2, d3 = np.take(seg["d"], j, axis=2)
     uu = u * u                                     # berekeny: c0 + t c1 + t t c2 + t t t c3, in float
     val = d0 + u * d1 + uu * d2 + uu * u * d3
@@ -253,48 +268,3 @@ def _bezier(seg, j, t):
     if seg["flat"] is not None:                    # the flat shortcut: y1
         val = np.where(np.take(seg["flat"], j, axis=1), d0, val)
     return val
-
-
-def _cbrt(v):
-    """Blender's ``sqrt3d``: ``exp(log|v| / 3)`` with the sign of ``v``, 0 at 0."""
-    return np.where(v == 0.0, 0.0, np.copysign(np.exp(np.log(np.abs(v)) / 3.0), v))
-
-
-def _findzero(seg, j, t):
-    """``findzero`` + ``solve_cubic``: the first accepted parameter per time, and whether there is one."""
-    c0, c3 = (seg["q0"][j] - t).astype(np.float64), seg["c3"][j]
-    r0, r1, r2 = (np.full(len(t), np.nan, dtype=np.float32) for _ in range(3))   # roots in C order; NaN: none
-    cub = c3 != 0.0
-    i = slice(None) if cub.all() else np.flatnonzero(cub)
-    jc, a = j[i], seg["a"][j[i]]
-    q = (seg["k"][jc] + c0[i] / c3[i]) / 2
-    d = q * q + seg["p3"][jc]
-    ic = np.arange(len(t))[i]
-    one = d > 0.0                                  # one real root (Cardano)
-    r = slice(None) if one.all() else np.flatnonzero(one)
-    s = np.sqrt(d[r])
-    r0[i if isinstance(r, slice) else ic[r]] = _cbrt(-q[r] + s) + _cbrt(-q[r] - s) - a[r]
-    r = np.flatnonzero(d == 0.0)
-    tz = _cbrt(-q[r])
-    r0[ic[r]], r1[ic[r]] = 2 * tz - a[r], -tz - a[r]
-    r = np.flatnonzero(~(d > 0.0) & ~(d == 0.0))   # three real roots (trigonometric)
-    phi = np.arccos(-q[r] / np.sqrt(-seg["p3"][jc[r]]))
-    tp, pc = seg["tp"][jc[r]], np.cos(phi / 3)
-    qc = np.sqrt(3 - 3 * pc * pc)
-    r0[ic[r]] = 2 * tp * pc - a[r]
-    r1[ic[r]], r2[ic[r]] = -tp * (pc + qc) - a[r], -tp * (pc - qc) - a[r]
-    i = np.flatnonzero(~cub)
-    c0, c1, c2 = c0[i], seg["c1"][j[i]], seg["c2"][j[i]]
-    disc = c1 * c1 - 4 * c2 * c0                   # quadratic
-    r, rz = (c2 != 0.0) & (disc > 0), (c2 != 0.0) & (disc == 0)
-    s = np.sqrt(disc[r])
-    r0[i[r]], r1[i[r]] = (-c1[r] - s) / (2 * c2[r]), (-c1[r] + s) / (2 * c2[r])
-    r0[i[rz]] = -c1[rz] / (2 * c2[rz])
-    r = (c2 == 0.0) & (c1 != 0.0)                  # linear, then constant
-    r0[i[r]] = -c0[r] / c1[r]
-    r0[i[(c2 == 0.0) & (c1 == 0.0) & (c0 == 0.0)]] = 0.0
-    u, found = r0, (r0 >= _LO) & (r0 <= _HI)
-    for r in (r1, r2):                             # the first accepted root wins
-        take = ~found & (r >= _LO) & (r <= _HI)
-        u[take], found = r[take], found | take
-    return u, found

@@ -73,9 +73,12 @@ def evaluate_bulk(curves, times):
 
 
 def _shared(keys):
+    """Whether ``keys`` give one frame cubic per segment: the same key frames, interpolation and
+    the handle frames that matter (the outer end handles only under LINEAR extrapolation)."""
     k0 = keys[0]
+    left, right = (slice(None),) * 2 if k0.extrapolation == "LINEAR" else (slice(1, None), slice(None, -1))
     return all(len(k.x) == len(k0.x) and k.extrapolation == k0.extrapolation and np.array_equal(k.x, k0.x)
-               and np.array_equal(k.lx, k0.lx) and np.array_equal(k.rx, k0.rx)
+               and np.array_equal(k.lx[left], k0.lx[left]) and np.array_equal(k.rx[right], k0.rx[right])
                and np.array_equal(k.interpolation, k0.interpolation) for k in keys[1:])
 
 

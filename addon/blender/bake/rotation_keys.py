@@ -37,8 +37,9 @@ def check_per_frame(subframes):
     return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
 # Candidates measured exactly after the cheap ranking of the error (ties in float64 |cos|).
 _WORST = 32
-# Margin kept below the tolerance by the fit (float32 rounding and Blender's own solve).
-_MARGIN = 0.98
+# Margins kept below the tolerance by the fit (float32 rounding and Blender's own solve), in
+# the order tried: the next where Blender's measured evaluation of the keys is still above it.
+_MARGINS = (0.995, 0.98, 0.9)
 _PATH = "rotation_quaternion"
 # Samples closer than this to a key pose or corner give way to it: Blender merges keys
 # less than 0.01 frames apart (BEZT_BINARYSEARCH_THRESH, in fcurve.update()).
@@ -124,11 +125,11 @@ def exact_curve(quats, frames, t, request, turns=None):
     return curve
 
 
-def plan_keys(quats, frames, t, request, turns=None):
+def plan_keys(quats, frames, t, request, turns=None, margin=_MARGINS[0]):
     """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
 
     A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
-    :func:`bake_rotation` measures it.
+    :func:`bake_rotation` measures it. A sparse one keeps within ``margin`` × the tolerance.
     """
     t0 = time.perf_counter()
     t = _key_times(quats, frames, t, request, turns)
@@ -138,7 +139,7 @@ def plan_keys(quats, frames, t, request, turns=None):
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
-        tol = _MARGIN * request.tolerance_deg - 1e-5
+        tol = margin * request.tolerance_deg - 1e-5
         keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
     else:
         q, left, right, corners = _exact(quats, frames, t, request, turns)
@@ -158,7 +159,7 @@ def measure_error_deg(target, tc, qc):
     ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``."""
     held = held_values(target, _PATH, 4, tc)
     # The farthest samples by |cos| of the half angle (cheap), then their angles exactly (atan2).
-    closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.linalg.norm(held, axis=1)
+    closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.sqrt(np.einsum("ij,ij->i", held, held))
     worst = np.argpartition(closeness, min(_WORST, len(tc) - 1))[:_WORST + 1]
     return float(np.degrees(core.angle_between(held[worst], qc[worst]).max()))
 
@@ -177,9 +178,17 @@ def held_values(target, path, width, tc):
 
 def bake_rotation(target, quats, frames, t, request, turns=None):
     """Plan, write and measure the rotation keys (``turns`` (K−1, 3): each segment's turn, as
-    for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``."""
-    plan = plan_keys(quats, frames, t, request, turns)
-    write_keys(target, plan)
-    if plan.tc is None:
-        plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
-    return plan, measure_error_deg(target, plan.tc, plan.qc)
+    for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``.
+
+    Sparse keys are fitted within the first of the margins; where Blender's evaluation of
+    the written keys is still above the tolerance, they are fitted again within the next.
+    """
+    for margin in _MARGINS:
+        plan = plan_keys(quats, frames, t, request, turns, margin)
+        write_keys(target, plan)
+        if plan.tc is None:
+            plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
+        error = measure_error_deg(target, plan.tc, plan.qc)
+        if error <= request.tolerance_deg or request.tolerance_deg <= 0:
+            break
+    return plan, error
