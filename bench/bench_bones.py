@@ -32,7 +32,7 @@ import addon  # noqa: E402
 from addon import core  # noqa: E402
 from addon.blender.animation import actions  # noqa: E402
 from addon.blender.animation.bone_target import bone_path_prefix  # noqa: E402
-from addon.blender.bake import rotation_keys  # noqa: E402
+from addon.blender.bake import batch, rotation_keys  # noqa: E402
 
 CHECK = 8
 TOL = 0.05
@@ -160,12 +160,13 @@ def main(n_bones=60, n_frames=1000, times_only=False):
         return time.perf_counter() - t
     restore_s = restore_only()
     ours_s = timed(ours) - restore_s
-    measure = rotation_keys.measure_error_deg
+    measure, measure_all = rotation_keys.measure_error_deg, batch.measure_errors_deg
     rotation_keys.measure_error_deg = lambda *a, **kw: 0.0          # the keying alone
+    batch.measure_errors_deg = lambda measures: [0.0] * len(measures)
     try:
         keying_s = timed(ours) - restore_s
     finally:
-        rotation_keys.measure_error_deg = measure
+        rotation_keys.measure_error_deg, batch.measure_errors_deg = measure, measure_all
     user = rig.animation_data.action
 
     def native():

@@ -143,17 +143,23 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
     if n == 0:                                     # no keys: evaluate gives 0.0
         return out.T.astype(np.float64)
     with np.errstate(all="ignore"):
-        before = t <= x[0]
-        after = ~before & (x[-1] <= t)
-        inside = ~(before | after | np.isnan(t))
-        if inside.all():
-            return _interpolate(x, lx, rx, Y, LY, RY, ipo, t).T.astype(np.float64, order="C")
-        for mask, e, step in ((before, 0, 1), (after, n - 1, -1)):
-            if mask.any():
-                out[:, mask] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t[mask], e, step)
-        out[:, np.isnan(t)] = Y[:, :1]             # the C search ends on key 0, a zero-length segment
-        if inside.any():
-            out[:, inside] = _interpolate(x, lx, rx, Y, LY, RY, ipo, t[inside])
+        nan = np.isnan(t)
+        if not nan.any() and (t[1:] >= t[:-1]).all():      # sorted times: before, inside, after are slices
+            i0 = int(np.searchsorted(t, x[0], side="right"))
+            i1 = max(i0, int(np.searchsorted(t, x[-1], side="left")))
+            before, inside, after = slice(0, i0), slice(i0, i1), slice(i1, None)
+        else:
+            before = t <= x[0]
+            after = ~before & (x[-1] <= t)
+            inside = ~(before | after | nan)
+            out[:, nan] = Y[:, :1]                 # the C search ends on key 0, a zero-length segment
+        for part, e, step in ((before, 0, 1), (after, n - 1, -1)):
+            tt = t[part]
+            if tt.size:
+                out[:, part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step)
+        tt = t[inside]
+        if tt.size:
+            out[:, inside] = _interpolate(x, lx, rx, Y, LY, RY, ipo, tt)
     return out.T.astype(np.float64, order="C")
 
 

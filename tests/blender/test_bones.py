@@ -256,3 +256,26 @@ def test_restore_of_one_bone_brings_back_its_curve_modifiers(registered):
     assert run("restore_keys", obj, bones=[{"name": "Upper"}]) == {"FINISHED"}      # Lower stays baked
     assert obj.pose.bones["Lower"].qflight.is_baked
     assert described() == before
+
+
+def test_each_bone_of_a_batch_reports_its_own_error(registered):
+    # Bones baked in one step are measured together; each must get its own figure: the largest
+    # angle between Blender's own evaluation of its written curves (8 checks a frame) and the
+    # test's SQUAD through its key poses.
+    obj = animated_rig(parent=True)
+    key_bone(obj, "Upper", poses=PARENT_POSES)
+    names = [{"name": "Upper"}, {"name": "Lower"}]
+    assert run("capture_keys", obj, bones=names) == {"FINISHED"}
+    assert run("bake", obj, bones=names, tolerance_deg=0.0) == {"FINISHED"}
+    tc = np.arange(KEY_FRAMES[0], KEY_FRAMES[-1] + 1e-9, 1.0 / 8)
+    own = {}
+    for b in ("Upper", "Lower"):
+        pb = obj.pose.bones[b]
+        path = f'pose.bones["{b}"].rotation_quaternion'
+        curves = sorted((fc for fc in actions.object_fcurves(obj) if fc.data_path == path),
+                        key=lambda fc: fc.array_index)
+        held = np.array([[fc.evaluate(float(t)) for fc in curves] for t in tc])
+        keys = np.array([tuple(p.rotation) for p in pb.qflight.keys])
+        own[b] = angle_deg(held, oracle(keys, np.array([p.frame for p in pb.qflight.keys]), tc)).max()
+        assert abs(pb.qflight.last_error_deg - own[b]) < 1e-7, (b, pb.qflight.last_error_deg, own[b])
+    assert abs(own["Upper"] - own["Lower"]) > 1e-6, own           # a swap would be seen

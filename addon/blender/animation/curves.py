@@ -14,7 +14,7 @@ from .keyframes import INTERPOLATION_VALUES
 # Blender's interpolation enum values the numpy evaluator models (CONSTANT, LINEAR, BEZIER)
 _NUMPY_IPO = [INTERPOLATION_VALUES[name] for name in fcurve_eval.INTERPOLATIONS]
 
-__all__ = ["read_keys", "curve_keys", "evaluate_bulk", "evaluate_curves", "evaluate_channel",
+__all__ = ["read_keys", "curve_keys", "evaluate_bulk", "evaluate_sets", "evaluate_curves", "evaluate_channel",
            "rotations_to_quaternions", "keyed_rotations"]
 
 
@@ -58,17 +58,47 @@ def evaluate_bulk(curves, times):
     -------
     ndarray, shape (len(times), len(curves))
     """
-    t = np.asarray(times, dtype=np.float64)
-    keys = [curve_keys(fc) for fc in curves]
-    out = np.empty((len(t), len(curves)))
-    if keys and all(k is not None for k in keys) and _shared(keys):
-        k0 = keys[0]
-        stack = lambda name: np.stack([getattr(k, name) for k in keys], axis=1)   # noqa: E731
-        out[:] = fcurve_eval.evaluate_shared(k0.x, k0.lx, k0.rx, stack("y"), stack("ly"), stack("ry"),
-                                             k0.interpolation, k0.extrapolation, t)
-        return out
-    for c, (fc, k) in enumerate(zip(curves, keys)):
-        out[:, c] = fcurve_eval.evaluate(k, t) if k is not None else list(map(fc.evaluate, t.tolist()))
+    return evaluate_sets([curves], [times])[0]
+
+
+# Values one shared solve may hold (curves × times): sets beyond it are solved again.
+_GROUP_VALUES = 4_000_000
+
+
+def evaluate_sets(curve_sets, times_list):
+    """:func:`evaluate_bulk` of each list of curves in ``curve_sets`` at its own times.
+
+    Neighbouring sets at the same times whose curves all share key and handle frames (the
+    bones of one bake) are evaluated together: one parameter solve for all their channels.
+
+    Returns
+    -------
+    list of ndarray, shape (len(times_i), len(curve_sets[i]))
+    """
+    times_list = [np.asarray(t, dtype=np.float64) for t in times_list]
+    keys = [[curve_keys(fc) for fc in cs] for cs in curve_sets]
+    shared = [bool(ks) and all(k is not None for k in ks) and _shared(ks) for ks in keys]
+    out, i = [], 0
+    while i < len(curve_sets):
+        j, t, width = i + 1, times_list[i], len(keys[i])
+        while (shared[i] and j < len(curve_sets) and shared[j] and (width + len(keys[j])) * len(t) <= _GROUP_VALUES
+               and np.array_equal(times_list[j], t) and _shared([keys[i][0], keys[j][0]])):
+            width += len(keys[j])
+            j += 1
+        if shared[i]:
+            group = [k for ks in keys[i:j] for k in ks]
+            stack = lambda name: np.stack([getattr(k, name) for k in group], axis=1)   # noqa: E731
+            k0 = group[0]
+            values = fcurve_eval.evaluate_shared(k0.x, k0.lx, k0.rx, stack("y"), stack("ly"), stack("ry"),
+                                                 k0.interpolation, k0.extrapolation, t)
+            ends = np.cumsum([len(ks) for ks in keys[i:j]])
+            out += np.split(values, ends[:-1], axis=1)
+        else:
+            values = np.empty((len(t), len(keys[i])))
+            for c, (fc, k) in enumerate(zip(curve_sets[i], keys[i])):
+                values[:, c] = fcurve_eval.evaluate(k, t) if k is not None else list(map(fc.evaluate, t.tolist()))
+            out.append(values)
+        i = j
     return out
 
 

@@ -43,6 +43,7 @@ class BakeResult:
         self.seconds = 0.0
         self.warnings = []
         self.smoothing = None                # Smooth above 0: the figures (smoothed.Smoothing)
+        self.unmeasured = None               # (target, tc, qc) while the error is left to measure
 
 
 def _location(target, plan, frames, locs, t, curve_t, options):
@@ -64,9 +65,12 @@ def _location(target, plan, frames, locs, t, curve_t, options):
     return loc_keys, p, loc_idx
 
 
-def bake(target, options, progress=None):
+def bake(target, options, progress=None, measure=True):
     """Bake ``target``'s key poses into its flight action with ``options``
     (:class:`addon.operation_options.BakeOptions`). Returns a :class:`BakeResult`.
+
+    With ``measure`` False a dense bake leaves its error to measure: ``max_error_deg`` is None
+    and ``unmeasured`` says what to measure (:func:`.batch.bake_all` measures bones together).
 
     Raises ``ValueError`` (``Refused`` for the stack's refusals) with the reason, before
     changing anything, when the target cannot be baked.
@@ -113,7 +117,9 @@ def bake(target, options, progress=None):
         result.warnings.append(edited)
     say("choosing and writing the rotation keys")
     ensure_flight_action(target, plan.delta)
-    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns)
+    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns, measure)
+    if result.max_error_deg is None:
+        result.unmeasured = (target, rotation.tc, rotation.qc)
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))

@@ -21,11 +21,12 @@ from ...core.bezier_fit import ExactCurve, fit_keys
 from ...core.derivatives import sample_with_derivative
 from ...core.hermite import bezier_keys
 from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
-from ..animation.curves import evaluate_bulk
+from ..animation.curves import evaluate_bulk, evaluate_sets
 from ..animation.keyframes import write_bezier_keys
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
-           "plan_keys", "write_keys", "measure_error_deg", "held_values", "bake_rotation"]
+           "plan_keys", "write_keys", "measure_error_deg", "measure_errors_deg", "held_values",
+           "bake_rotation"]
 
 # Check times per frame at which a bake is held to its tolerance and measured (a power
 # of two, so that Blender's bulk sampling is exact; more where subframes ask for it).
@@ -157,11 +158,27 @@ def write_keys(target, plan):
 def measure_error_deg(target, tc, qc):
     """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
     ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``."""
-    held = held_values(target, _PATH, 4, tc)
+    return measure_errors_deg([(target, tc, qc)])[0]
+
+
+def measure_errors_deg(measures):
+    """:func:`measure_error_deg` of each ``(target, tc, qc)`` of ``measures``: the curves of
+    targets at the same check times (the bones of one bake) read back and evaluated together."""
+    curves = [_curves(target, _PATH, 4) for target, _, _ in measures]
+    held = evaluate_sets(curves, [tc for _, tc, _ in measures])
+    return [_largest_angle_deg(h, qc) for h, (_, _, qc) in zip(held, measures)]
+
+
+def _largest_angle_deg(held, qc):
     # The farthest samples by |cos| of the half angle (cheap), then their angles exactly (atan2).
     closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.sqrt(np.einsum("ij,ij->i", held, held))
-    worst = np.argpartition(closeness, min(_WORST, len(tc) - 1))[:_WORST + 1]
+    worst = np.argpartition(closeness, min(_WORST, len(qc) - 1))[:_WORST + 1]
     return float(np.degrees(core.angle_between(held[worst], qc[worst]).max()))
+
+
+def _curves(target, path, width):
+    found = {fc.array_index: fc for fc in target.own(target.curves(), path)}
+    return [found[i] for i in range(width)]
 
 
 def held_values(target, path, width, tc):
@@ -172,22 +189,25 @@ def held_values(target, path, width, tc):
     :func:`..animation.curves.evaluate_bulk`: bit for bit ``fcurve.evaluate``, in bulk, one
     parameter solve for the channels.
     """
-    found = {fc.array_index: fc for fc in target.own(target.curves(), path)}
-    return evaluate_bulk([found[i] for i in range(width)], tc)
+    return evaluate_bulk(_curves(target, path, width), tc)
 
 
-def bake_rotation(target, quats, frames, t, request, turns=None):
+def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
     """Plan, write and measure the rotation keys (``turns`` (K−1, 3): each segment's turn, as
     for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``.
 
     Sparse keys are fitted within the first of the margins; where Blender's evaluation of
     the written keys is still above the tolerance, they are fitted again within the next.
+    Dense keys with ``measure`` False are left to measure (error None; :func:`measure_errors_deg`
+    of ``(target, plan.tc, plan.qc)``), as a batch of bones does, together.
     """
     for margin in _MARGINS:
         plan = plan_keys(quats, frames, t, request, turns, margin)
         write_keys(target, plan)
         if plan.tc is None:
             plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
+        if not measure and request.tolerance_deg <= 0:
+            return plan, None
         error = measure_error_deg(target, plan.tc, plan.qc)
         if error <= request.tolerance_deg or request.tolerance_deg <= 0:
             break
