@@ -27,7 +27,7 @@ from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
 from .smoothed import bake_smoothed
 
-__all__ = ["BakeResult", "bake", "STEPS"]
+__all__ = ["BakeResult", "prepare", "bake", "STEPS"]
 
 STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
@@ -65,23 +65,34 @@ def _location(target, plan, frames, locs, t, curve_t, options):
     return loc_keys, p, loc_idx
 
 
-def bake(target, options, progress=None, measure=True):
+def prepare(target):
+    """What a bake of ``target`` starts from: ``(frames, locations, quats, turns, notes, plan)``
+    (:func:`..poses.key_list.key_poses_with_turns` and :func:`..stack.planner.plan_bake`).
+
+    Raises ``ValueError`` for a target that cannot be edited or has no key poses.
+    """
+    raise_refusals([checks.editable_problem(target)])          # before reading anything else
+    frames, locs, quats, turns, notes = key_poses_with_turns(target)
+    if len(frames) == 0:
+        raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
+                         "or add them first")
+    return frames, locs, quats, turns, notes, planner.plan_bake(target, locs)
+
+
+def bake(target, options, progress=None, measure=True, prepared=None):
     """Bake ``target``'s key poses into its flight action with ``options``
     (:class:`addon.operation_options.BakeOptions`). Returns a :class:`BakeResult`.
 
     With ``measure`` False a dense bake leaves its error to measure: ``max_error_deg`` is None
     and ``unmeasured`` says what to measure (:func:`.batch.bake_all` measures bones together).
+    ``prepared``: what :func:`prepare` gave for ``target``, if it was called already.
 
     Raises ``ValueError`` (``Refused`` for the stack's refusals) with the reason, before
     changing anything, when the target cannot be baked.
     """
     say = progress or (lambda msg: None)
     t_start = time.perf_counter()
-    raise_refusals([checks.editable_problem(target)])          # before reading anything else
-    frames, locs, quats, turns, notes = key_poses_with_turns(target)
-    if len(frames) == 0:
-        raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
-                         "or add them first")
+    frames, locs, quats, turns, notes, plan = prepared or prepare(target)
     result = BakeResult()
     result.warnings += notes
     span = frames[-1] - frames[0]
@@ -91,7 +102,6 @@ def bake(target, options, progress=None, measure=True):
                          f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
-    plan = planner.plan_bake(target, locs)
     if options.smooth_deg > 0:
         planner.plan_smoothing(target, plan, options, frames)
     result.warnings += [p.sentence for p in raise_refusals(plan.problems)]

@@ -7,22 +7,18 @@ every bone as it was; the operator's one undo step then covers the whole batch.
 import time
 
 from ...problems import raise_refusals
-from ..poses.key_list import key_poses
-from ..stack import checks, planner
-from .bake import bake
+from .bake import bake, prepare
 from .rotation_keys import measure_errors_deg
 
 __all__ = ["check_bakeable", "bake_all"]
 
 
 def check_bakeable(target):
-    """Raise ``ValueError`` (``Refused``) when ``target`` cannot be baked; nothing is written."""
-    raise_refusals([checks.editable_problem(target)])
-    frames, locs, _, _ = key_poses(target)
-    if len(frames) == 0:
-        raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
-                         "or add them first")
-    raise_refusals(planner.plan_bake(target, locs).problems)
+    """Raise ``ValueError`` (``Refused``) when ``target`` cannot be baked; nothing is written.
+    Returns what :func:`.bake.prepare` gave (a bake starts from it)."""
+    prepared = prepare(target)
+    raise_refusals(prepared[-1].problems)
+    return prepared
 
 
 def bake_all(jobs, progress=None):
@@ -32,10 +28,9 @@ def bake_all(jobs, progress=None):
     The dense bakes' errors are measured together once all are written: the curves of
     bones at the same check times are read back and evaluated in one solve.
     """
-    if len(jobs) > 1:
-        for target, _ in jobs:
-            check_bakeable(target)
-    results = [bake(target, options, progress, measure=len(jobs) == 1) for target, options in jobs]
+    prepared = [check_bakeable(target) if len(jobs) > 1 else None for target, _ in jobs]
+    results = [bake(target, options, progress, len(jobs) == 1, ready)
+               for (target, options), ready in zip(jobs, prepared)]
     waiting = [r for r in results if r.unmeasured is not None]
     t0 = time.perf_counter()
     for r, error in zip(waiting, measure_errors_deg([r.unmeasured for r in waiting])):
