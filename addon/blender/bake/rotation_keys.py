@@ -38,9 +38,10 @@ def check_per_frame(subframes):
     return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
 # Candidates measured exactly after the cheap ranking of the error (ties in float64 |cos|).
 _WORST = 32
-# Margins kept below the tolerance by the fit (float32 rounding and Blender's own solve), in
-# the order tried: the next where Blender's measured evaluation of the keys is still above it.
-_MARGINS = (0.995, 0.98, 0.9)
+# Fractions of the tolerance the fit keeps within, less what float32 key values and frames
+# can move Blender's curve (:func:`_float32_slack_deg`), in the order tried: the next where
+# Blender's measured evaluation of the keys is still above the tolerance.
+_MARGINS = (1.0, 0.98, 0.9)
 _PATH = "rotation_quaternion"
 # Samples closer than this to a key pose or corner give way to it: Blender merges keys
 # less than 0.01 frames apart (BEZT_BINARYSEARCH_THRESH, in fcurve.update()).
@@ -130,7 +131,8 @@ def plan_keys(quats, frames, t, request, turns=None, margin=_MARGINS[0]):
     """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
 
     A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
-    :func:`bake_rotation` measures it. A sparse one keeps within ``margin`` × the tolerance.
+    :func:`bake_rotation` measures it. A sparse one keeps within ``margin`` × the tolerance,
+    less the float32 slack.
     """
     t0 = time.perf_counter()
     t = _key_times(quats, frames, t, request, turns)
@@ -140,14 +142,23 @@ def plan_keys(quats, frames, t, request, turns=None, margin=_MARGINS[0]):
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
-        tol = margin * request.tolerance_deg - 1e-5
-        keep, lam_l, lam_r = fit_keys(curve, tol, keyed)
+        tol = margin * request.tolerance_deg - _float32_slack_deg(curve)
+        keep, lam_l, lam_r = fit_keys(curve, max(tol, 0.5 * request.tolerance_deg), keyed)
     else:
         q, left, right, corners = _exact(quats, frames, t, request, turns)
         tc = qc = None
         keep, lam_l, lam_r = slice(None), 1.0, 1.0
     keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
     return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0)
+
+
+def _float32_slack_deg(curve):
+    """How far (degrees) float32 storage can move Blender's curve off the fit's float64 model:
+    the key values' rounding, and the frames' (a handle frame off by half a float32 step at
+    the last frame shifts Blender's solved parameter) at the curve's top speed; doubled."""
+    speed_deg = np.degrees(2.0 * np.sqrt(np.einsum("ij,ij->i", curve.right, curve.right)).max())
+    step = float(np.spacing(np.float32(np.abs(curve.t).max())))
+    return 1e-5 + 2.0 * speed_deg * step
 
 
 def write_keys(target, plan):
