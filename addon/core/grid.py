@@ -9,7 +9,7 @@ import numpy as np
 
 from ._checks import as_key_times
 
-__all__ = ["sample_grid", "grid_size", "MERGE_EPS"]
+__all__ = ["sample_grid", "grid_size", "sorted_union", "MERGE_EPS"]
 
 # Grid steps closer than this (frames) to a key time are replaced by the key time.
 MERGE_EPS = 1e-6
@@ -51,12 +51,32 @@ def sample_grid(key_times, per_frame=1):
     kt, m = _checked(key_times, per_frame)
     lo, hi = np.ceil(kt[0] * m - MERGE_EPS), np.floor(kt[-1] * m + MERGE_EPS)
     steps = np.arange(lo, hi + 1) / m
-    return np.union1d(steps[~_near_keys(steps, kt)], kt)
+    return sorted_union(steps[~_near_keys(steps, kt, int(lo), m)], kt)
 
 
-def _near_keys(steps, kt):
-    """Mask of ``steps`` within MERGE_EPS of a key time (sorted inputs, O(n log K))."""
-    i = np.searchsorted(kt, steps)
-    after = np.abs(steps - kt[np.minimum(i, len(kt) - 1)])
-    before = np.abs(steps - kt[np.maximum(i - 1, 0)])
-    return np.minimum(after, before) <= MERGE_EPS
+def sorted_union(a, b):
+    """``np.union1d`` of two sorted 1-D arrays in linear time (a stable sort merges two runs).
+
+    Returns
+    -------
+    ndarray, shape (n,), sorted, each value once
+    """
+    both = np.sort(np.concatenate([np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)]),
+                   kind="stable")
+    return both[np.concatenate([[True], both[1:] != both[:-1]])] if len(both) else both
+
+
+def _near_keys(steps, kt, lo, m):
+    """Mask of ``steps`` (``k / m`` for k = lo, lo + 1, …) within MERGE_EPS of a key time: for
+    each key only the step nearest to it can be (steps are 1/m > 2·MERGE_EPS apart), O(n + K)."""
+    if m > 0.25 / MERGE_EPS:                   # steps too close for that: every key time searched
+        i = np.searchsorted(kt, steps)
+        after = np.abs(steps - kt[np.minimum(i, len(kt) - 1)])
+        before = np.abs(steps - kt[np.maximum(i - 1, 0)])
+        return np.minimum(after, before) <= MERGE_EPS
+    near = np.zeros(len(steps), dtype=bool)
+    i = np.rint(kt * m).astype(np.int64) - lo
+    inside = (i >= 0) & (i < len(steps))
+    i, k = i[inside], kt[inside]
+    near[i[np.abs(steps[i] - k) <= MERGE_EPS]] = True
+    return near

@@ -19,6 +19,7 @@ import numpy as np
 from ... import core
 from ...core.bezier_fit import ExactCurve, fit_keys
 from ...core.derivatives import sample_with_derivative
+from ...core.grid import sorted_union
 from ...core.hermite import bezier_keys
 from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
 from ..animation.curves import evaluate_bulk, evaluate_sets
@@ -114,7 +115,7 @@ def _exact_values(quats, frames, times, request, turns=None):
 def check_values(quats, frames, t, request, turns=None):
     """The check grid (:func:`check_per_frame` a frame, the samples ``t`` and the key times)
     and the exact curve there: ``(tc (m,), qc (m, 4))``."""
-    tc = np.union1d(core.sample_grid(frames, check_per_frame(request.subframes)), t)
+    tc = sorted_union(core.sample_grid(frames, check_per_frame(request.subframes)), t)
     return tc, _exact_values(quats, frames, tc, request, turns)
 
 
