@@ -7,6 +7,7 @@ from .. import files, options
 from ..blender.compare.twins import twins_of
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
+from ..blender.output.farm import prepare_farm_panels, prepared_job_values
 from ..blender.output.report_inputs import clip_labels
 from .bones import compared_target, named
 from .errors import CliError
@@ -15,17 +16,19 @@ from .session import checked, object_of, op, open_blend, output, save_blend, say
 __all__ = ["cmd_render"]
 
 
-def _render_request(args, obj, twins):
+def _render_request(args, target):
+    """The farm's clip request for ``target`` (an object, or a pose bone): its key range unless
+    ``--frames``, titled as the one-shot clip of it is."""
     frames = args.frames
     if frames is None:
-        keys = sorted(p.frame for p in obj.qflight.keys)
+        keys = sorted(p.frame for p in target.settings.keys)
         if not keys:
-            raise CliError(f"'{obj.name}' has no key poses: pass --frames A..B")
+            raise CliError(f"'{target.name}' has no key poses: pass --frames A..B")
         frames = options.check_frame_range(int(keys[0]), int(keys[-1]))
     w, h = args.panel_size
     sc = bpy.context.scene
     return clip_request(args.output, frames[0], frames[-1], args.engine, w, h, args.fps,
-                        f"{sc.name}: {obj.name}", None, False, sc)
+                        f"{sc.name}: {target.name}", None, False, sc)
 
 
 def cmd_render(args, folders):
@@ -38,9 +41,6 @@ def cmd_render(args, folders):
     twins = twins_of(target.name)
     if not twins:
         raise CliError(f"'{target.name}' has no comparison twins: run `compare` first")
-    if target.kind == "BONE" and (args.panel or args.compose or args.prepare):
-        raise CliError(f"{'--panel' if args.panel else '--compose' if args.compose else '--prepare'}: a farm clip "
-                       f"of a bone ('{target.name}') is not supported yet; render it in one shot (no farm option)")
     if not (args.panel or args.compose or args.prepare):
         w, h = args.panel_size
         kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
@@ -55,7 +55,7 @@ def cmd_render(args, folders):
         op("render_comparison", obj, **kw, **named(target, args.bone))
         print(out)
         return
-    req = checked(_render_request, args, obj, twins)
+    req = checked(_render_request, args, target)
     checked(req.validate, twins)
     checked(files.check_output, req.panel_root, "the panel folder of --output", folder=True)  # the farm's frames
     first, last = req.frame_start, req.frame_end
@@ -70,7 +70,7 @@ def cmd_render(args, folders):
             clip.render_chunk(scenes[kind], first, last)
             clip.remove_panels()
         elif args.prepare:
-            clip.prepare_panels(bpy.context.scene, twins, req)
+            prepare_farm_panels(bpy.context.scene, twins, req)
             save_blend(prepare, folders)
             if job:
                 _write_job(job, prepare, req.output)
@@ -78,7 +78,7 @@ def cmd_render(args, folders):
         else:
             say("composing")
             folders.make_parent(req.output)
-            clip.compose(req.output, list(twins), clip_labels(obj), first, last, req.panel_width,
+            clip.compose(req.output, list(twins), clip_labels(target), first, last, req.panel_width,
                          req.panel_height, req.fps, req.title, fps_base=req.fps_base)
             print(req.output)
     except ValueError as exc:
@@ -87,7 +87,6 @@ def cmd_render(args, folders):
 
 def _write_job(path, prepared, output):
     """The farm job (addon/farm/comparison_job.yaml) filled in for the file just prepared."""
-    from ..blender.output.farm import prepared_job_values
     from ..farm.job import write_job
     values, panels = prepared_job_values(output)
     values["PreparedBlend"] = prepared

@@ -84,6 +84,22 @@ def pose_matrices(obj, bones, times):
     return {b: tuple(np.array(m) for m in v) for b, v in out.items()}
 
 
+def key_frames_of(rig, bone):
+    """The frames of the user's own keys on ``bone``'s W/X/Y/Z curves."""
+    from addon.blender.animation.actions import object_fcurves
+    path = f'pose.bones["{bone}"].rotation_quaternion'
+    return np.unique([k.co[0] for fc in object_fcurves(rig) if fc.data_path == path for k in fc.keyframe_points])
+
+
+def world_quats(obj, times):
+    """Unit quaternions (n, 4) of ``obj``'s evaluated world rotation at ``times``."""
+    out = []
+    for x in times:
+        set_frame(x)
+        out.append(np.array(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world))
+    return quats_of(out)
+
+
 def quats_of(mats):
     """Unit quaternions (n, 4) of the rotation parts of matrices (n, 4, 4), with mathutils."""
     from mathutils import Matrix

@@ -1,4 +1,5 @@
-"""Read frames back from a rendered clip through Blender's own decoder (a VSE movie strip)."""
+"""Read frames back from a rendered clip through Blender's own decoder (a VSE movie strip), and a
+rendered image's pixels."""
 
 import os
 import tempfile
@@ -29,3 +30,12 @@ def clip_frame(path, frame):
         return px.reshape(h, w, 4)[::-1, :, :3]
     finally:
         bpy.data.scenes.remove(sc)
+
+
+def pixels(path):
+    """RGB float array (height, width, 3) of a rendered image (rows as Blender stores them)."""
+    im = bpy.data.images.load(str(path))
+    try:
+        return np.array(im.pixels[:]).reshape(im.size[1], im.size[0], 4)[..., :3]
+    finally:
+        bpy.data.images.remove(im)

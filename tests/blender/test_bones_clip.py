@@ -1,21 +1,17 @@
 """The comparison clip and the report of a pose bone, from the CLI: each twin rig seen from the
 scene camera, the user's own rig hidden in every panel; a camera on a bone seen from each twin's
-camera copy. Oracle: the rendered panel images (pixels) and the files written."""
+camera copy. Oracle: the rendered panel images (pixels) and the files written; the twins' poses
+in the file `compare` saved against the test's own numpy SLERP and SQUAD (bone_rig.py) through
+the key poses the depsgraph gives for the user's rig."""
 
 import json
 
 import bpy
 import numpy as np
 
+from bone_rig import angle_deg, key_frames_of, oracle, pose_matrices, quats_of, world_quats
+from clip_frames import pixels
 from conftest import run_cli
-
-
-def pixels(path):
-    im = bpy.data.images.load(str(path))
-    try:
-        return np.array(im.pixels[:]).reshape(im.size[1], im.size[0], 4)[..., :3]
-    finally:
-        bpy.data.images.remove(im)
 
 
 def test_bone_clip_and_report(tmp_path):
@@ -24,6 +20,18 @@ def test_bone_clip_and_report(tmp_path):
     assert run_cli(["samples", "build", "shoulder_swing", "--output", str(arm)], user).returncode == 0
     r = run_cli(["compare", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--save", str(cmp)], user)
     assert r.returncode == 0, r.stderr
+    bpy.ops.wm.open_mainfile(filepath=str(cmp))
+    rig = bpy.data.objects["Rig"]
+    frames = key_frames_of(rig, "UpperArm")
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 4)
+    keys = quats_of(pose_matrices(rig, ["UpperArm"], frames)["UpperArm"][0])
+    user_world = pose_matrices(rig, ["UpperArm"], frames)["UpperArm"][2]
+    for label in ("Euler", "Quaternion", "SLERP", "SQUAD"):             # every twin: the key poses at the keys
+        twin = pose_matrices(bpy.data.objects[f"Rig:UpperArm {label}"], ["UpperArm"], frames)["UpperArm"]
+        assert angle_deg(quats_of(twin[0]), keys).max() < 0.01 and np.abs(twin[2] - user_world).max() < 1e-4, label
+    for method in ("SLERP", "SQUAD"):                                    # ... and its method between them
+        twin = quats_of(pose_matrices(bpy.data.objects[f"Rig:UpperArm {method}"], ["UpperArm"], t)["UpperArm"][0])
+        assert angle_deg(twin, oracle(keys, frames, t, method)).max() < 0.01, method
     clip = tmp_path / "out" / "arm.mp4"
     r = run_cli(["render", "--blend", str(cmp), "--object", "Rig", "--bone", "UpperArm", "--output", str(clip),
                  "--frames", "8..9", "--panel-size", "160x90", "--panels", "quaternion,squad", "--keep-panels"], user)
@@ -37,9 +45,6 @@ def test_bone_clip_and_report(tmp_path):
     assert all(m.sum() > 20 for m in seen)                   # a rig is seen in each panel
     # the user's own rig moves as the Quaternion twin (Blender's curves): it must not show in the SQUAD panel
     assert (seen[0] & ~seen[1]).sum() > 10
-    r = run_cli(["render", "--blend", str(cmp), "--object", "Rig", "--bone", "UpperArm", "--output",
-                 str(tmp_path / "farm.mp4"), "--prepare", str(tmp_path / "farm.blend")], user)
-    assert r.returncode == 1 and "a farm clip of a bone ('Rig:UpperArm') is not supported yet" in r.stderr
     report = tmp_path / "report"
     r = run_cli(["report", "--blend", str(cmp), "--object", "Rig", "--bone", "UpperArm", "--clip", str(clip),
                  "--output", str(report)], user)
@@ -55,6 +60,14 @@ def test_camera_on_a_bone_clip_sees_from_each_twin_camera(tmp_path):
     assert run_cli(["samples", "build", "camera_crane", "--output", str(crane)], user).returncode == 0
     r = run_cli(["compare", "--blend", str(crane), "--save", str(cmp)], user)
     assert r.returncode == 0, r.stderr
+    bpy.ops.wm.open_mainfile(filepath=str(cmp))                # each twin's camera: SLERP / SQUAD of the world keys
+    frames = key_frames_of(bpy.data.objects["Rig"], "Arm")
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 4)
+    keys = world_quats(bpy.data.objects["Camera"], frames)
+    for method in ("SLERP", "SQUAD"):
+        seen = world_quats(bpy.data.objects[f"Camera Rig:Arm {method}"], t)
+        assert angle_deg(seen, oracle(keys, frames, t, method)).max() < 0.01, method
+        assert angle_deg(seen, oracle(keys, frames, t, "SQUAD" if method == "SLERP" else "SLERP")).max() > 0.5
     clip = tmp_path / "crane.mp4"
     r = run_cli(["render", "--blend", str(cmp), "--output", str(clip), "--frames", "12..12", "--panel-size",
                  "160x90", "--panels", "euler,squad", "--keep-panels"], user)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from addon.samples.scenes import build_sample
-from bone_rig import angle_deg, oracle, pose_matrices, quats_of, set_frame
+from bone_rig import angle_deg, key_frames_of, oracle, pose_matrices, quats_of, world_quats
 from conftest import run_cli
 from flight_scene import run
 
@@ -42,14 +42,6 @@ def test_shoulder_swing_dips_in_blender_and_follows_squad_baked(registered):
         assert np.abs(after[b][0] - others[b][0]).max() < 1e-6
 
 
-def world_quats(obj, times):
-    out = []
-    for x in times:
-        set_frame(x)
-        out.append(np.array(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world))
-    return quats_of(out)
-
-
 def test_camera_crane_bakes_the_arm_from_the_camera(registered):
     scene, cam = build_sample("camera_crane", bpy.context.scene)
     rig = cam.parent
@@ -71,6 +63,12 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
     arm = tmp_path / "arm.blend"
     assert run_cli(["samples", "build", "shoulder_swing", "--output", str(arm)], user).returncode == 0
     before = arm.read_bytes()
+    bpy.ops.wm.open_mainfile(filepath=str(arm))                  # what the depsgraph gives before any bake
+    frames = key_frames_of(bpy.data.objects["Rig"], "UpperArm")
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 4)
+    keys = quats_of(pose_matrices(bpy.data.objects["Rig"], ["UpperArm"], frames)["UpperArm"][0])
+    everywhere = np.arange(frames[0] - 2, frames[-1] + 3)
+    others = pose_matrices(bpy.data.objects["Rig"], ["Torso", "Forearm"], everywhere)
 
     def refused(args, line):
         r = run_cli(["bake", "--blend", str(arm), *args], user)
@@ -95,3 +93,14 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
     rig = bpy.data.objects["Rig"]
     assert rig.animation_data.action.name == "Rig Flight"
     assert rig.pose.bones["UpperArm"].rotation_mode == "QUATERNION"
+    # the baked bone's own pose: the key poses at the key times, the test's SQUAD between them
+    # (within the default tolerance, 0.01°); every other bone as before, at every frame
+    assert len(frames) == 5
+    at_keys = quats_of(pose_matrices(rig, ["UpperArm"], frames)["UpperArm"][0])
+    assert angle_deg(at_keys, keys).max() < 0.01 + 1e-4
+    baked = quats_of(pose_matrices(rig, ["UpperArm"], t)["UpperArm"][0])
+    assert angle_deg(baked, oracle(keys, frames, t)).max() < 0.01 + 1e-4
+    assert angle_deg(baked, oracle(keys, frames, t, "SLERP")).max() > 1              # SQUAD, not SLERP
+    after = pose_matrices(rig, ["Torso", "Forearm"], everywhere)
+    for b in after:
+        assert np.abs(after[b][0] - others[b][0]).max() < 1e-6, b

@@ -3,10 +3,7 @@ local ``openjd run`` of it whose clip equals the one-shot render's."""
 
 import os
 import re
-import shutil
-import stat
 import subprocess
-import sys
 
 import bpy
 import numpy as np
@@ -16,29 +13,11 @@ import yaml                       # comes with openjd-cli (requirements/blender.
 from addon.farm import job
 from addon.samples.scenes import build_sample
 from clip_frames import clip_frame
-from conftest import ROOT, run_cli
+from conftest import run_cli
+from farm_run import blender_command, openjd
 from flight_scene import run
 
-OPENJD = shutil.which("openjd", path=os.path.dirname(sys.executable)) or shutil.which("openjd")
 PW, PH, FRAMES = 64, 36, (34, 36)
-
-
-def openjd(*args):
-    assert OPENJD, "openjd-cli is not installed: pip install -r requirements/blender.txt"
-    return subprocess.run([OPENJD, *args], capture_output=True, text=True, timeout=900)
-
-
-def blender_command(tmp_path):
-    """An executable a job can name as its Blender: this Blender with Quaternion Flight enabled."""
-    path = tmp_path / "blender"
-    if bpy.app.binary_path:
-        enable = f"import sys; sys.path.insert(0, {ROOT!r}); import addon; addon.register()"
-        body = f'exec "{bpy.app.binary_path}" --factory-startup --python-expr "{enable}" "$@"\n'
-    else:
-        body = f'exec "{sys.executable}" "{os.path.join(ROOT, "tools", "bpy_blender.py")}" "$@"\n'
-    path.write_text("#!/bin/sh\n" + body)
-    path.chmod(path.stat().st_mode | stat.S_IXUSR)
-    return str(path)
 
 
 def cli(*args, tmp):

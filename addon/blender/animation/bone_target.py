@@ -13,9 +13,10 @@ import numpy as np
 
 from .actions import action_fcurves, slot_identifier
 from .target import Target
-from .twin_marks import TWIN_BONE
+from .twin_marks import TWIN_BONE, TWIN_RIG, is_twin, source_of
 
-__all__ = ["BoneTarget", "bone_path_prefix", "bone_selected", "selected_bones", "animated_bones", "twin_target"]
+__all__ = ["BoneTarget", "bone_path_prefix", "bone_selected", "selected_bones", "animated_bones", "twin_target",
+           "source_target"]
 
 
 def bone_path_prefix(name):
@@ -134,3 +135,15 @@ def twin_target(obj):
     else the object."""
     bone = obj.get(TWIN_BONE)
     return BoneTarget(obj, bone) if bone else Target(obj)
+
+
+def source_target(twin):
+    """The user's target the comparison twin ``twin`` is a twin of: the compared bone of the user's armature,
+    or the user's object; None when it is gone from the file (or ``twin`` is no twin)."""
+    bone = twin.get(TWIN_BONE) if is_twin(twin) else None
+    if bone:
+        rig = bpy.data.objects.get(twin.get(TWIN_RIG) or "")
+        ok = rig is not None and rig.type == "ARMATURE" and rig.pose.bones.get(bone) is not None
+        return BoneTarget(rig, bone) if ok else None
+    source = source_of(twin) if is_twin(twin) else None
+    return Target(source) if source is not None and not is_twin(source) else None

@@ -11,7 +11,8 @@ from contextlib import contextmanager
 import bpy
 
 __all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "is_twin", "twin_kind", "source_name",
-           "source_of", "twins_in", "remove_comparison", "render_only", "TWIN_RIG", "parts_of", "panel_camera"]
+           "source_of", "twins_in", "remove_comparison", "render_only", "render_alone", "TWIN_RIG", "parts_of",
+           "carried_camera", "panel_camera"]
 
 COLLECTION = "Flight Comparison"
 TWIN_ACTION = "qflight_twin_action"          # ID property marking actions made for twins
@@ -95,27 +96,69 @@ def _user_parts(twin):
         m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ())))]
 
 
+def carried_camera(twin):
+    """The camera a bone twin carries (its copy of a camera on the user's rig), else None."""
+    if not twin.get(TWIN_RIG):
+        return None
+    return next((o for o in parts_of(twin) if o.type == "CAMERA"), None)
+
+
 def panel_camera(twin, scene):
     """The camera a twin's clip panel renders from: the twin itself (a camera twin), the camera a bone
     twin carries, else ``scene``'s camera (a bone twin seen as the user sees the rig)."""
     if not twin.get(TWIN_RIG):
         return twin
-    camera = next((o for o in parts_of(twin) if o.type == "CAMERA"), None) or scene.camera
+    camera = carried_camera(twin) or scene.camera
     if camera is None:
         raise ValueError("the scene has no camera to show the bone's twins from: set the scene camera first")
     return camera
+
+
+def _shown_and_hidden(twin):
+    """What renders in ``twin``'s clip panel (the twin and the copies it carries) and what must not (every
+    other twin and copy, and, for a bone twin, the user's own objects it stands in for)."""
+    shown = [twin, *parts_of(twin)]
+    return shown, [o for o in twins_in() + _user_parts(twin) if o not in shown]
 
 
 @contextmanager
 def render_only(twin):
     """While in the block, ``twin`` (with the copies it carries) is the one comparison twin that renders
     (for a clip panel); for a bone twin, the user's own copies of what it carries do not render."""
-    others = twins_in() + _user_parts(twin)
-    keep = {o.name: o.hide_render for o in others}
+    shown, hidden = _shown_and_hidden(twin)
+    coll = bpy.data.collections.get(COLLECTION)
+    keep = {o.name: o.hide_render for o in shown + hidden}, coll is not None and coll.hide_render
     try:
-        for o in others:
-            o.hide_render = o != twin and o.get(_PART) != twin.name
+        if coll is not None:                     # a file render_alone prepared hides the collection itself
+            coll.hide_render = False
+        for o in hidden:
+            o.hide_render = True
+        for o in shown:
+            o.hide_render = False
         yield twin
     finally:
-        for o in others:
-            o.hide_render = keep[o.name]
+        for o in shown + hidden:
+            o.hide_render = keep[0][o.name]
+        if coll is not None:
+            coll.hide_render = keep[1]
+
+
+def render_alone(panels):
+    """Make each panel scene of ``panels`` (scene -> its twin) render, for good, what :func:`render_only`
+    renders there for a while: for a file a farm renders with plain Blender, which has no
+    ``render_only``. The twins and their copies are made renderable, but only through a collection of
+    their own panel scene ("<scene> Twin"): the comparison collection is hidden from render. The
+    user's objects a bone twin stands in for are hidden from render (in that file's own scenes too)."""
+    coll = bpy.data.collections.get(COLLECTION)
+    if coll is not None:
+        coll.hide_render = True
+    for scene, twin in panels.items():
+        shown, hidden = _shown_and_hidden(twin)
+        own = bpy.data.collections.new(f"{scene.name} Twin")
+        scene.collection.children.link(own)
+        for o in shown:
+            own.objects.link(o)
+            o.hide_render = False
+        for o in hidden:
+            if not is_twin(o):
+                o.hide_render = True

@@ -1,4 +1,14 @@
-"""Measuring the twins: what the depsgraph evaluates for each, and its figures."""
+"""Measuring the twins: what the depsgraph evaluates for each, and its figures.
+
+The one home of what each figure is measured on. The motion figures (angular speed,
+acceleration, velocity jumps, travel, deviation from SQUAD, gimbal proximity, channel
+steps, quaternion norms) are the compared target's own: an object's, or a pose bone's
+world rotation. The view figures (the horizon tilt and where the twin looks: the roll
+and trace pictures) are measured on what the twin's clip panel sees through
+(:func:`view_target`): for a camera carried by a bone, that camera, whose axes are not the
+bone's. A constant mount changes no motion figure (the world angular velocity of
+``q · mount`` is that of ``q``), but it turns the horizon and the view.
+"""
 
 import numpy as np
 
@@ -6,9 +16,11 @@ from ... import core
 from ...core.metrics import flight_metrics, key_probe_times, travel_figures
 from ..animation import depsgraph
 from ..animation.bone_target import twin_target
+from ..animation.target import Target
+from ..animation.twin_marks import carried_camera
 from ..stack import sources
 
-__all__ = ["evaluate_twin", "evaluate_twins", "measure_twins"]
+__all__ = ["evaluate_twin", "evaluate_twins", "view_target", "measure_twins"]
 
 
 def evaluate_twin(twin, times):
@@ -22,15 +34,32 @@ def evaluate_twin(twin, times):
     return evaluate_twins({"twin": twin}, times)["twin"]
 
 
-def evaluate_twins(twins, times):
-    """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``."""
+def evaluate_twins(twins, times, views=None):
+    """:func:`evaluate_twin` of every twin (dict kind -> twin) in one pass over ``times``.
+
+    With a dict ``views``, also fills it with kind -> the world orientation (n, 4) of each
+    twin's :func:`view_target`, in the same pass."""
     out = {}
     targets = [twin_target(t) for t in twins.values()]
-    for kind, (q, channel, path) in zip(twins, depsgraph.evaluated_rotations(targets, times)):
+    seen = [view_target(t) for t in twins.values()] if views is not None else targets
+    extra = {k: v for k, v, own in zip(twins, seen, targets) if v != own}      # cameras bone twins carry
+    rotations = depsgraph.evaluated_rotations(targets + list(extra.values()), times)
+    for kind, (q, channel, path) in zip(twins, rotations):
         euler = channel if path == "rotation_euler" else None
         norms = np.linalg.norm(channel, axis=1) if path == "rotation_quaternion" else None
         out[kind] = (q, euler, norms)
+    if views is not None:
+        views.update({k: out[k][0] for k in twins})
+        views.update({k: q for k, (q, _, _) in zip(extra, rotations[len(targets):])})
     return out
+
+
+def view_target(twin):
+    """What a twin's view figures are measured on: the camera a bone twin carries (what its clip panel
+    shows), else the twin's own target (an object twin is the camera; a bone that carries no camera is
+    seen by its own axes)."""
+    camera = carried_camera(twin)
+    return Target(camera) if camera is not None else twin_target(twin)
 
 
 def measure_twins(twins, key_frames, options, key_turns_deg=None):
@@ -45,12 +74,15 @@ def measure_twins(twins, key_frames, options, key_turns_deg=None):
     metrics : dict kind -> figures (``core.metrics.flight_metrics``)
     times : ndarray (n,), the grid
     evaluated : dict kind -> ``(quats, euler, raw_norms)`` on the grid
+    views : dict kind -> (n, 4), the world orientation of each twin's :func:`view_target` on the grid
     """
     kf = np.asarray(key_frames, dtype=np.float64)
     t = core.sample_grid(kf, options.subframes)
     probes = key_probe_times(kf)
-    both = evaluate_twins(twins, np.concatenate([t, probes.ravel()]))
+    views = {}
+    both = evaluate_twins(twins, np.concatenate([t, probes.ravel()]), views)
     n = len(t)
+    views = {k: q[:n] for k, q in views.items()}
     evaluated = {k: (q[:n], None if e is None else e[:n], None if r is None else r[:n])
                  for k, (q, e, r) in both.items()}
     reference = evaluated["SQUAD"][0] if "SQUAD" in evaluated else None
@@ -64,4 +96,4 @@ def measure_twins(twins, key_frames, options, key_turns_deg=None):
         m.update(travel_figures(q[np.abs(t[:, None] - kf).argmin(axis=0)], m["travelled_deg"], key_turns_deg))
         m["name"] = twins[kind].name
         out[kind] = m
-    return out, t, evaluated
+    return out, t, evaluated, views

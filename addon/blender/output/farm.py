@@ -1,7 +1,8 @@
 """A prepared file's comparison clip, composed after a farm rendered its panels.
 
 ``render --prepare`` saves one "QF Panel <twin>" scene per comparison twin
-(:func:`.clip.prepare_panels`); a farm renders their image sequences
+(:func:`prepare_farm_panels`: an object's twins and a pose bone's alike, each scene made to
+render alone with plain Blender); a farm renders their image sequences
 (``addon/farm/comparison_job.yaml``); :func:`compose_prepared`, in that file, reads
 what the panels were prepared with (twins, panel size, frame rate, the flight's
 labels and title) and calls :func:`.clip.compose`.
@@ -10,12 +11,22 @@ labels and title) and calls :func:`.clip.compose`.
 import bpy
 
 from ... import options
-from ..animation.twin_marks import source_of
+from ..animation.bone_target import source_target
+from ..animation.twin_marks import render_alone
 from ..compare.twins import TWINS
 from . import clip
 from .report_inputs import clip_labels
 
-__all__ = ["prepared_panels", "prepared_job_values", "compose_prepared"]
+__all__ = ["prepare_farm_panels", "prepared_panels", "prepared_job_values", "compose_prepared"]
+
+
+def prepare_farm_panels(source, twins, req):
+    """The panel scenes of ``twins`` (:func:`.clip.prepare_panels`), each made to render with plain Blender
+    exactly what the one-shot clip renders in it (:func:`..animation.twin_marks.render_alone`): a file
+    to save for a farm, not to go on working in. Returns kind -> scene."""
+    scenes = clip.prepare_panels(source, twins, req)
+    render_alone({scenes[k]: twins[k] for k in scenes})
+    return scenes
 
 
 def prepared_panels():
@@ -25,11 +36,13 @@ def prepared_panels():
 
 
 def _source(scenes):
-    twin = next(iter(scenes.values())).camera
-    source = source_of(twin) if twin is not None else None
-    if source is None or source is twin:
-        raise ValueError("the panel scenes' cameras are not comparison twins of an object in this file")
-    home = next((s for s in source.users_scene if not s.get("qflight_panel")), None)
+    """The compared target of the panel scenes (an object, or a pose bone) and the user's scene it is in."""
+    sc = next(iter(scenes.values()))
+    twin = bpy.data.objects.get(sc.get("qflight_panel_twin", "")) or sc.camera
+    source = source_target(twin) if twin is not None else None
+    if source is None:
+        raise ValueError(f"the panel scene '{sc.name}' shows no comparison twin of an object or bone in this file")
+    home = next((s for s in source.id.users_scene if not s.get("qflight_panel")), None)
     return source, home
 
 

@@ -55,11 +55,14 @@ def check_metrics_path(base_path, plots=True):
     return files.metrics_outputs(base_path, "the metrics file", plots)
 
 
-def write_metrics(doc, evaluated, times, base_path, plots=True):
-    """Write ``<base>.json``, ``<base>.csv`` and (optionally) ``<base>_speed.png`` and
-    ``<base>_trace.png``; ``base_path`` may be a folder (then ``metrics.json`` etc. inside,
-    :func:`addon.files.metrics_outputs`). Every path is checked before anything is written
-    and each file is written atomically. Returns the list of paths written."""
+def write_metrics(doc, evaluated, views, times, base_path, plots=True):
+    """Write ``<base>.json``, ``<base>.csv`` and (optionally) the plots ``<base>_speed.png``,
+    ``<base>_roll.png`` and ``<base>_trace.png``; ``base_path`` may be a folder (then ``metrics.json``
+    etc. inside, :func:`addon.files.metrics_outputs`). ``evaluated`` and ``views`` are what
+    :func:`..compare.measure.measure_twins` returns: the speeds are the twins' own, the horizon tilt
+    and the view direction those of what each twin's panel sees through (a camera a bone carries).
+    Every path is checked before anything is written and each file is written atomically. Returns
+    the list of paths written."""
     paths = check_metrics_path(base_path, plots)
     files.write_text(paths[0], json.dumps(doc, indent=2))
     with files.atomic_open(paths[1], "w", newline="") as f:
@@ -75,9 +78,8 @@ def write_metrics(doc, evaluated, times, base_path, plots=True):
                   for k, (q, _, _) in evaluated.items()}
         charts = {
             "speed": lambda: speed_chart(mid, speeds, labels, kf),
-            "roll": lambda: roll_chart(times, {k: horizon_tilt_deg(q) for k, (q, _, _) in evaluated.items()},
-                                       labels, kf),
-            "trace": lambda: trace_chart({k: core.rotate(q, [0.0, 0.0, -1.0]) for k, (q, _, _) in evaluated.items()},
+            "roll": lambda: roll_chart(times, {k: horizon_tilt_deg(views[k]) for k in evaluated}, labels, kf),
+            "trace": lambda: trace_chart({k: core.rotate(views[k], [0.0, 0.0, -1.0]) for k in evaluated},
                                          labels, times, kf),
         }
         for name, path in zip(PLOTS, paths[2:]):

@@ -26,13 +26,13 @@ def _run_comparison(target, request):
     _, _, quats, turns, _ = key_poses_with_turns(target)
     # how far the flight (and the user's animation) turns on each segment, full turns included
     turns_deg = flight_turns_deg(quats, np.concatenate([np.zeros((1, 3)), turns]))[1:].tolist()
-    metrics, times, evaluated = measure.measure_twins(twins, frames, request, turns_deg)
+    metrics, _, _, _ = measure.measure_twins(twins, frames, request, turns_deg)
     doc = metrics_files.comparison_document(target.name, request, frames, quats, metrics)
     doc["key_turns_deg"] = turns_deg
     if target.settings.smooth_deg > 0 and len(frames) >= 3:    # the smoothed flight against the recording
         doc["smoothing"] = smoothing.compare_smoothing(target, twins["SLERP"], request)
     target.settings.comparison = json.dumps(doc)
-    return doc, times, evaluated
+    return doc
 
 
 class QFLIGHT_OT_compare(bpy.types.Operator):
@@ -82,7 +82,7 @@ class QFLIGHT_OT_compare(bpy.types.Operator):
         try:
             request = CompareOptions(self.euler_order, target.settings.location_interpolation,
                                      self.subframes, self.margin_deg, self.euler_filter)
-            doc, _, _ = _run_comparison(target, request)
+            doc = _run_comparison(target, request)
         except ValueError as exc:
             return report_error(self, exc)
         report_problems(self, twin_lib.comparison_notes(target))
@@ -173,11 +173,11 @@ class QFLIGHT_OT_export_metrics(bpy.types.Operator, ExportHelper):
             return {"CANCELLED"}
         request = CompareOptions(stored["euler_order"], settings.location_interpolation,
                                  stored["samples_per_frame"], stored["gimbal_margin_deg"])
-        metrics, times, evaluated = measure.measure_twins(twins, stored["key_frames"], request,
-                                                          stored.get("key_turns_deg"))
+        metrics, times, evaluated, views = measure.measure_twins(twins, stored["key_frames"], request,
+                                                                 stored.get("key_turns_deg"))
         doc = metrics_files.remeasured_document(stored, metrics)
         try:
-            paths = metrics_files.write_metrics(doc, evaluated, times, path, self.plots)
+            paths = metrics_files.write_metrics(doc, evaluated, views, times, path, self.plots)
         except (ValueError, OSError) as exc:
             return report_error(self, exc)
         settings.comparison = json.dumps(doc)             # the panel shows what the files say
