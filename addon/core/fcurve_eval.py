@@ -9,6 +9,8 @@ double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked
 kernels on other CPUs may differ).
 """
 
+import functools
+
 import numpy as np
 
 from ._cubic import findzero
@@ -23,6 +25,7 @@ _THRESH = _F(0.0001)                     # the key search's threshold, a C float
 _EPS = _F(np.finfo(np.float32).eps)      # FLT_EPSILON: the flat-segment shortcut
 _TWO, _THREE = _F(2.0), _F(3.0)
 _CONST, _LIN, _BEZ = 0, 1, 2
+_CHUNK = 32768                           # times per pass (temporaries of megabytes cost page faults)
 
 
 class CurveKeys:
@@ -158,8 +161,12 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
             if tt.size:
                 out[:, part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step)
         tt = t[inside]
-        if tt.size:
-            out[:, inside] = _interpolate(x, lx, rx, Y, LY, RY, ipo, tt)
+        seg = functools.cache(lambda: _segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
+        values = out[:, inside] if isinstance(inside, slice) else np.empty((len(Y), len(tt)), dtype=np.float32)
+        for i in range(0, len(tt), _CHUNK):
+            values[:, i:i + _CHUNK] = _interpolate(x, ipo, Y, seg, tt[i:i + _CHUNK])
+        if not isinstance(inside, slice):          # (a slice: written in place)
+            out[:, inside] = values
     return out.T.astype(np.float64, order="C")
 
 
@@ -200,7 +207,7 @@ def _search(x, t):
     return np.where(hit >= 0, hit, start), hit >= 0
 
 
-def _interpolate(x, lx, rx, Y, LY, RY, ipo, t):
+def _interpolate(x, ipo, Y, seg, t):
     """``fcurve_eval_keyframes_interpolate`` at times strictly inside the keys: (C, k) float32."""
     if len(x) > 2 and np.diff(x.astype(np.float64)).min() > 3e-4:
         # Keys > 2 thresholds apart: only the two around t can match; the C search visits both.
@@ -211,23 +218,24 @@ def _interpolate(x, lx, rx, Y, LY, RY, ipo, t):
     else:
         a, exact = _search(x, t)
     if not exact.any():
-        return _segment_values(x, lx, rx, Y, LY, RY, ipo, a, t)
+        return _segment_values(x, ipo, Y, seg, a, t)
     out = np.empty((len(Y), len(t)), dtype=np.float32)
     out[:, exact] = Y[:, a[exact]]
     k = np.flatnonzero(~exact)
     if k.size:
-        out[:, k] = _segment_values(x, lx, rx, Y, LY, RY, ipo, a[k], t[k])
+        out[:, k] = _segment_values(x, ipo, Y, seg, a[k], t[k])
     return out
 
 
-def _segment_values(x, lx, rx, Y, LY, RY, ipo, nx, t):
-    """Values inside the segments ending at keys ``nx`` (zero-length at key 0): (C, k) float32."""
+def _segment_values(x, ipo, Y, seg, nx, t):
+    """Values inside the segments ending at keys ``nx`` (zero-length at key 0): (C, k) float32;
+    ``seg()`` gives the Bezier segments (:func:`_segments`)."""
     j = np.maximum(nx - 1, 0)                      # segment j .. nx
     dur = x[nx] - x[j]
     kind = np.where(dur == 0, _CONST, ipo[j])
     bez = kind == _BEZ
     if bez.all():
-        return _bezier(_segments(x, lx, rx, Y, LY, RY), j, t)
+        return _bezier(seg(), j, t)
     out = np.empty((len(Y), len(t)), dtype=np.float32)
     i = np.flatnonzero(kind == _LIN)               # BLI_easing_linear_ease: c t / d + b
     out[:, i] = (Y[:, nx[i]] - Y[:, j[i]]) * (t[i] - x[j[i]]) / dur[i] + Y[:, j[i]]
@@ -235,7 +243,7 @@ def _segment_values(x, lx, rx, Y, LY, RY, ipo, nx, t):
     out[:, i] = Y[:, j[i]]
     i = np.flatnonzero(bez)
     if i.size:
-        out[:, i] = _bezier(_segments(x, lx, rx, Y, LY, RY), j[i], t[i])
+        out[:, i] = _bezier(seg(), j[i], t[i])
     return out
 
 
