@@ -25,7 +25,7 @@ _THRESH = _F(0.0001)                     # the key search's threshold, a C float
 _EPS = _F(np.finfo(np.float32).eps)      # FLT_EPSILON: the flat-segment shortcut
 _TWO, _THREE = _F(2.0), _F(3.0)
 _CONST, _LIN, _BEZ = 0, 1, 2
-_CHUNK = 32768                           # times per pass (temporaries of megabytes cost page faults)
+_CHUNK = 131072                          # values per pass (temporaries of megabytes cost page faults)
 
 
 class CurveKeys:
@@ -163,8 +163,9 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
         tt = t[inside]
         seg = functools.cache(lambda: _segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
         values = out[:, inside] if isinstance(inside, slice) else np.empty((len(Y), len(tt)), dtype=np.float32)
-        for i in range(0, len(tt), _CHUNK):
-            values[:, i:i + _CHUNK] = _interpolate(x, ipo, Y, seg, tt[i:i + _CHUNK])
+        step = max(2048, _CHUNK // len(Y))       # times per pass
+        for i in range(0, len(tt), step):
+            values[:, i:i + step] = _interpolate(x, ipo, Y, seg, tt[i:i + step])
         if not isinstance(inside, slice):          # (a slice: written in place)
             out[:, inside] = values
     return out.T.astype(np.float64, order="C")
