@@ -1,9 +1,11 @@
 """Bake with Smooth: a jittery recorded camera becomes a few smooth keys within the bound.
 
 Oracle: the depsgraph's world matrices (before the bake: the recording; after it: the
-flight), the test's own numpy (SLERP between the recorded frames, angles, RMS angular
-acceleration); the truth is the recording's known smooth path.
+flight), the test's own numpy (SLERP and SQUAD between the recorded frames, angles, RMS
+angular acceleration); the truth is the recording's known smooth path.
 """
+
+import re
 
 import bpy
 import numpy as np
@@ -40,12 +42,12 @@ def _angle_deg(a, b):
     return np.degrees(2 * np.arccos(np.clip(d, -1, 1)))
 
 
-def _slerp_between_frames(frames, q, t):
-    """The test's own SLERP of ``q`` (n, 4) at ``frames`` to times ``t``."""
-    q = q * np.sign(np.concatenate([[1.0], np.cumprod(np.sign(np.sum(q[1:] * q[:-1], axis=1)))]))[:, None]
-    i = np.clip(np.searchsorted(frames, t, side="right") - 1, 0, len(frames) - 2)
-    u = ((t - frames[i]) / (frames[i + 1] - frames[i]))[:, None]
-    a, b = q[i], q[i + 1]
+def _continuous(q):
+    return q * np.sign(np.concatenate([[1.0], np.cumprod(np.sign(np.sum(q[1:] * q[:-1], axis=1)))]))[:, None]
+
+
+def _slerp(a, b, u):
+    """The test's own SLERP from ``a`` to ``b`` (m, 4) at ``u`` (m, 1)."""
     om = np.arccos(np.clip(np.sum(a * b, axis=1), -1, 1))[:, None]
     s = np.sin(om)
     small = s < 1e-9
@@ -54,9 +56,46 @@ def _slerp_between_frames(frames, q, t):
     return wa * a + wb * b
 
 
+def _segments(frames, t):
+    i = np.clip(np.searchsorted(frames, t, side="right") - 1, 0, len(frames) - 2)
+    return i, ((t - frames[i]) / (frames[i + 1] - frames[i]))[:, None]
+
+
+def _slerp_between_frames(frames, q, t):
+    """The test's own SLERP of ``q`` (n, 4) at ``frames`` to times ``t``."""
+    q = _continuous(q)
+    i, u = _segments(frames, t)
+    return _slerp(q[i], q[i + 1], u)
+
+
+def _mul(a, b):
+    return np.column_stack([a[:, 0] * b[:, 0] - np.sum(a[:, 1:] * b[:, 1:], axis=1),
+                            a[:, :1] * b[:, 1:] + b[:, :1] * a[:, 1:] + np.cross(a[:, 1:], b[:, 1:])])
+
+
+def _log(q):
+    n = np.linalg.norm(q[:, 1:], axis=1)
+    return q[:, 1:] * (np.arctan2(n, q[:, 0]) / np.where(n > 0, n, 1))[:, None]
+
+
+def _exp(v):
+    n = np.linalg.norm(v, axis=1)
+    return np.column_stack([np.cos(n), v * (np.sin(n) / np.where(n > 0, n, 1))[:, None]])
+
+
+def _squad_between_frames(frames, q, t):
+    """The test's own SQUAD (Shoemake's, evenly spaced keys) of ``q`` (n, 4) at ``frames`` to times ``t``:
+    ``s_i = q_i exp(-(log(q_i⁻¹ q_i+1) + log(q_i⁻¹ q_i-1)) / 4)``, ``s = q`` at the ends."""
+    q = _continuous(q)
+    inv = q * np.array([1.0, -1, -1, -1])
+    s = q.copy()
+    s[1:-1] = _mul(q[1:-1], _exp(-(_log(_mul(inv[1:-1], q[2:])) + _log(_mul(inv[1:-1], q[:-2]))) / 4))
+    i, u = _segments(frames, t)
+    return _slerp(_slerp(q[i], q[i + 1], u), _slerp(s[i], s[i + 1], u), 2 * u * (1 - u))
+
+
 def _rms_acc(q, t):
-    q = q / np.linalg.norm(q, axis=1)[:, None]
-    q = q * np.sign(np.concatenate([[1.0], np.cumprod(np.sign(np.sum(q[1:] * q[:-1], axis=1)))]))[:, None]
+    q = _continuous(q / np.linalg.norm(q, axis=1)[:, None])
     a, b = q[:-1], q[1:]
     # relative rotation b a⁻¹ (world axes), as a rotation vector
     w0, v0, w1, v1 = a[:, 0], -a[:, 1:], b[:, 0], b[:, 1:]
@@ -173,17 +212,26 @@ def test_smooth_zero_passes_through_every_pose(registered):
 
 def test_a_bound_finer_than_slerp_corners_is_said(registered, capfd):
     """SLERP between recorded poses turns a corner at each; a smooth curve cannot follow them
-    within a tiny bound: the bake says so with the measured departure (SQUAD can)."""
+    within a tiny bound: the bake says so with the departure the test measures itself (the
+    depsgraph's flight against the test's own SLERP of the recording). SQUAD reads the recording
+    smoothly: that bake keeps the bound (against the test's own SQUAD) and says nothing."""
     rec, cam = recorded_camera("handheld", 2)
+    f = rec.frames
+    tc = np.arange(f[0] * PER_FRAME, f[-1] * PER_FRAME + 1) / PER_FRAME
+    recorded_q, _ = _world(cam, f)
     assert run("bake", cam, smooth_deg=0.02, method="SLERP") == {"FINISHED"}
     out = capfd.readouterr().out
-    measured = cam.qflight.last_error_deg
-    assert measured > 0.02
-    assert f"Smooth 0.02° is finer than a smooth curve can follow this recording (SLERP turns a corner at every " \
-           f"recorded pose" in out and f"the largest departure is {measured:.3f}°" in out
+    departure = _angle_deg(_world(cam, tc)[0], _slerp_between_frames(f, recorded_q, tc))
+    assert departure.max() > 0.02                                       # the bound is not kept: said
+    m = re.search(r"Smooth 0\.02° is finer than a smooth curve can follow this recording \(SLERP turns a corner at "
+                  r"every recorded pose[^)]*\): the largest departure is (\d+\.\d{3})° at frame ([\d.]+)", out)
+    assert m, out
+    said, frame = float(m[1]), float(m[2])
+    assert said == pytest.approx(departure.max(), abs=2e-3)
+    assert departure[np.searchsorted(tc, frame)] == pytest.approx(departure.max(), abs=2e-3)   # where it is
     assert run("bake", cam, smooth_deg=0.02, method="SQUAD") == {"FINISHED"}
     assert "is finer than a smooth curve" not in capfd.readouterr().out
-    assert cam.qflight.last_error_deg <= 0.02
+    assert _angle_deg(_world(cam, tc)[0], _squad_between_frames(f, recorded_q, tc)).max() <= 0.02
 
 
 def test_restore_puts_the_recording_back(registered):

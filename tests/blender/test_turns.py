@@ -1,9 +1,11 @@
 """Spins past half a turn keep their count and direction: bake (keyed and constant speed, dense
-and sparse), Compare's SLERP and SQUAD twins and their figures. Oracle: the depsgraph's world
-matrices before and after, and the test's own numpy (signed steps about the spin axis)."""
+and sparse), Compare's SLERP and SQUAD twins and their figures; the turn warnings, near the kept
+limit too. Oracle: the depsgraph's world matrices before and after, and the test's own numpy
+(signed steps about the spin axis, angles travelled)."""
 
 import json
 import math
+import re
 
 import bpy
 import numpy as np
@@ -127,16 +129,107 @@ def test_a_jump_is_no_turn(registered):
     assert cam.qflight.keys[1].turn_deg == pytest.approx(146, abs=0.01)  # one step, the short way
 
 
+def travelled_deg(q):
+    """Degrees travelled along the samples ``q`` (n, 4): every step's angle added up."""
+    return angle_deg(q[1:], q[:-1]).sum()
+
+
+def said_warnings(out):
+    return [line.removeprefix("Warning: ") for line in out.splitlines() if line.startswith("Warning: ")]
+
+
 def test_an_euler_detour_near_gimbal_lock_is_no_keyed_turn(registered, capfd):
-    # The gimbal dive keyed in XYZ: Blender's Euler curves swing 253° from frame 25 to 49 although no
-    # channel moves past 180° (X 70° -> 230°, Y 40° -> 90°, Z 90° -> 0°): the flight keeps the short way
+    # The gimbal dive keyed in XYZ: Blender's Euler curves swing past 180° on one segment although no
+    # channel's keys move by 180° there: the flight keeps the short way, and says how far the detour went
     from flight_scene import keyed_camera
+    from addon.blender.animation.actions import object_fcurves
     cam = keyed_camera(mode="XYZ")
+    euler = [fc for fc in object_fcurves(cam) if fc.data_path == "rotation_euler"]
+    keys = np.array([[kp.co[1] for kp in fc.keyframe_points] for fc in euler])          # (3, K) radians
+    frames = np.array([kp.co[0] for kp in euler[0].keyframe_points])
+    assert np.abs(np.diff(keys, axis=1)).max() < math.pi                 # no channel keyed past half a turn
+    times = np.arange(frames[0], frames[-1] + 1e-9, 0.125)
+    q = world_quats(cam, times)
+    at = np.searchsorted(times, frames)
+    travel = np.array([travelled_deg(q[a:b + 1]) for a, b in zip(at[:-1], at[1:])])
+    apart = angle_deg(q[at[1:]], q[at[:-1]])
+    detour = np.flatnonzero(travel > 180.0)
+    assert len(detour) == 1                                              # the segment into the gimbal lock
+    i = detour[0]
     capfd.readouterr()
     assert run("capture_keys", cam) == {"FINISHED"}
-    assert_said(capfd.readouterr().out, ["the animation turns 253° between frames 25 and 49: a key pose keeps "
-                                         "only the short way (the key poses are 117° apart)"])
+    said = said_warnings(capfd.readouterr().out)
+    assert len(said) == 1, said
+    m = re.fullmatch(rf"the animation turns (\d+)° between frames {frames[i]:g} and {frames[i + 1]:g}: a key pose "
+                     r"keeps only the short way \(the key poses are (\d+)° apart\); add a key pose in between if "
+                     r"the long turn is meant", said[0])
+    assert m, said[0]
+    assert abs(int(m[1]) - travel[i]) <= 1.0 and abs(int(m[2]) - apart[i]) <= 1.0, (m[0], travel[i], apart[i])
     assert not any(any(p.turn_vector) for p in cam.qflight.keys)
+
+
+def overshooting_turn(end_deg, travel_deg):
+    """A camera keyed at heading (Euler Z) 0° at frame 1 and ``end_deg`` at frame 49 (tilted 1.2 rad about
+    X), its Z curve overshooting the end key and coming back (a free left handle above it), raised until
+    the curve travels ``travel_deg`` (bisection on Blender's own ``fcurve.evaluate``)."""
+    from addon.blender.animation.actions import object_fcurves
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.rotation_mode = "XYZ"
+    keyframes.key_property(cam, "rotation_euler", np.array([1.0, 49.0]),
+                           np.array([(1.2, 0.0, 0.0), (1.2, 0.0, math.radians(end_deg))]))
+    fc = next(f for f in object_fcurves(cam) if f.data_path == "rotation_euler" and f.array_index == 2)
+    k0, k1 = fc.keyframe_points
+    for kp in (k0, k1):
+        kp.handle_left_type = kp.handle_right_type = "FREE"
+    k0.handle_right = (17.0, 0.0)
+    t = np.linspace(1.0, 49.0, 48 * 64 + 1)
+    low, high = 0.0, 4.0
+    for _ in range(40):
+        k1.handle_left = (33.0, math.radians(end_deg) + 0.5 * (low + high))
+        heading = np.degrees([fc.evaluate(x) for x in t])
+        low, high = (0.5 * (low + high), high) if np.abs(np.diff(heading)).sum() < travel_deg else \
+            (low, 0.5 * (low + high))
+    return cam
+
+
+# What each kind of turn says past the limit: (the turn's key headings, the warning with the travel and the turn)
+NEAR_LIMIT = {
+    "kept_spin": (360.0, r"the animation travels (\d+)° between frames 1 and 49, the flight turns (\d+)° the same "
+                         r"way round \(about one axis\): add a key pose in between to follow it closer"),
+    "short_way": (175.0, r"the animation turns (\d+)° between frames 1 and 49: a key pose keeps only the short way "
+                         r"\(the key poses are (\d+)° apart\); add a key pose in between if the long turn is meant")}
+
+
+@pytest.mark.parametrize("side", [-0.5, 0.5], ids=["inside", "outside"])
+@pytest.mark.parametrize("kind", list(NEAR_LIMIT))
+def test_a_turn_just_past_the_kept_limit_is_said_and_one_just_inside_is_not(registered, capfd, kind, side):
+    """The flight keeps a turn the animation made when the two differ by at most 5° + 5 % of the animation's
+    travel. The animation overshoots its end key and comes back, travelling half a degree less (inside)
+    or more (outside) than that limit allows: Capture and Bake say so only outside, with the travel and
+    the turn the test measures on the depsgraph (a 360° spin the keys encode; a 175° turn, the short way)."""
+    end_deg, pattern = NEAR_LIMIT[kind]
+    cam = overshooting_turn(end_deg, (end_deg + 5.0) / 0.95 + side)     # travel - turn = 5 + 5 % travel there
+    times = np.arange(1.0, 49.0 + 1e-9, 0.125)
+    steps = signed_steps(world_quats(cam, times), np.array([0.0, 0.0, 1.0]))
+    travel, turn = np.abs(steps).sum(), abs(steps.sum())
+    past = travel - turn - (5.0 + 0.05 * travel)
+    assert 0.3 < past * np.sign(side) < 0.7, (travel, turn)            # just inside / just outside
+    capfd.readouterr()
+    assert run("capture_keys", cam) == {"FINISHED"}
+    captured = said_warnings(capfd.readouterr().out)
+    assert run("bake", cam, method="SLERP", timing="KEYED") == {"FINISHED"}
+    baked = said_warnings(capfd.readouterr().out)
+    if side < 0:
+        assert captured == [] and baked == []
+    else:
+        assert captured == baked and len(captured) == 1, (captured, baked)
+        m = re.fullmatch(pattern, captured[0])
+        assert m, captured[0]
+        assert abs(int(m[1]) - travel) <= 1.0 and abs(int(m[2]) - turn) <= 1.0, (m[0], travel, turn)
+    flight = signed_steps(world_quats(cam, times), np.array([0.0, 0.0, 1.0]))
+    assert abs(flight.sum()) == pytest.approx(turn, abs=0.1)             # the flight turns what the test measured
+    assert np.abs(flight).sum() == pytest.approx(turn, abs=0.1)          # onward, without the overshoot
 
 
 def test_a_pose_added_inside_a_spin_keeps_no_stale_turn(registered):

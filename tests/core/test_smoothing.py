@@ -16,6 +16,9 @@ from addon.samples.flights import recording
 KINDS = ("slow_pan", "handheld", "gimbal", "shot")
 SEEDS = (0, 1, 2)
 DEG = 1.0
+# Jitter (° a axis, RMS) of the 1° cases: some recorded poses lie more than 1° off the truth, so a curve
+# that follows the truth breaks the bound there and the bound, not the noise test, shapes the fit.
+JITTER_DEG = 0.3
 
 
 def _rot(q):
@@ -50,8 +53,8 @@ def _check_grid(f, per=8):
     return np.arange(f[0] * per, f[-1] * per + 1) / per
 
 
-def _smoothed(kind, seed, n=240, deg=DEG):
-    rec = recording(kind, n, seed)
+def _smoothed(kind, seed, n=240, deg=DEG, jitter_deg=0.15):
+    rec = recording(kind, n, seed, jitter_deg=jitter_deg)
     f = rec.frames
     tc = _check_grid(f)
     qc = Slerp(f, _rot(rec.quaternions))(tc).as_quat()[:, [3, 0, 1, 2]]
@@ -64,8 +67,9 @@ def _smoothed(kind, seed, n=240, deg=DEG):
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("kind", KINDS)
 def test_a_smoothed_recording_keeps_the_bound_and_comes_closer_to_the_truth(kind, seed):
-    rec, tc, qc, out, track = _smoothed(kind, seed)
+    rec, tc, qc, out, track = _smoothed(kind, seed, jitter_deg=JITTER_DEG)
     f = rec.frames
+    assert _deg(rec.quaternions, rec.truth_quaternions).max() > DEG        # the truth alone breaks the bound
     departure = _deg(track, qc)
     assert departure.max() <= DEG, f"departs {departure.max():.3f}° from the recording"
     assert departure.max() == pytest.approx(out.max_departure, abs=1e-6)
