@@ -14,7 +14,8 @@ included) around one call and sorts it (:func:`sort_lines`):
 - the per-frame log (and blank lines) is HELD BACK: not printed, unless ``verbose``; the
   last :data:`TAIL` held lines are kept, so that when the block fails the CLI can print
   them above its error line (:func:`take_tail`, :func:`failure_lines`);
-- every other line (``Read blend: ...``) is passed on to stdout unchanged.
+- so is Blender's ``Read blend: "<path>"`` (the CLI names the files it opens and saves);
+- every other line is passed on to stdout unchanged.
 
 With a log (``configure(log=PATH)``) everything Blender printed in each capture, unsorted,
 is appended to that file, and only there (the terminal stays quiet). Set once with
@@ -47,6 +48,7 @@ _FRAME_LOG = re.compile(r"""^(?:
     | \s*Time:\s[\d:.]+\s\(Saving:           # 4.2/4.5: its render and saving time
     | (?:Video\s)?[Aa]ppend\sframe\s\d+      # a movie frame (4.2/4.5: Append, 5.0: Video append)
     | [\d:.]+\s+render\s+\|                  # 5.0: the timestamped render log, any of its lines
+    | (?:[\d:.]+\s+blend\s+\|\s)?Read\sblend:\s   # a .blend opened (5.0 timestamps it too)
 )""", re.X)
 
 _settings = {"verbose": False, "log": None}

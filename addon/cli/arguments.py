@@ -179,8 +179,7 @@ def parser():
         sp.add_argument("--verbose", action="store_true",
                         help="show Blender's own log (a line per rendered frame, saved file, ...)")
         sp.add_argument("--log", type=_path("--log"), metavar="FILE",
-                        help="write Blender's own log to FILE (all of it; on the terminal only its "
-                             "'Read blend' line stays)")
+                        help="write Blender's own log to FILE (all of it, not on the terminal)")
     return p
 
 

@@ -17,6 +17,7 @@ with blender_reports():
     os.write(1, b"Warning: the long turn\n")
     print("Error: already raised as the exception")
     print("00:00.263  blend | Read blend: x")
+    print("Color management: a line the CLI does not know")
 print("after")
 """
 
@@ -24,5 +25,5 @@ print("after")
 def test_reports_are_sorted_and_blenders_own_lines_pass_through():
     r = subprocess.run([sys.executable, "-c", SCRIPT, ROOT], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines() == ["before", "00:00.263  blend | Read blend: x", "after"]
+    assert r.stdout.splitlines() == ["before", "Color management: a line the CLI does not know", "after"]
     assert r.stderr.splitlines() == ["qflight: warning: the long turn"]

@@ -48,21 +48,21 @@ Info: Saved copy as "x.blend"
 """
 
 FRAMES_42 = [line for line in BLENDER_42.splitlines()
-             if line.startswith(("Fra:", "Saved:", "Time:", "Append frame"))]
-FRAMES_50 = [line for line in BLENDER_50.splitlines() if "  render  " in line]
+             if line.startswith(("Fra:", "Saved:", "Time:", "Append frame", "Read blend:"))]
+FRAMES_50 = [line for line in BLENDER_50.splitlines() if "  render  " in line or "Read blend:" in line]
 
 
 def test_the_frame_log_is_held_back_on_42_and_45():
     out, held, warnings = console.sort_lines(BLENDER_42)
-    assert out == ['Read blend: "/tmp/qfl/o42/x.blend"']
-    assert held == FRAMES_42 and len(held) == 10
+    assert out == []
+    assert held == FRAMES_42 and len(held) == 11
     assert warnings == ["the long turn"]
 
 
 def test_the_frame_log_is_held_back_on_50():
     out, held, warnings = console.sort_lines(BLENDER_50)
-    assert out == ['00:00.860  blend            | Read blend: "/tmp/qfl/o50/x.blend"']
-    assert held == FRAMES_50 and len(held) == 4 and warnings == []
+    assert out == []
+    assert held == FRAMES_50 and len(held) == 5 and warnings == []
 
 
 def test_verbose_passes_everything_but_the_report_echoes_in_order():
@@ -77,7 +77,8 @@ def test_verbose_passes_everything_but_the_report_echoes_in_order():
     (" Time: 00:00.12 (Saving: 00:00.01)", "frame"),
     ("Video append frame 3", "frame"), ("Append frame 3", "frame"),
     ("01:02:03.456  render           | Fra:1 Rendering", "frame"),
-    ("00:00.263  blend | Read blend: x", "other"),
+    ("00:00.263  blend | Read blend: x", "frame"), ('Read blend: "/tmp/x.blend"', "frame"),
+    ("Read blend x", "other"),
     ("Saved copy as x", "other"), ("Framerate: 24", "other"), ("Time to go", "other"),
     ("   ", "blank"), ('Info: Saved "x.blend"', "info"), ("Warning: w", "warning"), ("Error: e", "error"),
 ])
@@ -103,7 +104,7 @@ def test_by_default_the_terminal_sees_no_frame_log():
             blender({BLENDER_42!r})
         print("after", cap.held, cap.failed)
     """)
-    assert r.stdout.splitlines() == ["before", 'Read blend: "/tmp/qfl/o42/x.blend"', "after 10 False"]
+    assert r.stdout.splitlines() == ["before", "after 11 False"]
     assert r.stderr.splitlines() == ["qflight: warning: the long turn"]
 
 
@@ -126,7 +127,7 @@ def test_a_named_log_gets_all_of_it_and_nothing_else_is_made(tmp_path):
             blender({BLENDER_50!r})
     """, str(log))
     assert log.read_text() == BLENDER_42 + BLENDER_50                  # every line, as Blender printed it
-    assert r.stdout.splitlines() == ['Read blend: "/tmp/qfl/o42/x.blend"', BLENDER_50.splitlines()[-1]]
+    assert r.stdout.splitlines() == []
     assert sorted(os.listdir(tmp_path)) == ["logs"] and os.listdir(tmp_path / "logs") == ["blender.txt"]
 
 
@@ -223,6 +224,6 @@ def test_nested_captures_sort_and_log_each_line_once(tmp_path):
         json.dump(console.take_tail(), sys.stderr)
     """, str(log))
     assert log.read_text() == 'Read blend: "a.blend"\n' + BLENDER_50 + "Warning: the long turn\n"
-    assert r.stdout.splitlines() == ['Read blend: "a.blend"', BLENDER_50.splitlines()[-1]]
+    assert r.stdout.splitlines() == []
     warning, tail = r.stderr.split("\n", 1)
     assert warning == "qflight: warning: the long turn" and json.loads(tail) == FRAMES_50
