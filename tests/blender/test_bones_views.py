@@ -11,6 +11,7 @@ import math
 import bpy
 import numpy as np
 
+from addon.blender.animation import twin_marks
 from addon.blender.output import metrics_files
 from bone_rig import key_bone, pose_matrices, rig, set_frame
 from flight_scene import run
@@ -101,3 +102,28 @@ def test_roll_and_trace_of_a_camera_on_a_bone_are_the_twin_cameras(registered, m
         step = np.degrees(np.arccos(np.clip((np.trace(turn, axis1=1, axis2=2) - 1) / 2, -1, 1)))
         peak = (step / np.diff(t_roll)).max()
         assert abs(doc["twins"][key]["peak_speed_deg_per_frame"] - peak) < 1e-3 * peak, key
+
+
+def test_a_rig_with_two_cameras_is_seen_through_the_one_compared(registered, monkeypatch, tmp_path):
+    # Two cameras ride the bone, looking different ways; the scene shoots through the first. Compared
+    # through the second, every twin's panel and view pictures are its copy of the second.
+    obj = rig()
+    key_bone(obj, "Lower")
+    first = mounted_camera(obj, "Lower")
+    second = mounted_camera(obj, "Lower")
+    second.rotation_euler = (0.0, -math.pi / 2, 0.0)           # turned -90° about Y on the bone
+    bpy.context.scene.camera = first
+    assert run("capture_keys", second) == {"FINISHED"}
+    assert run("compare", second) == {"FINISHED"}
+    t_roll, _, _, directions = plotted(monkeypatch, second, str(tmp_path / "m.json"))
+    coll = bpy.data.collections["Flight Comparison"]
+    for kind in KINDS:
+        twin = coll.objects[f"Rig:Lower {kind}"]
+        copies = {o.data.name: o for o in coll.objects if o.parent == twin and o.type == "CAMERA"}
+        assert len(copies) == 2, kind
+        mine = copies[second.data.name]
+        look = -world_rotations(mine, t_roll)[:, :, 2]
+        other = -world_rotations(copies[first.data.name], t_roll)[:, :, 2]
+        assert between_deg(directions[kind.upper()], look).max() < 1e-3, kind
+        assert between_deg(other, look).min() > 45, kind          # the first camera looks elsewhere
+        assert twin_marks.panel_camera(twin, bpy.context.scene) == mine, kind

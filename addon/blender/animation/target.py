@@ -27,6 +27,7 @@ class Target:
     kind = "OBJECT"
     has_deltas = True           # delta_location, delta_rotation_*, delta_scale (pose bones have none)
     group = "Object Transforms"  # the F-curve group of the target's transform channels
+    via = None                  # the object the user reached it through (a camera the bone carries), if any
 
     def __init__(self, obj):
         if obj is None:

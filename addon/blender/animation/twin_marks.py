@@ -10,7 +10,7 @@ from contextlib import contextmanager
 
 import bpy
 
-__all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "is_twin", "twin_kind", "source_name",
+__all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "mark_view", "is_twin", "twin_kind", "source_name",
            "source_of", "twins_in", "remove_comparison", "render_only", "render_alone", "TWIN_RIG", "parts_of",
            "carried_camera", "panel_camera"]
 
@@ -20,6 +20,8 @@ _KIND, _OF = "qflight_twin", "qflight_twin_of"
 TWIN_BONE = "qflight_twin_bone"              # on a twin armature: the bone that is compared
 _PART = "qflight_twin_part_of"               # on a copy a twin armature carries: that twin's name
 TWIN_RIG = "qflight_twin_rig"                # on a twin armature: the user's armature's name
+_COPY_OF = "qflight_twin_copy_of"            # on a copy a twin armature carries: the user's object's name
+_VIEW = "qflight_twin_view"                  # on a twin armature: the camera compared through, if any
 
 
 def mark_twin(twin, source, kind):
@@ -27,10 +29,16 @@ def mark_twin(twin, source, kind):
     twin[_OF], twin[_KIND] = source if isinstance(source, str) else source.name, kind
 
 
-def mark_part(part, twin):
-    """Mark ``part`` (a copy of an object a twin armature carries) as part of ``twin``: a twin of the same
-    source (removed with it), of no kind of its own."""
-    part[_OF], part[_KIND], part[_PART] = twin[_OF], f"{twin[_KIND]} PART", twin.name
+def mark_part(part, twin, original):
+    """Mark ``part`` (a copy of the object ``original`` a twin armature carries) as part of ``twin``: a twin
+    of the same source (removed with it), of no kind of its own."""
+    part[_OF], part[_KIND], part[_PART], part[_COPY_OF] = twin[_OF], f"{twin[_KIND]} PART", twin.name, original.name
+
+
+def mark_view(twin, camera):
+    """Mark the bone twin ``twin`` as compared through ``camera`` (a camera the user's rig carries): its
+    panel and view figures are those of its copy of that camera (:func:`carried_camera`)."""
+    twin[_VIEW] = camera.name
 
 
 def is_twin(idb):
@@ -96,11 +104,19 @@ def _user_parts(twin):
         m.type == "ARMATURE" and m.object == rig for m in getattr(o, "modifiers", ())))]
 
 
-def carried_camera(twin):
-    """The camera a bone twin carries (its copy of a camera on the user's rig), else None."""
+def carried_camera(twin, scene=None):
+    """The camera a bone twin carries (its copy of a camera on the user's rig), else None: the copy of
+    the camera it was compared through (:func:`mark_view`), else of ``scene``'s camera (default: the
+    context's), else the first."""
     if not twin.get(TWIN_RIG):
         return None
-    return next((o for o in parts_of(twin) if o.type == "CAMERA"), None)
+    cameras = [o for o in parts_of(twin) if o.type == "CAMERA"]
+    scene = scene or bpy.context.scene
+    for name in (twin.get(_VIEW), scene.camera.name if scene and scene.camera else None):
+        found = next((o for o in cameras if name and o.get(_COPY_OF) == name), None)
+        if found is not None:
+            return found
+    return cameras[0] if cameras else None
 
 
 def panel_camera(twin, scene):
@@ -108,7 +124,7 @@ def panel_camera(twin, scene):
     twin carries, else ``scene``'s camera (a bone twin seen as the user sees the rig)."""
     if not twin.get(TWIN_RIG):
         return twin
-    camera = carried_camera(twin) or scene.camera
+    camera = carried_camera(twin, scene) or scene.camera
     if camera is None:
         raise ValueError("the scene has no camera to show the bone's twins from: set the scene camera first")
     return camera

@@ -14,7 +14,7 @@ import bpy
 
 from ... import core
 from ..animation.bone_target import BoneTarget
-from ..animation.twin_marks import TWIN_BONE, TWIN_RIG, is_twin, mark_part
+from ..animation.twin_marks import TWIN_BONE, TWIN_RIG, is_twin, mark_part, mark_view
 from ..poses.key_list import copy_key_poses
 from ..stack import checks, sources
 from ..stack.original import user_rotation_mode
@@ -37,7 +37,7 @@ def _copy_parts(rig, twin, coll):
         part = obj.copy()
         part.name = f"{obj.name} {twin.name}"
         coll.objects.link(part)
-        mark_part(part, twin)
+        mark_part(part, twin, obj)
         part.hide_render = True
         if obj.parent == rig:
             part.parent = twin
@@ -86,4 +86,6 @@ def copy_rig(target, kind, label, coll):
         tt.owner.rotation_quaternion = tuple(s.original_rotation_quaternion)
     _fresh_settings(twin, target)
     _copy_parts(rig, twin, coll)
+    if target.via is not None and target.via.type == "CAMERA":
+        mark_view(twin, target.via)
     return tt

@@ -40,7 +40,9 @@ def carried_target(obj):
         return None
     others = [f"'{rig.name}' itself"] if _rotates(Target(rig)) else []
     if len(turning) == 1 and not others:
-        return BoneTarget(rig, turning[0])
+        target = BoneTarget(rig, turning[0])
+        target.via = obj                          # its twins look through their copies of obj
+        return target
     names = ", ".join([f"bone '{n}'" for n in turning] + others)
     bones = " ".join(f"--bone {n!r}" for n in turning)
     raise Refused([refusal(
