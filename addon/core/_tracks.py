@@ -67,6 +67,16 @@ class Segments:
         self.seg = seg
         self.bounds = bounds
 
+    def spans(self, n):
+        """The chunks ``(i0, i1)`` of the ``n`` samples, each at most :data:`CHUNK` long. Sorted samples
+        in long segments (4096 or more a segment on average) are cut at the segment bounds too, so
+        that each chunk lies in one segment and its values are scalars (no repeats)."""
+        cuts = np.arange(0, n, CHUNK)
+        if self.bounds is not None and len(self.bounds) > 2 and n >= (CHUNK // 4) * (len(self.bounds) - 1):
+            cuts = np.union1d(cuts, self.bounds[:-1])
+        ends = np.append(cuts[1:], n)
+        return [(int(a), int(b)) for a, b in zip(cuts, ends) if b > a]
+
     def chunk(self, i0, i1):
         if self.bounds is None:
             self._g = self.seg[i0:i1]
@@ -122,8 +132,7 @@ def run_slerp(out, t, seg, t0, half_rate, q0, p):
     offset = t0 * half_rate
     n = len(t)
     bufs = _buffers(min(CHUNK, n), 4)
-    for i0 in range(0, n, CHUNK):
-        i1 = min(n, i0 + CHUNK)
+    for i0, i1 in seg.spans(n):
         ph, c, s, tmp = (b[:i1 - i0] for b in bufs)
         seg.chunk(i0, i1)
         np.multiply(t[i0:i1], seg(half_rate), out=ph)
@@ -145,8 +154,7 @@ def run_squad(out, t, seg, t0, inv_h, half1, q0, p, half2, a0, ap):
     bufs = _buffers(m, 8)
     A = np.empty((4, m))
     B = np.empty((4, m))
-    for i0 in range(0, n, CHUNK):
-        i1 = min(n, i0 + CHUNK)
+    for i0, i1 in seg.spans(n):
         k = i1 - i0
         u, x, c, s, tmp, h, dot, dn = (b[:k] for b in bufs)
         Ak, Bk = A[:, :k], B[:, :k]
