@@ -185,7 +185,7 @@ def travel_figures(key_qs, travelled, key_turns_deg=None):
 
 
 def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_deg=5.0,
-                   euler=None, raw_norms=None, key_probes=None, key_turns_deg=None):
+                   euler=None, raw_norms=None, key_probes=None, key_turns_deg=None, gimbal_euler=None):
     """All comparison figures of one sampled orientation track.
 
     Parameters
@@ -196,6 +196,8 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
     reference : (n, 4), optional, the SQUAD twin at the same times (for deviation)
     order : Euler order for gimbal-lock proximity
     euler : (n, 3), optional, the Euler channel values (for an Euler twin)
+    gimbal_euler : (n, 3), optional, the Euler values gimbal-lock proximity is counted on
+        (default: ``euler``, else ``qs`` converted)
     raw_norms : (n,), optional, |q| before normalization (native quaternion curves)
     key_probes : (K − 2, 2, m, 4), the orientations at :func:`key_probe_times`;
         needed when there are interior keys (the velocity jumps at keys)
@@ -235,7 +237,7 @@ def flight_metrics(qs, times, key_frames, reference=None, order="XYZ", margin_de
         "geodesic_key_to_key_deg": geodesic,
         **travel_figures(q[ki], travelled, key_turns_deg),         # the turn needed, and travel against it
     }
-    g = gimbal_frames(q, t, order, margin_deg, euler)
+    g = gimbal_frames(q, t, order, margin_deg, euler if gimbal_euler is None else gimbal_euler)
     out["gimbal_frames"] = sorted({float(np.round(f)) for f in g})
     out["gimbal_frame_count"] = len(out["gimbal_frames"])
     if reference is not None:

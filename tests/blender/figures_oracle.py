@@ -79,8 +79,12 @@ def figures(obj, key_frames, per_frame, reference=None, order="XYZ", margin_deg=
         off = np.mod(np.degrees(ch[:, "XYZ".index(order[1])]) - 90.0, 180.0)
         off = np.minimum(off, 180.0 - off)
         out["max_euler_channel_step_deg"] = np.degrees(np.abs(np.diff(ch, axis=0))).max()
-    else:                                                            # the middle angle of the world pose
-        off = 90.0 - np.degrees(np.arcsin(np.minimum(np.abs(m[:, c, a]), 1.0)))
+    else:                                    # the middle angle of what the quaternion channels hold
+        w, x, y, z = (ch / np.linalg.norm(ch, axis=1, keepdims=True)).T
+        local = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                          [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                          [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]).transpose(2, 0, 1)
+        off = 90.0 - np.degrees(np.arcsin(np.minimum(np.abs(local[:, c, a]), 1.0)))
     out["gimbal_frames"] = sorted({float(f) for f in np.round(t[off <= margin_deg])})
     if norms:
         out["min_quaternion_norm"] = np.linalg.norm(ch, axis=1).min()

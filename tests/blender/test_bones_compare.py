@@ -8,6 +8,7 @@ import json
 import bpy
 import numpy as np
 import pytest
+from mathutils import Euler, Matrix
 
 from addon.blender.animation.twin_marks import COLLECTION
 from bone_rig import KEY_FRAMES, PARENT_POSES, angle_deg, key_bone, oracle, pose_matrices, quats_of, rig
@@ -125,3 +126,37 @@ def test_a_bone_spun_twice_bakes_and_compares_as_two_spins(registered):
         assert travel(coll.objects[f"Rig:Other {kind}"]) == pytest.approx(720, abs=1), kind
     assert run("bake", obj, bones=names) == {"FINISHED"}
     assert travel(obj) == pytest.approx(720, abs=1)
+
+
+def test_gimbal_frames_are_counted_on_each_twins_own_channels(registered, tmp_path):
+    # A bone with a tilted rest orientation, keyed in Euler XYZ through the lock in its own
+    # channels: every twin's gimbal frames are those of the rotation its channels hold (the
+    # depsgraph's matrix_basis, in XYZ), which its world rotation does not show.
+    obj = rig(tilted=True)
+    degrees = [(0, 60, 0), (20, 85, 10), (0, 89, 30), (-10, 80, 0), (0, 60, -20)]
+    key_bone(obj, "Lower", poses=[Euler([np.radians(a) for a in e], "XYZ").to_quaternion() for e in degrees],
+             mode="XYZ")
+    names = [{"name": "Lower"}]
+    assert run("capture_keys", obj, bones=names) == {"FINISHED"}
+    assert run("compare", obj, bones=names) == {"FINISHED"}
+    path = tmp_path / "m.json"
+    assert run("export_metrics", obj, bones=names, filepath=str(path)) == {"FINISHED"}
+    doc = json.loads(path.read_text())
+    assert doc["euler_order"] == "XYZ"
+    spf, margin = doc["samples_per_frame"], doc["gimbal_margin_deg"]
+    t = np.arange(KEY_FRAMES[0], KEY_FRAMES[-1] + 1e-9, 1.0 / spf)
+    coll = bpy.data.collections[COLLECTION]
+
+    def frames_near_lock(mats):
+        middle = np.array([m.to_euler("XYZ").y for m in mats])
+        off = np.abs(90.0 - np.abs(np.degrees(np.mod(middle + np.pi, 2 * np.pi) - np.pi)))
+        return sorted({float(np.round(f)) for f in t[off <= margin]})
+    counted = {}
+    for kind in KINDS:
+        basis, _, world = pose_matrices(coll.objects[f"Rig:Lower {kind}"], ["Lower"], t)["Lower"]
+        own = frames_near_lock([Matrix(m.tolist()).to_3x3() for m in basis])
+        seen = frames_near_lock([Matrix(m.tolist()).to_3x3().normalized() for m in world])
+        counted[kind] = own
+        assert doc["twins"][kind.upper()]["gimbal_frames"] == own, kind
+        assert own != seen, kind                                  # the world rotation would tell another story
+    assert counted["Euler"] and counted["SQUAD"]
