@@ -1,9 +1,13 @@
 """Bad input: a clear report, and nothing changed."""
 
+from types import SimpleNamespace
+
 import bpy
+import numpy as np
 import pytest
 
 from addon import core
+from addon.samples.flights import gimbal_dive
 from addon.blender.animation import actions
 from flight_scene import curve_snapshot, keyed_camera, run
 
@@ -128,3 +132,15 @@ def test_a_million_frames_is_refused_quickly(cam):
 def test_restore_without_a_bake(cam):
     with bpy.context.temp_override(active_object=cam, object=cam):
         assert not bpy.ops.qflight.restore_keys.poll()
+
+
+def test_keys_beyond_blenders_frames_are_refused_at_capture(registered):
+    # Blender plays frames -1,048,574 .. 1,048,574 only; past them the scene clamps the frame and
+    # every pose would be read at the limit.
+    base = gimbal_dive()
+    far = SimpleNamespace(frames=np.asarray(base.frames, dtype=float) + 2_000_000, quaternions=base.quaternions,
+                          locations=base.locations)
+    cam = keyed_camera(flight=far)
+    refused(cam, "capture_keys", r"'Cam' has keys at frame 2000001, outside the frames Blender plays "
+                                 r"\(numbers from -1048574 to 1048574 \(subframes allowed\)\): move its keys inside")
+    assert len(cam.qflight.keys) == 0

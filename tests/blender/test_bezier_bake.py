@@ -5,6 +5,8 @@ check grid), Blender's own ``fcurve.evaluate`` and the depsgraph's ``matrix_worl
 at 8 subframes per frame.
 """
 
+from types import SimpleNamespace
+
 import bpy
 import numpy as np
 import pytest
@@ -15,6 +17,7 @@ from addon.blender.animation import keyframes
 from addon.blender.animation import curves as anim_curves
 from addon.core.timing import constant_speed_times
 from flight_scene import evaluated_rotations, keyed_camera, run
+from addon.samples.flights import gimbal_dive
 
 PER_FRAME = 8
 
@@ -201,3 +204,39 @@ def test_bulk_evaluation_is_blenders_own_evaluation(cam, tol):
     values = anim_curves.evaluate_bulk(fcs, t)
     direct = np.array([list(map(fc.evaluate, t.tolist())) for fc in fcs]).T
     assert np.array_equal(values, direct)
+
+
+@pytest.mark.parametrize("start", [9000, 60000])
+def test_a_sparse_bake_far_from_frame_zero_stays_within_its_tolerance(registered, start):
+    # Far from frame 0, float32 frames are coarse (1/1024 of a frame at 9,000, 1/256 at 60,000):
+    # Blender's frame cubics are no longer the fit's straight lines, and the keys must still be
+    # within the tolerance on what Blender plays.
+    base = gimbal_dive()
+    far = SimpleNamespace(frames=np.asarray(base.frames, dtype=float) + start, quaternions=base.quaternions,
+                          locations=base.locations)
+    cam = keyed_camera(flight=far)
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("bake", cam, tolerance_deg=0.01) == {"FINISHED"}
+    f_err, d_err = errors_deg(cam)
+    assert f_err <= 0.01, f_err
+    assert cam.qflight.last_error_deg == pytest.approx(f_err, abs=1e-5)
+    assert len(curves(cam)[0].keyframe_points) < 97 / 3
+
+
+@pytest.mark.parametrize("start, step", [(200_000, 64), (500_000, 32)])
+def test_keys_blender_plays_above_the_tolerance_are_said(registered, capfd, start, step):
+    # At frame 500,000 Blender keeps times to 1/32 of a frame: no keys hold this dive within 0.01°,
+    # and the bake says so, with the figure Blender's own evaluation of the keys it kept gives
+    # (at 200,000 the tighter second fit plays farther off than the first, which is kept).
+    base = gimbal_dive()
+    far = SimpleNamespace(frames=np.asarray(base.frames, dtype=float) + start, quaternions=base.quaternions,
+                          locations=base.locations)
+    cam = keyed_camera(flight=far)
+    assert run("capture_keys", cam) == {"FINISHED"}
+    capfd.readouterr()
+    assert run("bake", cam, tolerance_deg=0.01) == {"FINISHED"}
+    f_err, _ = errors_deg(cam)
+    assert f_err > 0.01 and cam.qflight.last_error_deg == pytest.approx(f_err, abs=1e-5)
+    out = capfd.readouterr().out
+    assert f"Blender plays the keys up to {f_err:.4f}° off, above the 0.01° tolerance: at frame {start + 97} " \
+           f"Blender keeps times to 1/{step} of a frame" in out

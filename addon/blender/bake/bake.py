@@ -27,7 +27,7 @@ from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
 from .smoothed import bake_smoothed
 
-__all__ = ["BakeResult", "prepare", "bake", "STEPS"]
+__all__ = ["BakeResult", "above_tolerance", "prepare", "bake", "STEPS"]
 
 STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
@@ -63,6 +63,15 @@ def _location(target, plan, frames, locs, t, curve_t, options):
         keyed = np.searchsorted(t, frames) if options.timing == "KEYED" else ()
         loc_idx = reduce_keys(len(t), location_span_errors(t, p), max(options.location_tolerance, 1e-6), keyed)
     return loc_keys, p, loc_idx
+
+
+def above_tolerance(error_deg, tolerance_deg, frames):
+    """The warning for sparse keys Blender plays farther off than the tolerance (a sentence)."""
+    far = float(np.abs(frames).max())
+    step = float(np.spacing(np.float32(far)))
+    why = (f": at frame {far:g} Blender keeps times to 1/{round(1 / step)} of a frame; keys nearer frame 0 "
+           "or a larger tolerance keep it") if step >= 2.0 ** -12 else ""
+    return f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance{why}"
 
 
 def prepare(target):
@@ -130,6 +139,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns, measure)
     if result.max_error_deg is None:
         result.unmeasured = (target, rotation.tc, rotation.qc)
+    elif 0 < options.tolerance_deg < result.max_error_deg:
+        result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))

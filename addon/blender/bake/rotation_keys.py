@@ -39,10 +39,11 @@ def check_per_frame(subframes):
     return max(CHECK_PER_FRAME, 1 << (max(int(subframes), 1) - 1).bit_length())
 # Candidates measured exactly after the cheap ranking of the error (ties in float64 |cos|).
 _WORST = 32
-# Fractions of the tolerance the fit keeps within, less what float32 key values and frames
-# can move Blender's curve (:func:`_float32_slack_deg`), in the order tried: the next where
-# Blender's measured evaluation of the keys is still above the tolerance.
-_MARGINS = (1.0, 0.98, 0.9)
+# A sparse fit keeps within the tolerance less what float32 key values and frames can move
+# Blender's curve (:func:`_float32_slack_deg`), by at least half the tolerance; where Blender's
+# measured evaluation of the keys is still above the tolerance, a second fit keeps within twice
+# that excess less (down to a quarter of the tolerance), and the closer of the two is kept.
+_FIRST, _FLOOR = 0.5, 0.25
 _PATH = "rotation_quaternion"
 # Samples closer than this to a key pose or corner give way to it: Blender merges keys
 # less than 0.01 frames apart (BEZT_BINARYSEARCH_THRESH, in fcurve.update()).
@@ -128,12 +129,12 @@ def exact_curve(quats, frames, t, request, turns=None):
     return curve
 
 
-def plan_keys(quats, frames, t, request, turns=None, margin=_MARGINS[0]):
+def plan_keys(quats, frames, t, request, turns=None, less_deg=0.0):
     """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
 
     A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
-    :func:`bake_rotation` measures it. A sparse one keeps within ``margin`` × the tolerance,
-    less the float32 slack.
+    :func:`bake_rotation` measures it. A sparse one keeps within the tolerance less the
+    float32 slack (at least half the tolerance), less ``less_deg`` (at least a quarter).
     """
     t0 = time.perf_counter()
     t = _key_times(quats, frames, t, request, turns)
@@ -143,8 +144,8 @@ def plan_keys(quats, frames, t, request, turns=None, margin=_MARGINS[0]):
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
         keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
-        tol = margin * request.tolerance_deg - _float32_slack_deg(curve)
-        keep, lam_l, lam_r = fit_keys(curve, max(tol, 0.5 * request.tolerance_deg), keyed)
+        tol = max(request.tolerance_deg - _float32_slack_deg(curve), _FIRST * request.tolerance_deg) - less_deg
+        keep, lam_l, lam_r = fit_keys(curve, max(tol, _FLOOR * request.tolerance_deg), keyed)
     else:
         q, left, right, corners = _exact(quats, frames, t, request, turns)
         tc = qc = None
@@ -208,19 +209,26 @@ def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
     """Plan, write and measure the rotation keys (``turns`` (K−1, 3): each segment's turn, as
     for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``.
 
-    Sparse keys are fitted within the first of the margins; where Blender's evaluation of
-    the written keys is still above the tolerance, they are fitted again within the next.
-    Dense keys with ``measure`` False are left to measure (error None; :func:`measure_errors_deg`
-    of ``(target, plan.tc, plan.qc)``), as a batch of bones does, together.
+    Sparse keys are fitted within the tolerance less the float32 slack; where Blender's
+    evaluation of the written keys is still above the tolerance, they are fitted once more
+    within twice the excess less, and the closer fit is kept (its error may still be above the
+    tolerance, far from frame 0, where float32 frames are coarse: the caller says so). Dense
+    keys with ``measure`` False are left to measure (error None; :func:`measure_errors_deg` of
+    ``(target, plan.tc, plan.qc)``), as a batch of bones does, together.
     """
-    for margin in _MARGINS:
-        plan = plan_keys(quats, frames, t, request, turns, margin)
-        write_keys(target, plan)
-        if plan.tc is None:
-            plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
-        if not measure and request.tolerance_deg <= 0:
-            return plan, None
-        error = measure_error_deg(target, plan.tc, plan.qc)
-        if error <= request.tolerance_deg or request.tolerance_deg <= 0:
-            break
+    plan = plan_keys(quats, frames, t, request, turns)
+    write_keys(target, plan)
+    if plan.tc is None:
+        plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
+    if not measure and request.tolerance_deg <= 0:
+        return plan, None
+    error = measure_error_deg(target, plan.tc, plan.qc)
+    if request.tolerance_deg <= 0 or error <= request.tolerance_deg:
+        return plan, error
+    again = plan_keys(quats, frames, t, request, turns, 2.0 * (error - request.tolerance_deg))
+    write_keys(target, again)
+    second = measure_error_deg(target, again.tc, again.qc)
+    if second <= error:
+        return again, second
+    write_keys(target, plan)                       # the first was closer
     return plan, error

@@ -7,7 +7,7 @@ mode (a baked target is read as its user's original animation).
 
 import numpy as np
 
-from ... import core
+from ... import core, options
 from ...problems import Refused, raise_refusals, refusal
 from ..animation import depsgraph
 from ..animation.actions import ROTATION_PATHS
@@ -100,6 +100,10 @@ def _key_times(target):
     frames = _key_frames(target, curves, path)
     if not frames:
         raise ValueError(f"'{target.name}' has no rotation or location keys to capture")
+    outside = [f for f in (min(frames), max(frames)) if not options.KEY_FRAME.lo <= f <= options.KEY_FRAME.hi]
+    if outside:
+        raise ValueError(f"'{target.name}' has keys at frame {outside[0]:.10g}, outside the frames Blender plays "
+                         f"({options.KEY_FRAME.accepted}): move its keys inside")
     values = evaluate_channel(target, path, length, frames, curves)
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
