@@ -163,7 +163,7 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
         tt = t[inside]
         seg = functools.cache(lambda: _segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
         values = out[:, inside] if isinstance(inside, slice) else np.empty((len(Y), len(tt)), dtype=np.float32)
-        step = max(2048, _CHUNK // len(Y))       # times per pass
+        step = max(2048, _CHUNK // max(len(Y), 1))      # times per pass
         for i in range(0, len(tt), step):
             values[:, i:i + step] = _interpolate(x, ipo, Y, seg, tt[i:i + step])
         if not isinstance(inside, slice):          # (a slice: written in place)

@@ -240,3 +240,18 @@ def test_keys_blender_plays_above_the_tolerance_are_said(registered, capfd, star
     out = capfd.readouterr().out
     assert f"Blender plays the keys up to {f_err:.4f}° off, above the 0.01° tolerance: at frame {start + 97} " \
            f"Blender keeps times to 1/{step} of a frame" in out
+
+
+def test_two_key_poses_a_frame_apart_bake_sparse_without_a_refit(registered, capfd):
+    # Two samples only: every sample is a key, so there is nothing a tighter fit could change;
+    # a big turn in one frame plays a little off between them, and the bake says how far.
+    cam = bpy.data.objects.new("Two", bpy.data.cameras.new("Two"))
+    bpy.context.scene.collection.objects.link(cam)
+    keyframes.key_property(cam, "rotation_euler", [1, 2], [(0.0, 0.0, 0.0), (1.6, 0.0, 0.0)])
+    assert run("capture_keys", cam) == {"FINISHED"}
+    assert run("bake", cam, tolerance_deg=0.01) == {"FINISHED"}
+    f_err, _ = errors_deg(cam)
+    assert cam.qflight.last_error_deg == pytest.approx(f_err, abs=1e-5)
+    assert len(curves(cam)[0].keyframe_points) == 2
+    out = capfd.readouterr().out
+    assert (f"Blender plays the keys up to {f_err:.4f}° off, above the 0.01° tolerance" in out) == (f_err > 0.01)

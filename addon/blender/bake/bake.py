@@ -74,18 +74,28 @@ def above_tolerance(error_deg, tolerance_deg, frames):
     return f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance{why}"
 
 
-def prepare(target):
-    """What a bake of ``target`` starts from: ``(frames, locations, quats, turns, notes, plan)``
-    (:func:`..poses.key_list.key_poses_with_turns` and :func:`..stack.planner.plan_bake`).
+def prepare(target, options):
+    """What a bake of ``target`` with ``options`` starts from: ``(frames, locations, quats, turns,
+    notes, plan)`` (:func:`..poses.key_list.key_poses_with_turns`, :func:`..stack.planner.plan_bake`
+    and, with Smooth above 0, :func:`..stack.planner.plan_smoothing`).
 
-    Raises ``ValueError`` for a target that cannot be edited or has no key poses.
+    Raises ``ValueError`` for a target that cannot be edited, has no key poses or spans more
+    samples than a bake may write.
     """
     raise_refusals([checks.editable_problem(target)])          # before reading anything else
     frames, locs, quats, turns, notes = key_poses_with_turns(target)
     if len(frames) == 0:
         raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
                          "or add them first")
-    return frames, locs, quats, turns, notes, planner.plan_bake(target, locs)
+    span = frames[-1] - frames[0]
+    n = int(round(span * options.subframes)) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"the key range spans {span:g} frames; at {options.subframes} sample(s) per frame "
+                         f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
+    plan = planner.plan_bake(target, locs)
+    if options.smooth_deg > 0:
+        planner.plan_smoothing(target, plan, options, frames)
+    return frames, locs, quats, turns, notes, plan
 
 
 def bake(target, options, progress=None, measure=True, prepared=None):
@@ -94,25 +104,18 @@ def bake(target, options, progress=None, measure=True, prepared=None):
 
     With ``measure`` False a dense bake leaves its error to measure: ``max_error_deg`` is None
     and ``unmeasured`` says what to measure (:func:`.batch.bake_all` measures bones together).
-    ``prepared``: what :func:`prepare` gave for ``target``, if it was called already.
+    ``prepared``: what :func:`prepare` gave for ``target`` and ``options``, if it was called already.
 
     Raises ``ValueError`` (``Refused`` for the stack's refusals) with the reason, before
     changing anything, when the target cannot be baked.
     """
     say = progress or (lambda msg: None)
     t_start = time.perf_counter()
-    frames, locs, quats, turns, notes, plan = prepared or prepare(target)
+    frames, locs, quats, turns, notes, plan = prepared or prepare(target, options)
     result = BakeResult()
     result.warnings += notes
-    span = frames[-1] - frames[0]
-    n = int(round(span * options.subframes)) + 1
-    if n > MAX_SAMPLES:
-        raise ValueError(f"the key range spans {span:g} frames; at {options.subframes} sample(s) per frame "
-                         f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
-    if options.smooth_deg > 0:
-        planner.plan_smoothing(target, plan, options, frames)
     result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
     # Key poses are local transforms, deltas included: the channels get them without the
     # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.

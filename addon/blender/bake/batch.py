@@ -13,10 +13,10 @@ from .rotation_keys import measure_errors_deg
 __all__ = ["check_bakeable", "bake_all"]
 
 
-def check_bakeable(target):
-    """Raise ``ValueError`` (``Refused``) when ``target`` cannot be baked; nothing is written.
-    Returns what :func:`.bake.prepare` gave (a bake starts from it)."""
-    prepared = prepare(target)
+def check_bakeable(target, options):
+    """Raise ``ValueError`` (``Refused``) when ``target`` cannot be baked with ``options``; nothing is
+    written. Returns what :func:`.bake.prepare` gave (a bake starts from it)."""
+    prepared = prepare(target, options)
     raise_refusals(prepared[-1].problems)
     return prepared
 
@@ -25,11 +25,14 @@ def bake_all(jobs, progress=None):
     """Bake each ``(target, options)`` of ``jobs``; all are checked first. Returns the
     :class:`~.bake.BakeResult` of each, in order.
 
-    The dense bakes' errors are measured together once all are written: the curves of
-    bones at the same check times are read back and evaluated in one solve.
+    The errors of the dense bakes of several distinct targets are measured together once all
+    are written: the curves of bones at the same check times are read back and evaluated in
+    one solve. (A target named twice is measured after each of its bakes.)
     """
-    prepared = [check_bakeable(target) if len(jobs) > 1 else None for target, _ in jobs]
-    results = [bake(target, options, progress, len(jobs) == 1, ready)
+    many = len(jobs) > 1
+    prepared = [check_bakeable(target, options) if many else None for target, options in jobs]
+    defer = many and len(set(target for target, _ in jobs)) == len(jobs)
+    results = [bake(target, options, progress, not defer, ready)
                for (target, options), ready in zip(jobs, prepared)]
     waiting = [r for r in results if r.unmeasured is not None]
     t0 = time.perf_counter()

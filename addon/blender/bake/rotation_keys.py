@@ -54,9 +54,10 @@ class RotationKeys:
     """What is written: ``keys`` (:class:`addon.core.hermite.BezierKeys`), ``aligned`` (k,)
     bool, the check times ``tc`` (m,) with exact values ``qc`` (m, 4), and timings."""
 
-    def __init__(self, keys, aligned, tc, qc, seconds):
+    def __init__(self, keys, aligned, tc, qc, seconds, fitted=False):
         self.keys, self.aligned, self.tc, self.qc, self.seconds = keys, aligned, tc, qc, seconds
         self.count = len(keys.x)
+        self.fitted = fitted               # chosen by the sparse fit (a tighter fit may choose others)
 
 
 def _separate(t, anchors):
@@ -151,7 +152,7 @@ def plan_keys(quats, frames, t, request, turns=None, less_deg=0.0):
         tc = qc = None
         keep, lam_l, lam_r = slice(None), 1.0, 1.0
     keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
-    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0)
+    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0, fitted=tc is not None)
 
 
 def _float32_slack_deg(curve):
@@ -223,7 +224,7 @@ def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
     if not measure and request.tolerance_deg <= 0:
         return plan, None
     error = measure_error_deg(target, plan.tc, plan.qc)
-    if request.tolerance_deg <= 0 or error <= request.tolerance_deg:
+    if not plan.fitted or error <= request.tolerance_deg:     # every sample keyed: nothing to fit tighter
         return plan, error
     again = plan_keys(quats, frames, t, request, turns, 2.0 * (error - request.tolerance_deg))
     write_keys(target, again)
