@@ -160,7 +160,8 @@ def parser():
                    "in OUTPUT_panels/ (refused if that would replace frames already there)")
     r.add_argument("--panels", type=_typed(o.parse_panels, "--panels"), metavar="LIST",
                    help=f"2 to 4 of {','.join(o.PANEL_NAMES)} (default: all; one-shot render only)")
-    r.add_argument("--speed", action="store_true", help="print the live angular speed on each panel (one-shot only)")
+    r.add_argument("--speed", action="store_true",
+                   help="print the live angular speed under each panel (one-shot, --prepare or --compose)")
     rp = sub.add_parser("report", help="write the HTML report folder")
     common(rp)
     rp.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one)")
@@ -194,10 +195,12 @@ def check_command_line(args):
         raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
     if args.command == "render":
         farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None
-        one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels),
-                                               ("--speed", args.speed)) if on]
+        one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels)) if on]
         if farm and one_shot_only:
             raise CliError(f"{one_shot_only[0]} is for a one-shot render and cannot go with {farm}")
+        if args.speed and args.panel:
+            raise CliError("--speed shows on the composed clip and cannot go with --panel: give it with the "
+                           "one-shot render, --prepare or --compose")
         if args.job and not args.prepare:
             raise CliError("--job needs --prepare FILE.blend: the job renders that prepared file")
         if args.prepare and args.blend and _same(args.prepare, args.blend):

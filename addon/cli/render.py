@@ -8,7 +8,7 @@ from ..blender.compare.twins import twins_of
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
 from ..blender.output.farm import prepare_farm_panels, prepared_job_values
-from ..blender.output.report_inputs import clip_labels
+from ..blender.output.report_inputs import clip_labels, clip_speeds
 from .bones import compared_target, named
 from .errors import CliError
 from .session import checked, object_of, op, open_blend, output, save_blend, say
@@ -70,7 +70,7 @@ def cmd_render(args, folders):
             clip.render_chunk(scenes[kind], first, last)
             clip.remove_panels()
         elif args.prepare:
-            prepare_farm_panels(bpy.context.scene, twins, req)
+            prepare_farm_panels(bpy.context.scene, twins, req, show_speed=args.speed)
             save_blend(prepare, folders)
             if job:
                 _write_job(job, prepare, req.output)
@@ -78,8 +78,10 @@ def cmd_render(args, folders):
         else:
             say("composing")
             folders.make_parent(req.output)
+            speeds, key_frames = clip_speeds(twins, first, last, target) if args.speed else (None, ())
             clip.compose(req.output, list(twins), clip_labels(target), first, last, req.panel_width,
-                         req.panel_height, req.fps, req.title, fps_base=req.fps_base)
+                         req.panel_height, req.fps, req.title, fps_base=req.fps_base, speeds=speeds,
+                         key_frames=key_frames)
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None

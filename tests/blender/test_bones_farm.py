@@ -77,6 +77,11 @@ def test_farm_clip_of_a_camera_on_a_bone_from_panels_and_from_the_job(tmp_path):
         cli(tmp_path, "render", *common, "--output", farm, "--panel", kind)
     cli(tmp_path, "render", *common, "--output", farm, "--compose")
     assert_same_clip(one, farm, 2)
+    # the same panels composed with the live speeds: the one-shot clip with --speed
+    one_speed = str(tmp_path / "one_speed.mp4")
+    cli(tmp_path, "render", *common, "--output", one_speed, "--speed")
+    cli(tmp_path, "render", *common, "--output", farm, "--compose", "--speed")
+    assert_same_clip(one_speed, farm, 2)
     # the prepared file's job: its panels rendered by plain Blender, composed by the Flight tab's operator
     job_clip = str(tmp_path / "job out" / "clip.mp4")
     res = openjd("run", job, "--step", "Compose", "--run-dependencies", "-p", f"Output={job_clip}",

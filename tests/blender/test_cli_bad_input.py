@@ -91,7 +91,9 @@ RANGES = [
     (["render", "--panel", "euler", "--compose"], "render", "argument --compose: not allowed with argument --panel"),
     (["render", "--compose", "--prepare", "{d}/farm.blend"], "render",
      "argument --prepare: not allowed with argument --compose"),
-    (["render", "--panel", "euler", "--speed"], "render", "--speed is for a one-shot render and cannot go with --panel"),
+    (["render", "--panel", "euler", "--speed"], "render",
+     "--speed shows on the composed clip and cannot go with --panel: give it with the one-shot render, "
+     "--prepare or --compose"),
     (["render", "--prepare", "{d}/f.blend", "--keep-panels"], "render",
      "--keep-panels is for a one-shot render and cannot go with --prepare"),
     (["samples", "build"], "samples", "samples build needs a sample NAME; accepted: gimbal_dive, barrel_roll, "

@@ -165,3 +165,28 @@ def test_compose_prepared_refuses_missing_frames_and_writes_nothing(registered, 
     with pytest.raises(RuntimeError, match=r"panel euler lacks frames 34…36 \(3 of 3\): render them first"):
         bpy.ops.qflight.compose_prepared(filepath=str(tmp_path / "c.mp4"))
     assert not os.path.exists(tmp_path / "c.mp4")
+
+
+def test_a_farm_clip_with_live_speeds_is_the_one_shot_clip_with_them(registered, tmp_path):
+    # Prepared with Show Speed, the panels a farm renders compose into the clip the one-shot
+    # render gives with Show Speed: readouts and speed traces under every panel.
+    from addon.blender.compare.twins import twins_of
+    from addon.blender.output import clip, farm
+    scene, cam = build_sample("gimbal_dive", bpy.context.scene)
+    assert run("compare", cam) == {"FINISHED"}
+    one, plain = str(tmp_path / "one.mp4"), str(tmp_path / "plain.mp4")
+    for path, speed in ((one, True), (plain, False)):
+        assert run("render_comparison", cam, filepath=path, panel_width=PW, panel_height=PH, frame_start=FRAMES[0],
+                   frame_end=FRAMES[1], fps=24, show_speed=speed) == {"FINISHED"}
+    out = str(tmp_path / "farm" / "clip.mp4")
+    os.makedirs(os.path.dirname(out))
+    req = clip.clip_request(out, *FRAMES, "BLENDER_WORKBENCH", PW, PH, 24, f"{scene.name}: {cam.name}", None,
+                            False, scene)
+    for sc in farm.prepare_farm_panels(scene, twins_of(cam.name), req, show_speed=True).values():
+        os.makedirs(clip.panel_dir(out, sc["qflight_panel"]))
+        clip.render_chunk(sc, *FRAMES)
+    assert farm.compose_prepared(out) == out
+    ref = bpy.data.movieclips.load(one)
+    assert tuple(bpy.data.movieclips.load(out).size) == tuple(ref.size) != tuple(bpy.data.movieclips.load(plain).size)
+    for f in range(1, FRAMES[1] - FRAMES[0] + 2):
+        assert np.abs(clip_frame(one, f) - clip_frame(out, f)).max() < 2 / 255

@@ -15,17 +15,22 @@ from ..animation.bone_target import source_target
 from ..animation.twin_marks import render_alone
 from ..compare.twins import TWINS
 from . import clip
-from .report_inputs import clip_labels
+from .report_inputs import clip_labels, clip_speeds
 
 __all__ = ["prepare_farm_panels", "prepared_panels", "prepared_job_values", "compose_prepared"]
 
+_SHOW_SPEED = "qflight_show_speed"         # on a prepared panel scene: compose with the speed readouts
 
-def prepare_farm_panels(source, twins, req):
+
+def prepare_farm_panels(source, twins, req, show_speed=False):
     """The panel scenes of ``twins`` (:func:`.clip.prepare_panels`), each made to render with plain Blender
     exactly what the one-shot clip renders in it (:func:`..animation.twin_marks.render_alone`): a file
-    to save for a farm, not to go on working in. Returns kind -> scene."""
+    to save for a farm, not to go on working in. ``show_speed``: the composed clip shows the live
+    speed readouts (:func:`compose_prepared`). Returns kind -> scene."""
     scenes = clip.prepare_panels(source, twins, req)
     render_alone({scenes[k]: twins[k] for k in scenes})
+    for sc in scenes.values():
+        sc[_SHOW_SPEED] = bool(show_speed)
     return scenes
 
 
@@ -56,11 +61,12 @@ def prepared_job_values(output):
         [k.title() for k in scenes]
 
 
-def compose_prepared(output, frame_start=None, frame_end=None):
+def compose_prepared(output, frame_start=None, frame_end=None, show_speed=None):
     """Compose the rendered panels of the open prepared file into ``output`` (MP4).
 
-    The frame range defaults to the one the panels were prepared with. Raises
-    ``ValueError`` when the file has no panel scenes or a panel lacks frames.
+    The frame range defaults to the one the panels were prepared with, ``show_speed`` (the live
+    speed readouts) to what they were prepared with. Raises ``ValueError`` when the file has no
+    panel scenes or a panel lacks frames.
     """
     scenes = prepared_panels()
     if not scenes:
@@ -71,6 +77,10 @@ def compose_prepared(output, frame_start=None, frame_end=None):
     last = sc.frame_end if frame_end is None else int(frame_end)
     first, last = options.check_frame_range(first, last, "the frame range")
     title = f"{home.name if home else sc.name}: {source.name}"
+    speeds, key_frames = None, ()
+    if any(s.get(_SHOW_SPEED) for s in scenes.values()) if show_speed is None else show_speed:
+        twins = {k: bpy.data.objects.get(s.get("qflight_panel_twin", "")) for k, s in scenes.items()}
+        speeds, key_frames = clip_speeds(twins, first, last, source)
     return clip.compose(bpy.path.abspath(output), list(scenes), clip_labels(source), first, last,
                         sc.render.resolution_x, sc.render.resolution_y, sc.render.fps, title,
-                        fps_base=sc.render.fps_base)
+                        fps_base=sc.render.fps_base, speeds=speeds, key_frames=key_frames)

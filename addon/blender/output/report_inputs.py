@@ -13,7 +13,7 @@ from ..animation.target import target_of
 from ..poses.key_list import key_poses
 from ..stack.original import user_curves, user_rotation_mode
 
-__all__ = ["frame_speeds", "clip_labels", "key_pose_rows", "report_inputs"]
+__all__ = ["frame_speeds", "clip_speeds", "clip_labels", "key_pose_rows", "report_inputs"]
 
 
 def frame_speeds(twins, first, last, key_range=None):
@@ -38,6 +38,15 @@ def frame_speeds(twins, first, last, key_range=None):
         turn = np.degrees(core.angle_between(q[:len(frames)], q[len(frames):]))
         out[k] = np.divide(turn, span, out=np.zeros_like(turn), where=span > 1e-9)
     return frames, out
+
+
+def clip_speeds(twins, first, last, target):
+    """The live speed readouts of a clip of ``target``'s ``twins`` (dict kind -> twin) over frames
+    ``first..last``: ``(speeds, key_frames)``, as :func:`.clip.compose` takes them (the window cut to
+    the key range, :func:`frame_speeds`)."""
+    key_frames = sorted(p.frame for p in target.settings.keys)
+    key_range = (key_frames[0], key_frames[-1]) if key_frames else None
+    return frame_speeds(twins, first, last, key_range), key_frames
 
 
 def clip_labels(source):

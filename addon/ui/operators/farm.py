@@ -23,6 +23,9 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
         name="Start", default=1, description="First frame (unset: the prepared range's first)"))
     frame_end: bpy.props.IntProperty(**options.FRAME.op_prop(
         name="End", default=250, description="Last frame (unset: the prepared range's last)"))
+    show_speed: bpy.props.BoolProperty(
+        name="Show Speed", default=False,
+        description="Print the live angular speed under each panel (unset: as the file was prepared)")
 
     def execute(self, context):
         try:
@@ -30,7 +33,8 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
             path = files.check_output(files.blend_relative(self.filepath, bpy.data.filepath, "Output"), "Output",
                                       (".mp4",))
             out = farm.compose_prepared(path, self.frame_start if given("frame_start") else None,
-                                        self.frame_end if given("frame_end") else None)
+                                        self.frame_end if given("frame_end") else None,
+                                        self.show_speed if given("show_speed") else None)
         except (ValueError, RuntimeError, OSError) as exc:
             return report_error(self, exc)
         self.report({"INFO"}, f"Wrote {out}")

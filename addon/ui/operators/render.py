@@ -9,7 +9,7 @@ from ...blender.animation.twin_marks import source_of
 from ...blender.compare.twins import TWINS, twins_of
 from ...blender.output import clip
 from ...blender.output.clip import clip_request
-from ...blender.output.report_inputs import clip_labels, frame_speeds
+from ...blender.output.report_inputs import clip_labels, clip_speeds
 from . import bone_names, file_path_options, operation_targets, report_error
 from ..properties import QFLIGHT_PG_bone_name
 
@@ -106,9 +106,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                            f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
         req.validate(twins)
         if self.show_speed:
-            req.key_frames = sorted(p.frame for p in src.settings.keys)
-            key_range = (req.key_frames[0], req.key_frames[-1]) if req.key_frames else None
-            req.speeds = frame_speeds({k: twins[k] for k in panels}, first, last, key_range)
+            req.speeds, req.key_frames = clip_speeds({k: twins[k] for k in panels}, first, last, src)
         return src, twins, req
 
     def execute(self, context):
