@@ -126,7 +126,9 @@ def test_a_jump_is_no_turn(registered):
             kp.interpolation = "CONSTANT"
     assert run("capture_keys", cam) == {"FINISHED"}
     assert tuple(cam.qflight.keys[1].turn_vector) == (0.0, 0.0, 0.0)     # the 214° jump
-    assert cam.qflight.keys[1].turn_deg == pytest.approx(146, abs=0.01)  # one step, the short way
+    apart = angle_deg(*world_quats(cam, frames[:2])[:, None])            # the poses, as the depsgraph has them
+    assert apart[0] < 180.0
+    assert cam.qflight.keys[1].turn_deg == pytest.approx(apart[0], abs=0.01)   # one step, the short way
 
 
 def travelled_deg(q):
@@ -261,7 +263,9 @@ def test_measure_flight_follows_the_captured_spin(registered, capfd):
     with bpy.context.temp_override(active_object=cam, object=cam):
         assert bpy.ops.qflight.measure("EXEC_DEFAULT", method="SLERP", samples_per_frame=2) == {"FINISHED"}
     said = capfd.readouterr().out
-    assert "peak 7.50°/frame" in said and "mean 7.50°/frame" in said            # 720° over 96 frames
+    degrees, _ = SPINS["spin720"]
+    speed = abs(degrees[-1] - degrees[0]) / (frames[-1] - frames[0])          # the keyed spin, evenly
+    assert f"peak {speed:.2f}°/frame" in said and f"mean {speed:.2f}°/frame" in said
 
 
 def test_flight_tab_lists_kept_turns_and_flips(registered):
