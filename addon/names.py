@@ -85,6 +85,8 @@ def unknown_name(kind, option, name, names, limit=200):
             text += f"; did you mean {_quoted([shorten(x, sw) for x in shown])}?"
             if others:
                 text += f" ({others} other {_plural(kind, others)})"
+        elif others and len(pool) <= 6:                  # a few: name them all
+            text += f"; accepted: {', '.join(repr(shorten(x, sw or 24)) for x in pool if x != name)}"
         elif others:
             text += f"; none of the {others} {_plural(kind, others)} has a similar name"
         else:

@@ -138,8 +138,7 @@ def parser():
     c.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     r = sub.add_parser("render", help="render the side-by-side comparison clip (or one farm chunk)")
     common(r)
-    r.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one; "
-                   "one-shot render only)")
+    r.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one)")
     r.add_argument("--output", type=_path("--output"), default="comparison.mp4", metavar="FILE.mp4",
                    help="the clip (default comparison.mp4); never a folder")
     r.add_argument("--engine", default="BLENDER_WORKBENCH", choices=["BLENDER_WORKBENCH", "EEVEE", "CYCLES"])
@@ -167,6 +166,9 @@ def parser():
     rp.add_argument("--bone", action="append", metavar="NAME", help="the compared bone of --object ARMATURE (one)")
     rp.add_argument("--output", type=_path("--output"), default="report", metavar="DIR", help="the report folder (default report)")
     rp.add_argument("--clip", type=_path("--clip"), metavar="FILE.mp4", help="the comparison clip to embed")
+    rp.add_argument("--frames", type=_typed(o.parse_frames, "--frames"), metavar="A..B",
+                    help="with --clip: the scene frames the clip shows, as render --frames gave them "
+                         "(default: the key range)")
     f = sub.add_parser("fix-flips", help="make the object's own quaternion keys continuous (Fix Quaternion Flips)")
     common(f)
     f.add_argument("--bone", action="append", metavar="NAME", help="a bone of --object ARMATURE to fix (repeatable)")

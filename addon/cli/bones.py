@@ -31,8 +31,10 @@ def bones_of(obj, names, command="bake"):
     without ``--bone``."""
     if names:
         if obj.type != "ARMATURE":
-            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; "
-                           "--bone names a bone of --object ARMATURE")
+            rides = (f"it rides bone '{obj.parent_bone}' of '{obj.parent.name}': leave out --bone, or give "
+                     f"--object {obj.parent.name!r}") if obj.parent is not None and obj.parent_type == "BONE" else \
+                "--bone names a bone of --object ARMATURE"
+            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; {rides}"[:LIMIT])
         for n in names:
             if obj.pose.bones.get(n) is None:
                 said = unknown_name("bone", "--bone", n, [pb.name for pb in obj.pose.bones], limit=150)

@@ -7,13 +7,14 @@ created for its outputs are removed again when it fails.
 """
 
 import json
+import math
 import os
 import sys
 
 import bpy
 
 import addon
-from .. import console, files, progress
+from .. import console, files, names, progress
 from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
 from ..samples.flights import SAMPLES
@@ -172,8 +173,32 @@ def cmd_report(args, folders):
     target = compared_target(obj, args.bone, "report")
     if not target.settings.comparison:
         raise CliError(f"'{target.name}' has no comparison: run `compare` first")
+    frames = args.frames
+    if clip_path:
+        frames = _clip_frames(clip_path, frames, target)
+    elif frames is not None:
+        raise CliError("--frames says which frames --clip shows: give --clip FILE.mp4 with it")
     folders.make(folder)
-    print(write_report(obj, folder, clip_path, target=target, bones=args.bone))
+    print(write_report(obj, folder, clip_path, clip_frames=frames, target=target, bones=args.bone))
+
+
+def _clip_frames(clip_path, frames, target):
+    """The scene frames ``clip_path`` shows (``--frames``, else the key range), refused where the
+    clip's length says otherwise (the report's cursor would run out of step with the video)."""
+    keys = sorted(p.frame for p in target.settings.keys)
+    if frames is None and not keys:
+        return None
+    first, last = frames if frames is not None else (int(math.floor(keys[0])), int(math.ceil(keys[-1])))
+    clip = bpy.data.movieclips.load(clip_path)
+    try:
+        count = clip.frame_duration
+    finally:
+        bpy.data.movieclips.remove(clip)
+    if count != last - first + 1:
+        given = "--frames" if frames is not None else "the key range"
+        raise CliError(f"--clip {names.shorten_path(clip_path, 60)}: has {count} frames, {given} {first}..{last} "
+                       f"has {last - first + 1}: give the frames it was rendered with, --frames A..B")
+    return first, last
 
 
 def cmd_demo(args, folders):

@@ -1,9 +1,12 @@
 """The CLI's ``render`` command: a one-shot comparison clip, or one farm step (``--panel``,
 ``--compose``, ``--prepare [--job]``). Shared helpers in :mod:`.session`."""
 
+import shlex
+
 import bpy
 
 from .. import files, options
+from ..console import blender_reports
 from ..blender.compare.twins import twins_of
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
@@ -67,21 +70,24 @@ def cmd_render(args, folders):
             scenes = clip.prepare_panels(bpy.context.scene, {kind: twins[kind]}, req)
             say(f"rendering panel {args.panel} frames {first}..{last}")
             folders.make(clip.panel_dir(req.output, kind))
-            clip.render_chunk(scenes[kind], first, last)
+            with blender_reports():                  # Blender's per-frame log held back, as a one-shot render's
+                clip.render_chunk(scenes[kind], first, last)
             clip.remove_panels()
         elif args.prepare:
             prepare_farm_panels(bpy.context.scene, twins, req, show_speed=args.speed)
             save_blend(prepare, folders)
             if job:
                 _write_job(job, prepare, req.output)
-            say("render each panel scene on any Blender: blender -b FILE -S \"QF Panel Euler\" -s A -e B -a")
+            say(f"render each panel scene on any Blender: blender -b {shlex.quote(prepare)} -S \"QF Panel Euler\" "
+                f"-s {first} -e {last} -a")
         else:
             say("composing")
             folders.make_parent(req.output)
             speeds, key_frames = clip_speeds(twins, first, last, target) if args.speed else (None, ())
-            clip.compose(req.output, list(twins), clip_labels(target), first, last, req.panel_width,
-                         req.panel_height, req.fps, req.title, fps_base=req.fps_base, speeds=speeds,
-                         key_frames=key_frames)
+            with blender_reports():
+                clip.compose(req.output, list(twins), clip_labels(target), first, last, req.panel_width,
+                             req.panel_height, req.fps, req.title, fps_base=req.fps_base, speeds=speeds,
+                             key_frames=key_frames)
             print(req.output)
     except ValueError as exc:
         raise CliError(str(exc)) from None

@@ -70,7 +70,7 @@ def barrel_roll():
     level = core.from_euler([np.pi / 2, 0, 0], "XYZ")
     q = core.multiply(level, core.from_axis_angle([0, 0, -1], roll))      # roll about the view axis
     return Flight("barrel_roll", frames, locations, q, "XYZ", "A barrel roll: more than 180° between "
-                  "consecutive key poses, keyed in quaternion mode", key_mode="QUATERNION")
+                  "consecutive key poses, keyed in quaternion mode.", key_mode="QUATERNION")
 
 
 def flythrough(n_poses=24):

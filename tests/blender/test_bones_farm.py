@@ -73,9 +73,13 @@ def test_farm_clip_of_a_camera_on_a_bone_from_panels_and_from_the_job(tmp_path):
     farm = str(tmp_path / "farm.mp4")
     prepared, job = str(tmp_path / "prepared.blend"), str(tmp_path / "job.yaml")
     cli(tmp_path, "render", *common, "--output", farm, "--prepare", prepared, "--job", job)
+    log = tmp_path / "blender.log"
     for kind in KINDS:                                       # each panel on its own, then composed
-        cli(tmp_path, "render", *common, "--output", farm, "--panel", kind)
-    cli(tmp_path, "render", *common, "--output", farm, "--compose")
+        r = cli(tmp_path, "render", *common, "--output", farm, "--panel", kind, "--log", str(log))
+        assert r.stdout == "", r.stdout                      # Blender's per-frame lines: in the log only
+        assert log.read_text().count("Saved:") == 2          # frames 12 and 13 of this panel
+    r = cli(tmp_path, "render", *common, "--output", farm, "--compose")
+    assert r.stdout.splitlines() == [farm], r.stdout      # the clip's path, and nothing of Blender's
     assert_same_clip(one, farm, 2)
     # the same panels composed with the live speeds: the one-shot clip with --speed
     one_speed = str(tmp_path / "one_speed.mp4")
@@ -88,3 +92,10 @@ def test_farm_clip_of_a_camera_on_a_bone_from_panels_and_from_the_job(tmp_path):
                  "-p", f"BlenderCommand={blender_command(tmp_path)}")
     assert res.returncode == 0, res.stdout[:1500] + "\n...\n" + res.stdout[-1500:]
     assert_same_clip(one, job_clip, 2)
+    # the report of that clip: refused without the frames it shows (its cursor would run out of step)
+    rep = tmp_path / "rep"
+    r = run_cli(["report", "--blend", cmp, "--clip", one, "--output", str(rep)], tmp_path / "user")
+    assert r.returncode != 0 and "has 2 frames, the key range" in r.stderr and not rep.exists(), r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and len(r.stderr.strip()) <= 200 + len("qflight report: error: ")
+    cli(tmp_path, "report", "--blend", cmp, "--clip", one, "--frames", "12..13", "--output", str(rep))
+    assert '"clip": {"first": 12, "frames": 2' in (rep / "index.html").read_text()

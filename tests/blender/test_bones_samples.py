@@ -76,12 +76,18 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
         assert r.returncode == 1 and last == f"qflight bake: error: {line}" and len(line) <= 200, r.stderr
         assert arm.read_bytes() == before
     refused(["--object", "Rig"], "--object 'Rig': is an armature; bake its bones with --bone NAME (animated: UpperArm)")
-    refused(["--object", "Rig", "--bone", "Elbow"],
-            "--bone 'Elbow': 'Rig' has no such bone; none of the 3 bones has a similar name")
+    bones = ", ".join(repr(pb.name) for pb in bpy.data.objects["Rig"].pose.bones)
+    refused(["--object", "Rig", "--bone", "Elbow"], f"--bone 'Elbow': 'Rig' has no such bone; accepted: {bones}")
     refused(["--object", "Rig", "--bone", "upperarm"],
             "--bone 'upperarm': 'Rig' has no such bone; did you mean 'UpperArm'? (2 other bones)")
     refused(["--object", "Camera", "--bone", "UpperArm"], "--bone 'UpperArm': 'Camera' is a camera, not an "
             "armature; --bone names a bone of --object ARMATURE")
+    crane = tmp_path / "crane.blend"                          # a camera that rides a bone: the hint says so
+    assert run_cli(["samples", "build", "camera_crane", "--output", str(crane)], user).returncode == 0
+    r = run_cli(["bake", "--blend", str(crane), "--object", "Camera", "--bone", "Arm"], user)
+    assert r.returncode == 1 and r.stderr.strip().splitlines()[-1] == (
+        "qflight bake: error: --bone 'Arm': 'Camera' is a camera, not an armature; it rides bone 'Arm' of 'Rig': "
+        "leave out --bone, or give --object 'Rig'"), r.stderr
     out = tmp_path / "baked.blend"
     r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm",
                  "--tolerance", "0", "--save", str(out)], user)
