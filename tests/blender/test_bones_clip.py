@@ -47,9 +47,10 @@ def test_bone_clip_and_report(tmp_path):
     assert (seen[0] & ~seen[1]).sum() > 10
     report = tmp_path / "report"
     r = run_cli(["report", "--blend", str(cmp), "--object", "Rig", "--bone", "UpperArm", "--clip", str(clip),
-                 "--output", str(report)], user)
+                 "--frames", "8..9", "--output", str(report)], user)
     assert r.returncode == 0, r.stderr
     html = (report / "index.html").read_text()
+    assert '"clip": {"first": 8, "frames": 2' in html
     assert "Rig:UpperArm" in json.dumps(json.loads((report / "metrics.json").read_text()))
     assert "arm.mp4" in html and "QUATERNION" in html.upper()
 

@@ -77,9 +77,11 @@ def test_build_compare_render_farm_and_report(tmp_path):
     assert bpy.data.movieclips.load(farm).frame_duration == 4
     # report
     rep = tmp_path / "report"
-    out = cli("report", "--blend", compared, "--clip", clip_path, "--output", str(rep), tmp=tmp_path)
+    out = cli("report", "--blend", compared, "--clip", clip_path, "--frames", "30..33", "--output", str(rep),
+              tmp=tmp_path)
     assert out.returncode == 0, out.stderr
     page = (rep / "index.html").read_text()
+    assert '"clip": {"first": 30, "frames": 4' in page                # the cursor follows the clip's own frames
     for needle in ("<video", "clip.mp4", "metrics_speed.png", "metrics_trace.png", "Key poses", "LinMat", "Verdicts"):
         assert needle in page
     assert {"clip.mp4", "metrics.json", "metrics.csv", "metrics_speed.png", "metrics_trace.png"} <= set(os.listdir(rep))

@@ -40,7 +40,7 @@ def check_per_frame(subframes):
 # Candidates measured exactly after the cheap ranking of the error (ties in float64 |cos|).
 _WORST = 32
 # A sparse fit keeps within the tolerance less what float32 key values and frames can move
-# Blender's curve (:func:`_float32_slack_deg`), by at least half the tolerance; where Blender's
+# Blender's curve (:func:`_float32_slack_deg`), never within less than half the tolerance; where Blender's
 # measured evaluation of the keys is still above the tolerance, a second fit keeps within twice
 # that excess less (down to a quarter of the tolerance), and the closer of the two is kept.
 _FIRST, _FLOOR = 0.5, 0.25
@@ -158,7 +158,7 @@ def plan_keys(quats, frames, t, request, turns=None, less_deg=0.0):
 def _float32_slack_deg(curve):
     """How far (degrees) float32 storage can move Blender's curve off the fit's float64 model:
     the key values' rounding, and the frames' (a handle frame off by half a float32 step at
-    the last frame shifts Blender's solved parameter) at the curve's top speed; doubled."""
+    the frame farthest from 0 shifts Blender's solved parameter) at the curve's top speed; doubled."""
     speed_deg = np.degrees(2.0 * np.sqrt(np.einsum("ij,ij->i", curve.right, curve.right)).max())
     step = float(np.spacing(np.float32(np.abs(curve.t).max())))
     return 1e-5 + 2.0 * speed_deg * step
