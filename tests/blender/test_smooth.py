@@ -164,9 +164,10 @@ def test_a_recorded_camera_becomes_a_few_smooth_keys_within_the_bound(registered
 
 def test_the_report_says_what_went(registered, capfd):
     rec, cam = recorded_camera("shot", 5)
-    assert run("bake", cam, smooth_deg=DEG, timing="CONSTANT_SPEED") == {"FINISHED"}
+    assert run("bake", cam, smooth_deg=DEG, timing="CONSTANT_SPEED", tolerance_deg=0.5) == {"FINISHED"}
     out = capfd.readouterr().out
     assert "Constant Speed timing (and its ease) does not apply with Smooth" in out
+    assert f"Tolerance 0.5° does not apply with Smooth: the smoothed keys keep within Smooth ({DEG:g}°)" in out
     assert "the flight passes within 1° of each of the 240 recorded key poses, not through them" in out
     line = next(s for s in out.splitlines() if "Baked a smoothed recording" in s)
     assert f"jitter (RMS angular acceleration) {cam.qflight.last_jitter_before:.4f} → " \

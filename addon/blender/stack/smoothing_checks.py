@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ...options import TOLERANCE
 from ...problems import refusal, warning
 
 __all__ = ["MIN_RECORDED_POSES", "smoothing_problems", "departure_problem"]
@@ -24,6 +25,9 @@ def smoothing_problems(name, options, frames, write_location):
     if options.timing == "CONSTANT_SPEED":
         out.append(warning("Constant Speed timing (and its ease) does not apply with Smooth: the smoothed "
                            "flight keeps the recording's own timing", "timing"))
+    if options.tolerance_deg != TOLERANCE.default:
+        out.append(warning(f"Tolerance {options.tolerance_deg:g}° does not apply with Smooth: the smoothed keys "
+                           f"keep within Smooth ({options.smooth_deg:g}°) of the recording", "tolerance_deg"))
     spacing = float(np.diff(frames).mean())
     if spacing > _RECORDING_SPACING:
         out.append(warning(f"Smooth is meant for a recording: these {k} key poses are {spacing:.1f} frames apart "
