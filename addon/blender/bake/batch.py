@@ -32,7 +32,7 @@ def bake_all(jobs, progress=None):
     many = len(jobs) > 1
     prepared = [check_bakeable(target, options) if many else None for target, options in jobs]
     defer = many and len(set(target for target, _ in jobs)) == len(jobs)
-    results = [bake(target, options, progress, not defer, ready)
+    results = [bake(target, options, _naming(progress, target) if many else progress, not defer, ready)
                for (target, options), ready in zip(jobs, prepared)]
     waiting = [r for r in results if r.unmeasured is not None]
     t0 = time.perf_counter()
@@ -42,3 +42,8 @@ def bake_all(jobs, progress=None):
     for r in waiting:
         r.seconds += share
     return results
+
+
+def _naming(progress, target):
+    """``progress`` with each message prefixed by ``target``'s name (a batch says which bone)."""
+    return None if progress is None else (lambda message: progress(f"{target.name}: {message}"))
