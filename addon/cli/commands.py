@@ -189,7 +189,11 @@ def _clip_frames(clip_path, frames, target):
     if frames is None and not keys:
         return None
     first, last = frames if frames is not None else (int(math.floor(keys[0])), int(math.ceil(keys[-1])))
-    clip = bpy.data.movieclips.load(clip_path)
+    try:
+        clip = bpy.data.movieclips.load(clip_path)
+    except RuntimeError:
+        raise CliError(f"--clip {names.shorten_path(clip_path, 60)}: Blender cannot read it as a video; "
+                       "give the comparison clip that render wrote") from None
     try:
         count = clip.frame_duration
     finally:
