@@ -86,17 +86,21 @@ def _pointer(idblock):
     return idblock.as_pointer() if idblock is not None else 0
 
 
+def _key_pose_values(settings):
+    """The key poses' frames, locations and rotations, read in bulk: one float32 array."""
+    n = len(settings.keys)
+    frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
+    if n:
+        settings.keys.foreach_get("frame", frames)
+        settings.keys.foreach_get("location", loc)
+        settings.keys.foreach_get("rotation", rot)
+    return np.concatenate([frames, loc, rot])
+
+
 def _fingerprint(obj):
     s = obj.qflight
     ad = obj.animation_data
-    n = len(s.keys)
-    poses = np.empty(0, dtype=np.float32)
-    if n:
-        frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
-        s.keys.foreach_get("frame", frames)
-        s.keys.foreach_get("location", loc)
-        s.keys.foreach_get("rotation", rot)
-        poses = np.concatenate([frames, loc, rot])
+    poses = _key_pose_values(s)
     anim = () if ad is None else (
         _pointer(ad.action), ad.use_tweak_mode, ad.action_blend_type, ad.action_influence, len(ad.drivers),
         tuple((t.mute, t.is_solo, len(t.strips)) for t in ad.nla_tracks))
@@ -110,14 +114,7 @@ def _bone_fingerprint(target):
     """The fingerprint of a pose bone target: the armature's animation and the bone's own state."""
     rig, pb = target.id, target.owner
     s = pb.qflight
-    n = len(s.keys)
-    poses = np.empty(8 * n, dtype=np.float32)
-    if n:
-        frames, loc, rot = (np.empty(k * n, dtype=np.float32) for k in (1, 3, 4))
-        s.keys.foreach_get("frame", frames)
-        s.keys.foreach_get("location", loc)
-        s.keys.foreach_get("rotation", rot)
-        poses = np.concatenate([frames, loc, rot])
+    poses = _key_pose_values(s)
     ad = rig.animation_data
     anim = () if ad is None else (
         _pointer(ad.action), ad.use_tweak_mode, ad.action_blend_type, ad.action_influence, len(ad.drivers),

@@ -13,10 +13,27 @@ import bpy
 from ..animation.actions import SLOTTED, action_fcurves, assign_action, remove_fcurves
 from ..animation.keyframes import copy_curves
 
-__all__ = ["ensure_bone_flight_action", "copy_back", "baked_siblings"]
+__all__ = ["new_flight_action", "ensure_bone_flight_action", "copy_back", "baked_siblings"]
 
 # The bone channels a bake writes or removes in the flight action.
 _WRITTEN = ("rotation_quaternion", "rotation_euler", "rotation_axis_angle", "rotation_mode", "location")
+
+
+def new_flight_action(target):
+    """Remember the user's action, slot and fake-user state in ``target``'s settings and make the
+    flight action, a copy of that action named ``"<ID> Flight"`` (the user's kept with a fake user
+    while unassigned); an object's and an armature's first bone's alike. Returns it."""
+    s = target.settings
+    original = target.action
+    s.original_action = original
+    s.original_slot = target.slot_identifier() or ""
+    s.original_fake_user = bool(original and original.use_fake_user)
+    flight = original.copy() if original else bpy.data.actions.new(f"{target.id.name} Flight")
+    flight.name = f"{target.id.name} Flight"
+    if original is not None:
+        original.use_fake_user = True
+    s.flight_action = flight
+    return flight
 
 
 def baked_siblings(target):
@@ -41,15 +58,7 @@ def ensure_bone_flight_action(target):
             s.original_action, s.original_slot = first.original_action, first.original_slot
             s.original_fake_user, s.flight_action = first.original_fake_user, first.flight_action
         else:
-            original = target.action
-            s.original_action = original
-            s.original_slot = target.slot_identifier() or ""
-            s.original_fake_user = bool(original and original.use_fake_user)
-            flight = original.copy() if original else bpy.data.actions.new(f"{target.id.name} Flight")
-            flight.name = f"{target.id.name} Flight"
-            if original is not None:
-                original.use_fake_user = True        # kept in the .blend while unassigned
-            s.flight_action = flight
+            new_flight_action(target)
         s.is_baked = True
     if target.action != s.flight_action:
         assign_action(target.id, s.flight_action, s.original_slot or None)

@@ -11,7 +11,7 @@ from ...problems import raise_refusals
 from ..animation.actions import assign_action, remove_fcurves
 from ..animation.twin_marks import remove_comparison
 from ..stack import checks
-from .bone_action import baked_siblings, copy_back, ensure_bone_flight_action
+from .bone_action import baked_siblings, copy_back, ensure_bone_flight_action, new_flight_action
 
 __all__ = ["ensure_flight_action", "restore"]
 
@@ -28,16 +28,8 @@ def ensure_flight_action(target, delta):
         s.original_delta_quaternion = tuple(o.delta_rotation_quaternion)
         s.original_rotation_quaternion = tuple(o.rotation_quaternion)
         s.original_location = tuple(o.location)
-        original = target.action
-        s.original_action = original
-        s.original_slot = target.slot_identifier() or ""
         s.original_rotation_mode = target.rotation_mode
-        s.original_fake_user = bool(original and original.use_fake_user)
-        flight = original.copy() if original else bpy.data.actions.new(f"{target.name} Flight")
-        flight.name = f"{target.name} Flight"
-        if original is not None:
-            original.use_fake_user = True          # kept in the .blend while unassigned
-        s.flight_action = flight
+        flight = new_flight_action(target)
         s.is_baked = True
         assign_action(target.id, flight, s.original_slot or None)
     elif target.action != s.flight_action:

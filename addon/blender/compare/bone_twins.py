@@ -12,14 +12,13 @@ carries :data:`..animation.twin_marks.TWIN_BONE` (the compared bone), the copies
 
 import bpy
 
-from ... import core
 from ..animation.bone_target import BoneTarget
 from ..animation.twin_marks import TWIN_BONE, TWIN_RIG, is_twin, mark_part, mark_view
 from ..poses.key_list import copy_key_poses
-from ..stack import checks, sources
+from ..stack import sources
 from ..stack.original import user_rotation_mode
 from ..stack.readers import CHANGED
-from .twin_copy import copy_with_own_action
+from .twin_copy import copy_with_own_action, own_rotation
 
 __all__ = ["copy_rig", "carried_objects"]
 
@@ -67,20 +66,8 @@ def copy_rig(target, kind, label, coll):
     twin[TWIN_BONE], twin[TWIN_RIG] = target.bone_name, rig.name
     tt = BoneTarget(twin, target.bone_name)
     rotation = tuple(tt.path(p) for p in (*sources.ROTATION_PATHS, "rotation_mode"))
-    for d in [d for d in ad.drivers if d.data_path in rotation]:
-        ad.drivers.remove(d)
-    changed = tuple(tt.path(c) for c in CHANGED)
-    for d in ad.drivers:                          # copied drivers read the user's bone, not the twin's
-        for t in (v.targets[0] for v in d.driver.variables if v.type == "SINGLE_PROP"):
-            if t.id == twin and t.data_path.startswith(changed):
-                t.id = rig
-    ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
-    mode = user_rotation_mode(target)
-    if mode in core.ORDERS:
-        for con in tt.owner.constraints:
-            attr = checks.BORROWED_ORDER.get(con.type)
-            if attr and getattr(con, attr) == "AUTO":
-                setattr(con, attr, mode)
+    own_rotation(ad, twin, rig, rotation, tuple(tt.path(c) for c in CHANGED), tt.owner.constraints,
+                 user_rotation_mode(target))
     if s.is_baked:
         tt.set_rotation_mode(s.original_rotation_mode or tt.rotation_mode)
         tt.owner.rotation_quaternion = tuple(s.original_rotation_quaternion)

@@ -16,11 +16,11 @@ from ...problems import warning
 from ..animation.target import Target
 from ..animation.twin_marks import COLLECTION, source_name, twin_kind
 from ..poses.key_list import copy_key_poses
-from ..stack import checks, sources
+from ..stack import sources
 from ..stack.original import delta_quaternion, user_rotation_mode
 from ..stack.readers import CHANGED
 from .bone_twins import copy_rig
-from .twin_copy import copy_with_own_action
+from .twin_copy import copy_with_own_action, own_rotation
 
 __all__ = ["TWINS", "twins_of", "copy_object", "set_delta", "comparison_notes"]
 
@@ -49,19 +49,7 @@ def copy_object(target, kind, label, coll):
         return copy_rig(target, kind, label, coll)
     obj, s = target.id, target.settings
     twin, ad = copy_with_own_action(target, kind, label, coll)
-    for d in [d for d in ad.drivers if d.data_path in _ROTATION_DRIVEN]:
-        ad.drivers.remove(d)
-    for d in ad.drivers:                         # copied drivers read the user's rotation, not the twin's
-        for t in (v.targets[0] for v in d.driver.variables if v.type == "SINGLE_PROP"):
-            if t.id == twin and t.data_path.startswith(CHANGED):
-                t.id = obj
-    ad.action_blend_type, ad.action_influence = "REPLACE", 1.0
-    mode = user_rotation_mode(target)
-    if mode in core.ORDERS:                      # constraints keep the user's Euler order in any twin mode
-        for con in twin.constraints:
-            attr = checks.BORROWED_ORDER.get(con.type)
-            if attr and getattr(con, attr) == "AUTO":
-                setattr(con, attr, mode)
+    own_rotation(ad, twin, obj, _ROTATION_DRIVEN, CHANGED, twin.constraints, user_rotation_mode(target))
     tt = Target(twin)
     ts = tt.settings
     if s.is_baked:
