@@ -123,8 +123,9 @@ def main():
             lambda: keyframes.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned),
             lambda: br.write_keys(Target(bare_obj), br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
         tc, qc = br.check_values(kq, kf, t, dense)
+        plan.tc, plan.qc = tc, qc
         br.write_keys(Target(bare_obj), plan)
-        t_measure = median(lambda: br.measure_error_deg(Target(bare_obj), tc, qc))
+        t_measure = median(lambda: br.measure_error_deg(Target(bare_obj), plan))
         t_measure_check = median(lambda: br.check_values(kq, kf, t, dense))
         fits = {}
         for tol in (0.01, 0.05):
@@ -135,7 +136,7 @@ def main():
         t_bake = {m: median(lambda m=m: op("bake", cam, method="SQUAD", tolerance_deg=0.0,
                                             location_interpolation=m)) for m in ("SMOOTH", "LINEAR")}
         # the whole bake and its measuring part, timed alternately (their ratio is robust)
-        t_meas_p, t_bake_p, _ = paired(lambda: br.measure_error_deg(Target(bare_obj), tc, qc),
+        t_meas_p, t_bake_p, _ = paired(lambda: br.measure_error_deg(Target(bare_obj), plan),
                                        lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0))
         keys = s.last_keys
 

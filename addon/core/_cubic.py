@@ -4,12 +4,12 @@ Bezier parameter at which a segment's frame cubic reaches each time (numpy only)
 The cubic's coefficients are float expressions of the handle frames, then double; the
 roots are solved in closed form in double (Cardano, or trigonometric for three real
 roots), rounded to float, and the first in [-1e-10, 1.000001] in C order is taken. The
-segment parts that do not depend on the time come from ``fcurve_eval._segments``.
+segment parts that do not depend on the time come from ``_bezier.segments``.
 """
 
 import numpy as np
 
-__all__ = ["findzero"]
+__all__ = ["findzero", "repeats"]
 
 _LO, _HI = np.float32(-1.0e-10), np.float32(1.000001)    # the roots solve_cubic accepts
 
@@ -34,6 +34,43 @@ def _accept(u, found, at, *roots):
 def _part(i, *arrays):
     """``arrays`` at the indices ``i`` (None: all of them)."""
     return arrays if i is None else tuple(a[i] for a in arrays)
+
+
+_REUSE = 4          # times per solve below which looking for repeats does not pay
+
+
+def repeats(seg, j, t):
+    """Blocks of times whose solves repeat: ``[(i0, i1, m)]``, each ``t[i0:i1]`` lying in
+    ``(i1 - i0) // m`` consecutive segments of one frame cubic (the same bits of ``c1``, ``c2``,
+    ``c3``) with ``m`` times each at the same float offsets ``q0 - t``, so that the parameters of
+    the first ``m`` times serve them all; and the indices of the times in no block. None where
+    that would not save solves (``j`` unsorted, or fewer than :data:`_REUSE` times per solve).
+
+    A dense bake keys every frame with handles at thirds: within a float32 binade every segment
+    has the same cubic, and the check times sit at the same offsets in each.
+    """
+    n = len(t)
+    if n < 256 or not (j[1:] >= j[:-1]).all():
+        return None
+    starts = np.concatenate(([0], np.flatnonzero(j[1:] != j[:-1]) + 1))
+    counts = np.diff(np.append(starts, n))
+    js = j[starts]
+    shape = np.stack([seg["c1"][js], seg["c2"][js], seg["c3"][js]], axis=1).view(np.int64)
+    new = np.ones(len(js), dtype=bool)
+    new[1:] = (shape[1:] != shape[:-1]).any(axis=1) | (counts[1:] != counts[:-1])
+    first = np.flatnonzero(new)
+    if counts[first].sum() * _REUSE > n:
+        return None
+    blocks, rest = [], []
+    for g0, g1 in zip(first, np.append(first[1:], len(js))):
+        i0, m = int(starts[g0]), int(counts[g0])
+        i1 = i0 + m * int(g1 - g0)
+        off = (seg["q0"][js[g0:g1], None] - t[i0:i1].reshape(-1, m)).view(np.int32)
+        if (off == off[0]).all():
+            blocks.append((i0, i1, m))
+        else:
+            rest.append(np.arange(i0, i1))
+    return blocks, (np.concatenate(rest) if rest else np.zeros(0, dtype=np.int64))
 
 
 def findzero(seg, j, t):

@@ -4,7 +4,8 @@ As ``fcurve_eval_keyframes`` in ``blenkernel/intern/fcurve.cc`` (../shared/blend
 section 13): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-4-frame threshold;
 extrapolation; the handle correction; the frame cubic built in float, solved in closed form in
 double (:mod:`._cubic`: first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
-multiply-adds. CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
+multiply-adds (:mod:`._bezier`). Sorted times between keys more than 3e-4 apart, all Bezier (what a
+bake measures), take a path of their own: solves that repeat are done once, bit for bit the same. CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
 double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked; numpy's own SIMD
 kernels on other CPUs may differ).
 """
@@ -13,7 +14,7 @@ import functools
 
 import numpy as np
 
-from ._cubic import findzero
+from ._bezier import segments, values_at
 
 __all__ = ["CurveKeys", "evaluate", "evaluate_shared", "INTERPOLATIONS", "EXTRAPOLATIONS"]
 
@@ -22,8 +23,6 @@ EXTRAPOLATIONS = ("CONSTANT", "LINEAR")
 
 _F = np.float32
 _THRESH = _F(0.0001)                     # the key search's threshold, a C float
-_EPS = _F(np.finfo(np.float32).eps)      # FLT_EPSILON: the flat-segment shortcut
-_TWO, _THREE = _F(2.0), _F(3.0)
 _CONST, _LIN, _BEZ = 0, 1, 2
 _CHUNK = 131072                          # values per pass (temporaries of megabytes cost page faults)
 
@@ -123,7 +122,7 @@ def _modes(ipo, ext, n):
         a = raw.astype(np.int64)
     else:
         raise ValueError(f"interpolation must be enum ints or names, got dtype {raw.dtype}")
-    bad = np.flatnonzero(~np.isin(a, (_CONST, _LIN, _BEZ)))
+    bad = np.flatnonzero((a < _CONST) | (a > _BEZ))               # the enum values are 0, 1, 2
     if bad.size:
         raise ValueError(f"interpolation[{int(bad[0])}] = {raw[bad[0]].item()!r} is not modelled: "
                          f"only CONSTANT (0), LINEAR (1) and BEZIER (2)")
@@ -139,12 +138,14 @@ def _times(times):
 
 
 def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
-    """The work, channels first: ``Y``, ``LY``, ``RY`` (C, n) float32. Returns (m, C) float64."""
+    """The work, channels first: ``Y``, ``LY``, ``RY`` (C, n) float32. Returns (m, C) float64,
+    written a pass at a time (no (C, m) float32 copy of the whole: fresh megabytes cost page faults)."""
     Y, LY, RY = (np.ascontiguousarray(a) for a in (Y, LY, RY))
     n = len(x)
-    out = np.zeros((len(Y), len(t)), dtype=np.float32)
+    out = np.empty((len(t), len(Y)))
     if n == 0:                                     # no keys: evaluate gives 0.0
-        return out.T.astype(np.float64)
+        out.fill(0.0)
+        return out
     with np.errstate(all="ignore"):
         nan = np.isnan(t)
         if not nan.any() and (t[1:] >= t[:-1]).all():      # sorted times: before, inside, after are slices
@@ -154,21 +155,26 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
         else:
             before = t <= x[0]
             after = ~before & (x[-1] <= t)
-            inside = ~(before | after | nan)
-            out[:, nan] = Y[:, :1]                 # the C search ends on key 0, a zero-length segment
+            inside = np.flatnonzero(~(before | after | nan))
+            out[nan] = Y[:, 0]                     # the C search ends on key 0, a zero-length segment
         for part, e, step in ((before, 0, 1), (after, n - 1, -1)):
             tt = t[part]
             if tt.size:
-                out[:, part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step)
+                out[part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step).T
         tt = t[inside]
-        seg = functools.cache(lambda: _segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
-        values = out[:, inside] if isinstance(inside, slice) else np.empty((len(Y), len(tt)), dtype=np.float32)
+        seg = functools.cache(lambda: segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
         step = max(2048, _CHUNK // max(len(Y), 1))      # times per pass
+        spaced = n > 2 and np.diff(x.astype(np.float64)).min() > 3e-4
+        sorted_bezier = spaced and isinstance(inside, slice) and bool((ipo[:-1] == _BEZ).all())
         for i in range(0, len(tt), step):
-            values[:, i:i + step] = _interpolate(x, ipo, Y, seg, tt[i:i + step])
-        if not isinstance(inside, slice):          # (a slice: written in place)
-            out[:, inside] = values
-    return out.T.astype(np.float64, order="C")
+            part = tt[i:i + step]
+            if sorted_bezier:
+                _sorted_bezier(x, Y, seg(), part, out[inside.start + i:inside.start + i + len(part)])
+            elif isinstance(inside, slice):
+                out[inside.start + i:inside.start + i + len(part)] = _interpolate(x, ipo, Y, seg, part, spaced).T
+            else:
+                out[inside[i:i + step]] = _interpolate(x, ipo, Y, seg, part, spaced).T
+    return out
 
 
 def _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t, e, step):
@@ -208,9 +214,28 @@ def _search(x, t):
     return np.where(hit >= 0, hit, start), hit >= 0
 
 
-def _interpolate(x, ipo, Y, seg, t):
-    """``fcurve_eval_keyframes_interpolate`` at times strictly inside the keys: (C, k) float32."""
-    if len(x) > 2 and np.diff(x.astype(np.float64)).min() > 3e-4:
+def _sorted_bezier(x, Y, seg, t, dest):
+    """:func:`_interpolate` of sorted times between keys > 3e-4 apart, every segment Bezier, into
+    ``dest`` (k, C): the cubic of the segment each time falls in (hits too: their solves repeat),
+    then the hits' keys."""
+    k0, k1 = np.searchsorted(x, t[[0, -1]], side="left")      # the keys around this pass
+    xs = x[k0 - 1:k1 + 1]
+    ends = np.concatenate(([0], np.searchsorted(t, xs, side="right"), [len(t)]))
+    j = np.repeat(np.arange(k0 - 2, k1 + 1), np.diff(ends))    # searchsorted(x, t, "left") - 1
+    values_at(seg, j, t, dest)
+    x64 = xs.astype(np.float64)                    # only times within 3e-4 of a key can hit it
+    lo, hi = np.searchsorted(t, x64 - 3e-4, side="left"), np.searchsorted(t, x64 + 3e-4, side="right")
+    count = hi - lo
+    key = np.repeat(np.arange(k0 - 1, k1 + 1), count)
+    near = np.repeat(lo - (np.cumsum(count) - count), count) + np.arange(len(key))
+    hit = np.abs(t[near] - x[key]) <= _THRESH
+    dest[near[hit]] = Y[:, key[hit]].T
+
+
+def _interpolate(x, ipo, Y, seg, t, spaced):
+    """``fcurve_eval_keyframes_interpolate`` at times strictly inside the keys (``spaced``: keys
+    more than 3e-4 apart): (C, k) float32."""
+    if spaced:
         # Keys > 2 thresholds apart: only the two around t can match; the C search visits both.
         a = np.searchsorted(x, t, side="left")
         at_next, at_prev = np.abs(t - x[a]) <= _THRESH, np.abs(t - x[a - 1]) <= _THRESH
@@ -230,13 +255,13 @@ def _interpolate(x, ipo, Y, seg, t):
 
 def _segment_values(x, ipo, Y, seg, nx, t):
     """Values inside the segments ending at keys ``nx`` (zero-length at key 0): (C, k) float32;
-    ``seg()`` gives the Bezier segments (:func:`_segments`)."""
+    ``seg()`` gives the Bezier segments (:func:`._bezier.segments`)."""
     j = np.maximum(nx - 1, 0)                      # segment j .. nx
     dur = x[nx] - x[j]
     kind = np.where(dur == 0, _CONST, ipo[j])
     bez = kind == _BEZ
     if bez.all():
-        return _bezier(seg(), j, t)
+        return values_at(seg(), j, t)
     out = np.empty((len(Y), len(t)), dtype=np.float32)
     i = np.flatnonzero(kind == _LIN)               # BLI_easing_linear_ease: c t / d + b
     out[:, i] = (Y[:, nx[i]] - Y[:, j[i]]) * (t[i] - x[j[i]]) / dur[i] + Y[:, j[i]]
@@ -244,42 +269,5 @@ def _segment_values(x, ipo, Y, seg, nx, t):
     out[:, i] = Y[:, j[i]]
     i = np.flatnonzero(bez)
     if i.size:
-        out[:, i] = _bezier(seg(), j[i], t[i])
+        out[:, i] = values_at(seg(), j[i], t[i])
     return out
-
-
-def _segments(x, lx, rx, Y, LY, RY):
-    """Every segment's flat test and float cubics after the handle correction, and the
-    parts of ``solve_cubic`` that do not depend on the time."""
-    v1x, v2x, v3x, v4x = x[:-1], rx[:-1], lx[1:], x[1:]
-    v1y, v2y, v3y, v4y = Y[:, :-1], RY[:, :-1], LY[:, 1:], Y[:, 1:]
-    flat = (np.abs(v1y - v4y) < _EPS) & (np.abs(v2y - v3y) < _EPS) & (np.abs(v3y - v4y) < _EPS)
-    # BKE_fcurve_correct_bezpart: a handle longer than the segment shrinks to its length.
-    h1x, h2x = v1x - v2x, v4x - v3x
-    span, len1, len2 = v4x - v1x, np.abs(h1x), np.abs(h2x)
-    long1, long2 = (len1 + len2 != 0) & (len1 > span), (len1 + len2 != 0) & (len2 > span)
-    f1, f2 = span / len1, span / len2
-    v2x, v3x = np.where(long1, v1x - f1 * h1x, v2x), np.where(long2, v4x - f2 * h2x, v3x)
-    v2y = np.where(long1, v1y - f1 * (v1y - v2y), v2y)
-    v3y = np.where(long2, v4y - f2 * (v4y - v3y), v3y)
-    d = np.stack([v1y, _THREE * (v2y - v1y), _THREE * (v1y - _TWO * v2y + v3y),
-                  v4y - v1y + _THREE * (v2y - v3y)])           # berekeny's, float: (4, C, n - 1)
-    c1 = (_THREE * (v2x - v1x)).astype(np.float64)             # findzero's: float, then double
-    c2 = (_THREE * (v1x - _TWO * v2x + v3x)).astype(np.float64)
-    c3 = (v4x - v1x + _THREE * (v2x - v3x)).astype(np.float64)
-    a, b = c2 / c3 / 3, c1 / c3                                # solve_cubic's a (after a /= 3), b
-    p = b / 3 - a * a
-    return dict(q0=v1x, flat=flat if flat.any() else None, d=d, c1=c1, c2=c2, c3=c3, a=a,
-                p3=p * p * p, k=2 * a * a * a - a * b, tp=np.sqrt(-p))
-
-
-def _bezier(seg, j, t):
-    """Bezier segments ``j`` at times ``t``: (C, k) float32."""
-    u, found = findzero(seg, j, t)
-    d0, d1, d2, d3 = np.take(seg["d"], j, axis=2)
-    uu = u * u                                     # berekeny: c0 + t c1 + t t c2 + t t t c3, in float
-    val = d0 + u * d1 + uu * d2 + uu * u * d3
-    val[:, ~found] = 0.0
-    if seg["flat"] is not None:                    # the flat shortcut: y1
-        val = np.where(np.take(seg["flat"], j, axis=1), d0, val)
-    return val

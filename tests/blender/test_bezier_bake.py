@@ -255,3 +255,35 @@ def test_two_key_poses_a_frame_apart_bake_sparse_without_a_refit(registered, cap
     assert len(curves(cam)[0].keyframe_points) == 2
     out = capfd.readouterr().out
     assert (f"Blender plays the keys up to {f_err:.4f}° off, above the 0.01° tolerance" in out) == (f_err > 0.01)
+
+
+@pytest.mark.parametrize("tol", [0.0, 0.05])
+def test_the_measured_error_is_that_of_the_curves_blender_holds(cam, tol):
+    # The bake reads back only the handles (fcurve.update() realigns them) and takes the key
+    # frames, values and interpolation as it wrote them: Blender must hold those bit for bit, and
+    # the figure must be the one Blender's own evaluation of the whole stored curves gives. A
+    # curve whose key count is not as written (a key merged) is read back whole.
+    from addon.blender.animation.target import Target
+    from addon.blender.bake import rotation_keys as rk
+    from addon.operation_options import BakeOptions
+    frames, quats = poses(cam)
+    request = BakeOptions(method="SQUAD", tolerance_deg=tol)
+    t = core.sample_grid(frames, 1)
+    plan, error = rk.bake_rotation(Target(cam), quats, frames, t, request)
+    fcs = [curves(cam)[i] for i in range(4)]
+    for i, fc in enumerate(fcs):
+        kp = fc.keyframe_points
+        co, ipo = np.empty(2 * len(kp), dtype=np.float32), np.empty(len(kp), dtype=np.int32)
+        kp.foreach_get("co", co)
+        kp.foreach_get("interpolation", ipo)
+        assert np.array_equal(co[0::2], plan.keys.x.astype(np.float32))
+        assert np.array_equal(co[1::2], plan.keys.y[:, i].astype(np.float32))
+        assert (ipo == keyframes.INTERPOLATION_VALUES["BEZIER"]).all()
+    direct = np.array([list(map(fc.evaluate, plan.tc.tolist())) for fc in fcs]).T
+    assert error == pytest.approx(np.degrees(core.angle_between(direct, plan.qc)).max(), rel=1e-12)
+    kp = fcs[2].keyframe_points
+    kp.remove(kp[len(kp) // 2])
+    fcs[2].update()
+    direct = np.array([list(map(fc.evaluate, plan.tc.tolist())) for fc in fcs]).T
+    merged = np.degrees(core.angle_between(direct, plan.qc)).max()
+    assert merged > error + 1e-3 and rk.measure_error_deg(Target(cam), plan) == pytest.approx(merged, rel=1e-12)

@@ -209,3 +209,33 @@ def test_bake_like_shared_solve(first):
         assert_same(got[:, i], ref, f"shared solve, channel {i}")
         assert_same(got_inside[:, i], ref[inside], f"shared solve, times inside the keys only, channel {i}")
         assert_same(fe.evaluate(k, times), ref, f"single curve, channel {i}")
+
+
+@pytest.mark.parametrize("first", [1, 9601])
+def test_sorted_times_repeated_solves(first):
+    """Sorted times, as a bake measures: every segment of one float32 binade has the same frame
+    cubic and the checks sit at the same offsets in each, so the evaluator solves once per block
+    of segments. Also near-key times, a flat channel, one long handle and two segments with times
+    at offsets of their own, all sorted, against ``fcurve.evaluate``."""
+    frames = 400
+    x, q, lx, lq, rx, rq = bake_like_keys(frames, np.random.default_rng(6), first)
+    q[:, 3] = lq[:, 3] = rq[:, 3] = 0.25                       # a flat channel
+    rx[frames // 2] = x[frames // 2] + 1.7                     # a handle longer than its segment
+    curves = scratch_curves(4)
+    for i, fc in enumerate(curves):
+        write(fc, x, q[:, i], lx, lq[:, i], rx, rq[:, i], np.full(frames, BEZIER), np.full((2, frames), FREE),
+              "CONSTANT")
+    keys = [read(fc) for fc in curves]
+    k0 = keys[0]
+    ys = [np.stack([getattr(k, a) for k in keys], axis=1) for a in ("y", "ly", "ry")]
+    grid = np.arange(8 * first, 8 * (first + frames) - 7) / 8.0
+    thr = np.float64(F32(1e-4))
+    near = np.concatenate([x + thr, x - thr, np.nextafter((x + thr).astype(np.float32), F32(np.inf)),
+                           x[:50] + 1.5e-4])
+    odd = np.concatenate([x[100] + np.random.default_rng(7).uniform(0.01, 0.99, 5),    # two neighbours, each
+                          x[101] + np.random.default_rng(8).uniform(0.01, 0.99, 5)])   # at offsets of its own
+    for name, times in (("the check grid", grid), ("grid and near-key times", np.concatenate([grid, near, odd]))):
+        times = np.sort(times)
+        got = fe.evaluate_shared(k0.x, k0.lx, k0.rx, *ys, k0.interpolation, "CONSTANT", times)
+        for i, fc in enumerate(curves):
+            assert_same(got[:, i], blender(fc, times), f"{name}, channel {i}")

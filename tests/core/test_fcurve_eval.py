@@ -155,6 +155,27 @@ def test_shared_solve_equals_each_channel(rng):
         assert np.array_equal(got[:, c], one)
 
 
+@pytest.mark.parametrize("first", [1.0, 3000.0, 200_000.0])
+def test_sorted_times_equal_the_same_times_shuffled(rng, first):
+    # Sorted times take the path that solves repeated frame cubics once (a bake's keys on every
+    # frame, handles at thirds, checks at eighths); shuffled times solve each one. Same bits.
+    n = 3000
+    x = first + np.arange(n, dtype=np.float64)
+    ys = np.cumsum(rng.normal(0, 0.01, (n, 4)), axis=0)
+    ys[:, 2] = 0.5                                           # flat
+    slope = np.gradient(ys, axis=0)
+    pairs = rng.choice(np.arange(0, n - 2, 3), 30, replace=False)       # neighbours at offsets of their own
+    jitter = np.concatenate([pairs, pairs + 1]) + rng.uniform(0.01, 0.99, 60)
+    t = np.sort(np.concatenate([first + np.arange(8 * (n - 1) + 1) / 8.0, x + 1e-4, x - 9e-5,
+                                first + jitter, [first - 2, first + n + 2]]))
+    args = (x, x - 1 / 3, x + 1 / 3, ys, ys - slope / 3, ys + slope / 3, np.full(n, 2), "LINEAR")
+    got = fe.evaluate_shared(*args, t)
+    order = rng.permutation(len(t))
+    shuffled = np.empty_like(got)
+    shuffled[order] = fe.evaluate_shared(*args, t[order])
+    assert np.array_equal(got.view(np.int64), shuffled.view(np.int64))
+
+
 def blender_search(x, frame, thresh=np.float32(0.0001)):
     """BKE_fcurve_bezt_binarysearch_index_ex, line by line (float32 comparisons)."""
     def eqt(a, b):

@@ -14,7 +14,7 @@ from .keyframes import INTERPOLATION_VALUES
 # Blender's interpolation enum values the numpy evaluator models (CONSTANT, LINEAR, BEZIER)
 _NUMPY_IPO = [INTERPOLATION_VALUES[name] for name in fcurve_eval.INTERPOLATIONS]
 
-__all__ = ["read_keys", "curve_keys", "evaluate_bulk", "evaluate_sets", "evaluate_curves", "evaluate_channel",
+__all__ = ["read_keys", "curve_keys", "written_keys", "evaluate_bulk", "evaluate_sets", "evaluate_curves", "evaluate_channel",
            "rotations_to_quaternions", "keyed_rotations"]
 
 
@@ -48,6 +48,23 @@ def curve_keys(fc):
     return fcurve_eval.CurveKeys.from_flat(co, hl, hr, ipo, fc.extrapolation)
 
 
+def written_keys(fc, x, y, interpolation):
+    """:func:`curve_keys` of ``fc`` just written with key frames ``x``, values ``y`` (n,) and
+    ``interpolation`` (n,) ints: the handles read back (``fcurve.update()`` realigns them), the
+    rest as written, rounded to float32 as Blender stores them. ``update()`` leaves those alone
+    while the keys are sorted and none is merged (it merges keys less than 0.01 frames apart), so
+    where the key count or order is not as written, the whole curve is read back."""
+    kp = fc.keyframe_points
+    x = np.asarray(x, dtype=np.float32)
+    if len(kp) != len(x) or not (x[1:] > x[:-1]).all() or len(fc.modifiers) \
+            or fc.extrapolation not in fcurve_eval.EXTRAPOLATIONS:
+        return curve_keys(fc)
+    hl, hr = np.empty(2 * len(x), dtype=np.float32), np.empty(2 * len(x), dtype=np.float32)
+    kp.foreach_get("handle_left", hl)
+    kp.foreach_get("handle_right", hr)
+    return fcurve_eval.CurveKeys(x, y, hl[0::2], hl[1::2], hr[0::2], hr[1::2], interpolation, fc.extrapolation)
+
+
 def evaluate_bulk(curves, times):
     """Blender's own evaluation (``fcurve.evaluate``, bit for bit) of each of ``curves`` at ``times``.
 
@@ -65,8 +82,9 @@ def evaluate_bulk(curves, times):
 _GROUP_VALUES = 4_000_000
 
 
-def evaluate_sets(curve_sets, times_list):
-    """:func:`evaluate_bulk` of each list of curves in ``curve_sets`` at its own times.
+def evaluate_sets(curve_sets, times_list, keys=None):
+    """:func:`evaluate_bulk` of each list of curves in ``curve_sets`` at its own times (``keys``:
+    their :func:`curve_keys` where the caller has them, as :func:`written_keys`).
 
     Neighbouring sets at the same times whose curves all share key and handle frames (the
     bones of one bake) are evaluated together: one parameter solve for all their channels.
@@ -76,7 +94,8 @@ def evaluate_sets(curve_sets, times_list):
     list of ndarray, shape (len(times_i), len(curve_sets[i]))
     """
     times_list = [np.asarray(t, dtype=np.float64) for t in times_list]
-    keys = [[curve_keys(fc) for fc in cs] for cs in curve_sets]
+    if keys is None:
+        keys = [[curve_keys(fc) for fc in cs] for cs in curve_sets]
     shared = [bool(ks) and all(k is not None for k in ks) and _shared(ks) for ks in keys]
     out, i = [], 0
     while i < len(curve_sets):

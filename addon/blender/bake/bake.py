@@ -43,7 +43,7 @@ class BakeResult:
         self.seconds = 0.0
         self.warnings = []
         self.smoothing = None                # Smooth above 0: the figures (smoothed.Smoothing)
-        self.unmeasured = None               # (target, tc, qc) while the error is left to measure
+        self.unmeasured = None               # (target, RotationKeys) while the error is left to measure
 
 
 def _location(target, plan, frames, locs, t, curve_t, options):
@@ -141,7 +141,7 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     ensure_flight_action(target, plan.delta)
     rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns, measure)
     if result.max_error_deg is None:
-        result.unmeasured = (target, rotation.tc, rotation.qc)
+        result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
         result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
     location = target.path("location")

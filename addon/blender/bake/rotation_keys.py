@@ -22,8 +22,8 @@ from ...core.derivatives import sample_with_derivative
 from ...core.grid import sorted_union
 from ...core.hermite import bezier_keys
 from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
-from ..animation.curves import evaluate_bulk, evaluate_sets
-from ..animation.keyframes import write_bezier_keys
+from ..animation.curves import evaluate_bulk, evaluate_sets, written_keys
+from ..animation.keyframes import INTERPOLATION_VALUES, write_bezier_keys
 
 __all__ = ["CHECK_PER_FRAME", "check_per_frame", "RotationKeys", "check_values", "exact_curve",
            "plan_keys", "write_keys", "measure_error_deg", "measure_errors_deg", "held_values",
@@ -169,25 +169,43 @@ def write_keys(target, plan):
     write_bezier_keys(target.id, target.path(_PATH), plan.keys, plan.aligned, target.group)
 
 
-def measure_error_deg(target, tc, qc):
-    """Largest angle (degrees) between what ``target``'s written rotation F-curves give at
-    ``tc`` (Blender's own evaluation, normalized as Blender does) and ``qc``."""
-    return measure_errors_deg([(target, tc, qc)])[0]
+def measure_error_deg(target, plan):
+    """Largest angle (degrees) between what ``target``'s rotation F-curves, just written from
+    ``plan`` (:class:`RotationKeys`), give at ``plan.tc`` (Blender's own evaluation, normalized as
+    Blender does) and ``plan.qc``."""
+    return measure_errors_deg([(target, plan)])[0]
 
 
 def measure_errors_deg(measures):
-    """:func:`measure_error_deg` of each ``(target, tc, qc)`` of ``measures``: the curves of
-    targets at the same check times (the bones of one bake) read back and evaluated together."""
-    curves = [_curves(target, _PATH, 4) for target, _, _ in measures]
-    held = evaluate_sets(curves, [tc for _, tc, _ in measures])
-    return [_largest_angle_deg(h, qc) for h, (_, _, qc) in zip(held, measures)]
+    """:func:`measure_error_deg` of each ``(target, plan)`` of ``measures``: the curves of targets
+    at the same check times (the bones of one bake) evaluated together. What Blender stores is
+    read back where ``fcurve.update()`` may have changed it (:func:`..animation.curves.written_keys`)."""
+    curves = [_curves(target, _PATH, 4) for target, _ in measures]
+    keys = [[written_keys(fc, plan.keys.x, plan.keys.y[:, i], np.full(plan.count, INTERPOLATION_VALUES["BEZIER"]))
+             for i, fc in enumerate(fcs)] for fcs, (_, plan) in zip(curves, measures)]
+    held = evaluate_sets(curves, [plan.tc for _, plan in measures], keys)
+    return [_largest_angle_deg(h, plan.qc) for h, (_, plan) in zip(held, measures)]
 
 
 def _largest_angle_deg(held, qc):
     # The farthest samples by |cos| of the half angle (cheap), then their angles exactly (atan2).
     closeness = np.abs(np.einsum("ij,ij->i", held, qc)) / np.sqrt(np.einsum("ij,ij->i", held, held))
-    worst = np.argpartition(closeness, min(_WORST, len(qc) - 1))[:_WORST + 1]
+    worst = _least(closeness)
     return float(np.degrees(core.angle_between(held[worst], qc[worst]).max()))
+
+
+def _least(values, block=256):
+    """Indices of the ``_WORST + 1`` least of ``values`` (as ``argpartition``): found among the
+    blocks of ``block`` values with the least minima (a full ``argpartition`` of 80,000 costs 1.5 ms)."""
+    k = min(_WORST, len(values) - 1)
+    if len(values) <= 8 * block * (k + 1):
+        return np.argpartition(values, k)[:k + 1]
+    whole = len(values) // block * block
+    lows = np.append(values[:whole].reshape(-1, block).min(axis=1), values[whole:].min(initial=np.inf))
+    first = np.argpartition(lows, k)[:k + 1] * block
+    pool = (first[:, None] + np.arange(block)).ravel()
+    pool = pool[pool < len(values)]
+    return pool[np.argpartition(values[pool], k)[:k + 1]]
 
 
 def _curves(target, path, width):
@@ -215,7 +233,7 @@ def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
     within twice the excess less, and the closer fit is kept (its error may still be above the
     tolerance, far from frame 0, where float32 frames are coarse: the caller says so). Dense
     keys with ``measure`` False are left to measure (error None; :func:`measure_errors_deg` of
-    ``(target, plan.tc, plan.qc)``), as a batch of bones does, together.
+    ``(target, plan)``), as a batch of bones does, together.
     """
     plan = plan_keys(quats, frames, t, request, turns)
     write_keys(target, plan)
@@ -223,12 +241,12 @@ def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
         plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
     if not measure and request.tolerance_deg <= 0:
         return plan, None
-    error = measure_error_deg(target, plan.tc, plan.qc)
+    error = measure_error_deg(target, plan)
     if not plan.fitted or error <= request.tolerance_deg:     # every sample keyed: nothing to fit tighter
         return plan, error
     again = plan_keys(quats, frames, t, request, turns, 2.0 * (error - request.tolerance_deg))
     write_keys(target, again)
-    second = measure_error_deg(target, again.tc, again.qc)
+    second = measure_error_deg(target, again)
     if second <= error:
         return again, second
     write_keys(target, plan)                       # the first was closer
