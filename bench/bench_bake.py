@@ -179,10 +179,10 @@ def main():
         print(f"  rotation: bare bulk write of the Bezier keys {t_bare_rot * 1e3:6.1f} ms, keying (curve, derivative, "
               f"handles, write) {t_keying * 1e3:6.1f} ms: {r_keying:4.2f}x (median of paired ratios; target <= 1.5x)")
         print(f"  measuring Blender's evaluation at {len(tc):,} check times x 4 channels {t_measure * 1e3:6.1f} ms "
-              f"(+ the exact curve there {t_measure_check * 1e3:5.1f} ms): {t_measure / t_bare_rot:4.2f}x the bare write "
-              "(target about 0.5x)")
-        print(f"  timed alternately: the whole dense qflight.bake {t_bake_p * 1e3:6.1f} ms, of which measuring "
-              f"{t_meas_p * 1e3:6.1f} ms")
+              f"back to back (+ the exact curve there {t_measure_check * 1e3:5.1f} ms): {t_measure / t_bare_rot:4.2f}x "
+              "the bare write (target about 0.5x)")
+        print(f"  timed alternately: the whole dense qflight.bake {t_bake_p * 1e3:6.1f} ms, and measuring "
+              f"{t_meas_p * 1e3:6.1f} ms: {t_meas_p / t_bare_rot:4.2f}x the bare write")
         for tol, (secs, nk) in fits.items():
             print(f"  sparse selection of the 10,000 frames at {tol} deg: {secs * 1e3:6.1f} ms, {nk} keys "
                   f"(target < 150 ms)")

@@ -134,7 +134,12 @@ def _times(times):
     t = _f32(times, "times", np.float64)
     if t.ndim > 1:
         raise ValueError(f"times must be 1-D, got shape {t.shape}")
-    return np.clip(np.atleast_1d(t), -np.finfo(np.float32).max, np.finfo(np.float32).max).astype(np.float32)
+    with np.errstate(over="ignore"):
+        t32 = np.atleast_1d(t).astype(np.float32)
+    big = np.isinf(t32)                            # beyond ±FLT_MAX (or infinite): clamped
+    if big.any():
+        t32[big] = np.clip(np.atleast_1d(t)[big], -np.finfo(np.float32).max, np.finfo(np.float32).max)
+    return t32
 
 
 def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
