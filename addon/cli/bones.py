@@ -6,7 +6,7 @@ from ..blender.stack.carrier import carried_target
 from ..names import unknown_name
 from .errors import CliError
 
-__all__ = ["LIMIT", "names_line", "bones_of", "flown", "compared_target", "named"]
+__all__ = ["LIMIT", "names_line", "bones_of", "capturable", "flown", "compared_target", "named"]
 
 LIMIT = 200          # characters of a refusal line
 
@@ -48,6 +48,20 @@ def bones_of(obj, names, command="bake"):
         raise CliError(names_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME "
                                   "(animated: ", animated, ")"))
     return None
+
+
+def capturable(obj, names):
+    """``names`` (bones of the armature ``obj`` to capture), checked: a bone its animation does not
+    key is refused, naming the bones it does (``CliError``)."""
+    animated = animated_bones(obj)
+    for n in names:
+        if n not in animated:
+            if not animated:
+                raise CliError(f"--bone {n!r}: '{obj.name}' keys no rotation or location of any bone; "
+                               f"key the bone, then bake it"[:LIMIT])
+            raise CliError(names_line(f"--bone {n!r}: '{obj.name}' keys no rotation or location of it "
+                                      "(animated: ", animated, ")"))
+    return names
 
 
 def flown(obj):

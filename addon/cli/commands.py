@@ -18,7 +18,7 @@ from .. import console, files, names, progress
 from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
 from ..samples.flights import SAMPLES
-from .bones import bones_of, compared_target, flown, named
+from .bones import bones_of, capturable, compared_target, flown, named
 from .errors import CliError, error_line
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
@@ -50,7 +50,7 @@ def cmd_bake(args, folders):
     obj = object_of(args)
     bones = bones_of(obj, args.bone)
     if bones:                                        # the armature's bones, in one step
-        new = [{"name": n} for n in bones if not obj.pose.bones[n].qflight.keys]
+        new = [{"name": n} for n in capturable(obj, [n for n in bones if not obj.pose.bones[n].qflight.keys])]
         if new:
             op("capture_keys", obj, bones=new)
         op("bake", obj, bones=[{"name": n} for n in bones], **kw)
@@ -69,13 +69,14 @@ def cmd_bake(args, folders):
 
 
 def _say_baked(label, s, smooth=None):
+    """The bake's result, on stdout (as compare's verdicts)."""
     smooth = s.smooth_deg if smooth is None else smooth
     if smooth > 0:
-        say(f"baked {label} smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
-            f"from the recording {s.last_error_deg:.4f}°, jitter {s.last_jitter_before:.4f} → "
-            f"{s.last_jitter_after:.4f}°/frame²")
+        print(f"baked {label} smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
+              f"from the recording {s.last_error_deg:.4f}°, jitter {s.last_jitter_before:.4f} → "
+              f"{s.last_jitter_after:.4f}°/frame²", flush=True)
     else:
-        say(f"baked {label}: {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°")
+        print(f"baked {label}: {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°", flush=True)
 
 
 def cmd_fix_flips(args, folders):

@@ -91,10 +91,12 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
     out = tmp_path / "baked.blend"
     r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm",
                  "--tolerance", "0", "--save", str(out)], user)
-    assert r.returncode == 1 and "'Rig:Forearm' has no rotation or location keys to capture" in r.stderr
+    assert r.returncode == 1 and r.stderr.strip().splitlines()[-1] == (
+        "qflight bake: error: --bone 'Forearm': 'Rig' keys no rotation or location of it (animated: UpperArm)"), r.stderr
+    assert not out.exists()
     r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--save", str(out)], user)
     assert r.returncode == 0, r.stderr
-    assert "baked 'Rig' bone 'UpperArm'" in r.stderr
+    assert r.stdout.startswith("baked 'Rig' bone 'UpperArm': ") and "qflight: baked" not in r.stderr, r.stderr
     bpy.ops.wm.open_mainfile(filepath=str(out))
     rig = bpy.data.objects["Rig"]
     assert rig.animation_data.action.name == "Rig Flight"

@@ -62,6 +62,7 @@ def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
     assert baked.returncode == 0, baked.stderr
     assert re.search(r"^qflight: \[1/2\] sampling \d+ times", baked.stderr, re.M)   # the bake's progress ...
     assert "qflight: [" not in baked.stdout                                      # ... on stderr only
+    assert re.fullmatch(r"baked '.+': \d+ rotation keys, max error \d\.\d{4}°\n", baked.stdout), baked.stdout
     assert cli("compare", "--blend", blend, "--save", compared, tmp=tmp_path).returncode == 0
     args = ["render", "--blend", compared, "--frames", "1..2", "--panel-size", "32x18", "--panels", "euler,squad",
             "--output", clip_path]
