@@ -26,17 +26,21 @@ Limit: Shoemake's tangents stay, and where consecutive segments turn several rev
 each about very different axes within a few frames, they can put a control a whole
 revolution from its key; SQUAD's outer slerp then folds (random flights with up to two
 revolutions per segment on random axes: none of 600; with three: 9 of 600). SLERP, and
-any spin about one axis, are unaffected.
+any spin about one axis, are unaffected. :func:`long_turn_detours` finds the segments of a
+sampled curve that travel half a turn more or less than their turn (the bake warns of them).
 """
 
 import numpy as np
 
 from .algebra import hamilton
 
-__all__ = ["LONG_TURN", "as_turns", "nearest_log", "wind_keys", "wound_track", "control_logs"]
+__all__ = ["LONG_TURN", "DETOUR", "as_turns", "nearest_log", "wind_keys", "wound_track", "control_logs",
+           "long_turn_detours"]
 
 # Segments whose measured turn is longer than this (radians) follow it.
 LONG_TURN = np.pi
+# A long-turn segment whose curve travels this much more or less than the turn (radians) is said.
+DETOUR = np.pi
 # Below this short half angle two poses are one rotation up to float32 rounding.
 _SAME_POSE = 1e-5
 
@@ -165,3 +169,33 @@ def control_logs(a, b, q0, L, ref):
         best = np.where(better[:, None], cand, best)
         worst = np.where(better, far, worst)
     return best
+
+
+def long_turn_detours(curve, t, keys, key_times, turns):
+    """The segments that follow a turn past half a turn where the sampled curve travels more than
+    :data:`DETOUR` more or less than that turn (SQUAD's tangents can swing such a segment a
+    revolution off; SLERP travels it exactly).
+
+    Parameters
+    ----------
+    curve : ndarray, shape (n, 4), the curve at the sorted times ``t`` (n,), dense enough that
+        consecutive samples are less than half a turn apart (a bake's check times)
+    keys : ndarray, shape (K, 4), unit and sign-continuous, at ``key_times`` (K,)
+    turns : ndarray, shape (K−1, 3), or None
+
+    Returns
+    -------
+    list of (i, travelled, turned): segment ``i`` (from key ``i``), radians, those said only
+    """
+    _, L, long = wind_keys(keys, turns)
+    if L is None:
+        return []
+    out = []
+    for i in np.flatnonzero(long):
+        turned = 2.0 * float(np.linalg.norm(L[i]))
+        a, b = np.searchsorted(t, key_times[i], side="left"), np.searchsorted(t, key_times[i + 1], side="right")
+        r = hamilton(curve[a:b - 1] * _CONJ, curve[a + 1:b])               # each step's relative rotation
+        travelled = float(np.sum(2.0 * np.arctan2(np.linalg.norm(r[:, 1:], axis=-1), np.abs(r[:, 0]))))
+        if abs(travelled - turned) > DETOUR:
+            out.append((int(i), travelled, turned))
+    return out

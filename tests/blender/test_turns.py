@@ -301,3 +301,35 @@ def test_compare_slerp_and_squad_twins_differ_on_an_uneven_spin(registered):
         span = (times[:-1] >= a) & (times[:-1] < b)
         assert np.ptp(slerp[span]) < 0.01                              # SLERP: one rate a segment
     assert np.abs(slerp - squad).max() > 0.5                           # SQUAD eases across the key
+
+
+def test_squad_swinging_a_long_turn_a_revolution_off_is_said(registered, capfd):
+    # Spins of 2.1-2.6 revolutions, each about another Euler axis, 48 frames apart (LINEAR
+    # keys: one axis a segment): SQUAD's tangents swing the middle one far past its 911°. The
+    # bake says so, with what Blender's curves of it travel (the test's own integration at 8 a
+    # frame) against the spin the user keyed; SLERP travels the spin and says nothing.
+    degrees = [(30, 24, 57), (30, 795, 57), (-881, 795, 57), (-881, 795, -930)]
+    frames = np.array([1.0, 49, 97, 145])
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    keyframes.key_property(cam, "rotation_euler", frames, np.radians(degrees))
+    from addon.blender.animation import actions
+    for fc in actions.object_fcurves(cam):
+        for kp in fc.keyframe_points:
+            kp.interpolation = "LINEAR"
+    assert run("capture_keys", cam) == {"FINISHED"}
+    t = np.arange(49.0, 97.0 + 1e-9, 1 / 8)
+    for method in ("SQUAD", "SLERP"):
+        capfd.readouterr()
+        assert run("bake", cam, method=method) == {"FINISHED"}
+        said = [w for w in said_warnings(capfd.readouterr().out) if w.startswith("SQUAD turns")]
+        curves = {fc.array_index: fc for fc in actions.object_fcurves(cam) if fc.data_path == "rotation_quaternion"}
+        held = np.array([[curves[i].evaluate(f) for i in range(4)] for f in t])
+        travel = travelled_deg(held / np.linalg.norm(held, axis=1, keepdims=True))
+        if method == "SLERP":
+            assert not said and travel == pytest.approx(911, abs=1)
+            continue
+        assert abs(travel - 911) > 180, travel
+        assert len(said) == 1 and len(said[0]) <= 200, said
+        m = re.match(r"SQUAD turns (\d+)° between frames 49 and 97, where the animation turns (\d+)°", said[0])
+        assert m and abs(int(m[1]) - travel) < 0.01 * travel and abs(int(m[2]) - 911) < 2, said[0]

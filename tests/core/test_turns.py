@@ -186,3 +186,36 @@ def test_random_keys_wound_by_whole_turns_travel_that_far(seed, k, backwards):
         span = (t[:-1] >= kt[i]) & (t[:-1] < kt[i + 1])
         expect = np.degrees(turn_angle[i, 0]) if long[i] else np.degrees(c[i, 0])
         assert steps[span].sum() == pytest.approx(expect, abs=1e-6 * max(expect, 1))
+
+
+def test_long_turn_detours_are_the_segments_that_travel_half_a_turn_off():
+    # Random keys, each segment wound two more revolutions about its chord (very different axes
+    # a few frames apart): SQUAD's tangents swing some a revolution off. The oracle integrates
+    # each segment's travel with scipy; SLERP travels every turn exactly and is never said.
+    from addon.core.turns import DETOUR, long_turn_detours
+    said = 0
+    for seed in range(120):
+        rng = np.random.default_rng(seed)
+        keys = core.make_continuous(random_unit(rng, 4))
+        kt = np.cumsum(rng.uniform(1, 10, 4))
+        rots = Rotation.from_quat(keys[:, [1, 2, 3, 0]])
+        chord = (rots[:-1].inv() * rots[1:]).as_rotvec()
+        c = np.linalg.norm(chord, axis=1)
+        turned = c + 4 * np.pi
+        turns = chord / c[:, None] * turned[:, None]
+        t = np.union1d(np.linspace(kt[0], kt[-1], 4001), kt)
+        for method in ("SQUAD", "SLERP"):
+            q = core.sample(keys, kt, t, method, turns=turns)
+            r = Rotation.from_quat(q[:, [1, 2, 3, 0]])
+            steps = (r[:-1].inv() * r[1:]).magnitude()
+            travel = [steps[(t[:-1] >= kt[i]) & (t[:-1] < kt[i + 1])].sum() for i in range(3)]
+            expect = [(i, travel[i], turned[i]) for i in range(3) if abs(travel[i] - turned[i]) > DETOUR]
+            got = long_turn_detours(q, t, keys, kt, turns)
+            assert [g[0] for g in got] == [e[0] for e in expect], (seed, method, got, expect)
+            for g, e in zip(got, expect):
+                assert g[1:] == pytest.approx(e[1:], rel=1e-9)
+            if method == "SLERP":
+                assert not got
+            said += len(got)
+    assert said > 0
+    assert long_turn_detours(q, t, keys, kt, None) == []

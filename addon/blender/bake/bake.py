@@ -140,6 +140,7 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     say("choosing and writing the rotation keys")
     ensure_flight_action(target, plan.delta)
     rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns, measure)
+    result.warnings += [p.sentence for p in planner.turn_detours(options, quats, frames, turns, rotation.tc, rotation.qc)]
     if result.max_error_deg is None:
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:

@@ -9,6 +9,7 @@ refusals of Capture and Compare. Callers raise the refusals
 
 import numpy as np
 
+from ...core.turns import long_turn_detours
 from ...problems import refusal, refusals, warning, warnings
 from . import checks, readers, smoothing_checks, sources
 from .original import user_curves, user_delta, user_rotation_mode
@@ -139,6 +140,24 @@ def smoothing_departure(options, measured_deg, frame):
     """After a smoothed bake: the warning when Blender's evaluation of it departs from the
     recording by more than Smooth (``measured_deg`` at ``frame``), as a list."""
     return [p for p in (smoothing_checks.departure_problem(options, measured_deg, frame),) if p]
+
+
+def turn_detours(options, quats, frames, turns, times, curve):
+    """After a SQUAD bake with Keyed timing of the key poses ``quats`` at ``frames``: the warning
+    when its curve (``curve`` (n, 4) at the check ``times``) travels more than half a turn more
+    or less than a segment's turn past half a turn (:func:`addon.core.turns.long_turn_detours`),
+    naming the worst, as a list."""
+    if options.method != "SQUAD" or options.timing != "KEYED" or times is None:
+        return []
+    found = long_turn_detours(curve, times, quats, frames, turns)
+    if not found:
+        return []
+    i, travelled, turned = max(found, key=lambda f: abs(f[1] - f[2]))
+    a, b = frames[i], frames[i + 1]
+    more = f" ({len(found) - 1} more segments too)" if len(found) > 1 else ""
+    return [warning(f"SQUAD turns {np.degrees(travelled):.0f}° between frames {a:g} and {b:g}, where the animation "
+                    f"turns {np.degrees(turned):.0f}°: its tangents swing past the turn{more}; SLERP, or a key pose "
+                    "in between, keeps it", f"frames {a:g}-{b:g}")]
 
 
 def _replaced_warnings(target, plan, driven, nla, own):
