@@ -47,7 +47,7 @@ def segments(x, lx, rx, Y, LY, RY):
 
 
 def values_at(seg, j, t, dest=None):
-    """Bezier segments ``j`` at times ``t``: (C, k) float32, or written into ``dest`` (k, C). Solves
+    """Bezier segments ``j`` at times ``t``: (C, k) float32, or written into ``dest`` (C, k). Solves
     that repeat (:func:`._cubic.repeats`) are done once, their values broadcast over the block's
     segments: the same float operations."""
     found = None if dest is None else repeats(seg, j, t)
@@ -55,26 +55,25 @@ def values_at(seg, j, t, dest=None):
         values = _values(seg, j, *findzero(seg, j, t))
         if dest is None:
             return values
-        dest[...] = values.T
+        dest[...] = values
         return None
     blocks, rest = found
     solve = np.concatenate([np.arange(i0, i0 + m) for i0, _, m in blocks] + [rest])
     u, ok = findzero(seg, j[solve], t[solve])      # one solve for the first row of every block
     at = 0
+    width = dest.shape[0]
     for b0, b1, m in blocks:
-        rows = max(1, _VALUES // (m * len(seg["d"][0])))         # rows a part: temporaries stay small
+        rows = max(64, _VALUES // (m * width))       # rows a part: temporaries stay small
         for i0 in range(b0, b1, rows * m):
             i1 = min(b1, i0 + rows * m)
             js = j[i0:i1:m]
             d = np.take(seg["d"], js, axis=2)[:, :, None, :]            # (4, C, 1, rows)
             flat = None if seg["flat"] is None else np.take(seg["flat"], js, axis=1)[:, None, :]
             values = _values(seg, js, u[at:at + m, None], ok[at:at + m], d, flat)      # (C, m, rows)
-            block = dest[i0:i1].reshape(-1, m, dest.shape[1])
-            for c in range(block.shape[2]):            # a channel at a time: the cheaper transpose
-                block[:, :, c] = values[c].T
+            dest[:, i0:i1].reshape(width, -1, m)[...] = values.transpose(0, 2, 1)
         at += m
     if rest.size:
-        dest[rest] = _values(seg, j[rest], u[at:], ok[at:]).T
+        dest[:, rest] = _values(seg, j[rest], u[at:], ok[at:])
     return None
 
 

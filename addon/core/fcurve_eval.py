@@ -143,14 +143,15 @@ def _times(times):
 
 
 def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
-    """The work, channels first: ``Y``, ``LY``, ``RY`` (C, n) float32. Returns (m, C) float64,
-    written a pass at a time (no (C, m) float32 copy of the whole: fresh megabytes cost page faults)."""
+    """The work, channels first: ``Y``, ``LY``, ``RY`` (C, n) float32. Returns (m, C) float64, the
+    transposed view of a channel-major (C, m) array (each channel's values contiguous), written a
+    pass at a time (no float32 copy of the whole: fresh megabytes cost page faults)."""
     Y, LY, RY = (np.ascontiguousarray(a) for a in (Y, LY, RY))
     n = len(x)
-    out = np.empty((len(t), len(Y)))
-    if n == 0:                                     # no keys: evaluate gives 0.0
+    out = np.empty((len(Y), len(t)))
+    if n == 0 or len(Y) == 0:                      # no keys: evaluate gives 0.0 (no channels: nothing)
         out.fill(0.0)
-        return out
+        return out.T
     with np.errstate(all="ignore"):
         nan = np.isnan(t)
         if not nan.any() and (t[1:] >= t[:-1]).all():      # sorted times: before, inside, after are slices
@@ -161,11 +162,11 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
             before = t <= x[0]
             after = ~before & (x[-1] <= t)
             inside = np.flatnonzero(~(before | after | nan))
-            out[nan] = Y[:, 0]                     # the C search ends on key 0, a zero-length segment
+            out[:, nan] = Y[:, :1]                 # the C search ends on key 0, a zero-length segment
         for part, e, step in ((before, 0, 1), (after, n - 1, -1)):
             tt = t[part]
             if tt.size:
-                out[part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step).T
+                out[:, part] = _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, tt, e, step)
         tt = t[inside]
         seg = functools.cache(lambda: segments(x, lx, rx, Y, LY, RY))     # built once, if a Bezier needs it
         step = max(2048, _CHUNK // max(len(Y), 1))      # times per pass
@@ -174,12 +175,12 @@ def _evaluate(x, lx, rx, Y, LY, RY, ipo, ext, t):
         for i in range(0, len(tt), step):
             part = tt[i:i + step]
             if sorted_bezier:
-                _sorted_bezier(x, Y, seg(), part, out[inside.start + i:inside.start + i + len(part)])
+                _sorted_bezier(x, Y, seg(), part, out[:, inside.start + i:inside.start + i + len(part)])
             elif isinstance(inside, slice):
-                out[inside.start + i:inside.start + i + len(part)] = _interpolate(x, ipo, Y, seg, part, spaced).T
+                out[:, inside.start + i:inside.start + i + len(part)] = _interpolate(x, ipo, Y, seg, part, spaced)
             else:
-                out[inside[i:i + step]] = _interpolate(x, ipo, Y, seg, part, spaced).T
-    return out
+                out[:, inside[i:i + step]] = _interpolate(x, ipo, Y, seg, part, spaced)
+    return out.T
 
 
 def _extrapolate(x, lx, rx, Y, LY, RY, ipo, ext, t, e, step):
@@ -221,7 +222,7 @@ def _search(x, t):
 
 def _sorted_bezier(x, Y, seg, t, dest):
     """:func:`_interpolate` of sorted times between keys > 3e-4 apart, every segment Bezier, into
-    ``dest`` (k, C): the cubic of the segment each time falls in (hits too: their solves repeat),
+    ``dest`` (C, k): the cubic of the segment each time falls in (hits too: their solves repeat),
     then the hits' keys."""
     k0, k1 = np.searchsorted(x, t[[0, -1]], side="left")      # the keys around this pass
     xs = x[k0 - 1:k1 + 1]
@@ -234,7 +235,7 @@ def _sorted_bezier(x, Y, seg, t, dest):
     key = np.repeat(np.arange(k0 - 1, k1 + 1), count)
     near = np.repeat(lo - (np.cumsum(count) - count), count) + np.arange(len(key))
     hit = np.abs(t[near] - x[key]) <= _THRESH
-    dest[near[hit]] = Y[:, key[hit]].T
+    dest[:, near[hit]] = Y[:, key[hit]]
 
 
 def _interpolate(x, ipo, Y, seg, t, spaced):

@@ -41,6 +41,8 @@ __all__ = ["LONG_TURN", "DETOUR", "as_turns", "nearest_log", "wind_keys", "wound
 LONG_TURN = np.pi
 # A long-turn segment whose curve travels this much more or less than the turn (radians) is said.
 DETOUR = np.pi
+# Steps between samples below which a sampled curve's travel is its own (a quarter turn).
+_RESOLVED = 0.5 * np.pi
 # Below this short half angle two poses are one rotation up to float32 rounding.
 _SAME_POSE = 1e-5
 
@@ -178,8 +180,9 @@ def long_turn_detours(curve, t, keys, key_times, turns):
 
     Parameters
     ----------
-    curve : ndarray, shape (n, 4), the curve at the sorted times ``t`` (n,), dense enough that
-        consecutive samples are less than half a turn apart (a bake's check times)
+    curve : ndarray, shape (n, 4), the curve at the sorted times ``t`` (n,) (a bake's check
+        times); a segment whose samples are a quarter turn or more apart, or too few to follow
+        its turn a quarter turn a step, is not measured
     keys : ndarray, shape (K, 4), unit and sign-continuous, at ``key_times`` (K,)
     turns : ndarray, shape (K−1, 3), or None
 
@@ -195,7 +198,10 @@ def long_turn_detours(curve, t, keys, key_times, turns):
         turned = 2.0 * float(np.linalg.norm(L[i]))
         a, b = np.searchsorted(t, key_times[i], side="left"), np.searchsorted(t, key_times[i + 1], side="right")
         r = hamilton(curve[a:b - 1] * _CONJ, curve[a + 1:b])               # each step's relative rotation
-        travelled = float(np.sum(2.0 * np.arctan2(np.linalg.norm(r[:, 1:], axis=-1), np.abs(r[:, 0]))))
+        steps = 2.0 * np.arctan2(np.linalg.norm(r[:, 1:], axis=-1), np.abs(r[:, 0]))
+        if len(steps) * _RESOLVED <= turned or steps.max() >= _RESOLVED:   # too few samples to follow it
+            continue
+        travelled = float(steps.sum())
         if abs(travelled - turned) > DETOUR:
             out.append((int(i), travelled, turned))
     return out

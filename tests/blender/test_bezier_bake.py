@@ -287,3 +287,18 @@ def test_the_measured_error_is_that_of_the_curves_blender_holds(cam, tol):
     direct = np.array([list(map(fc.evaluate, plan.tc.tolist())) for fc in fcs]).T
     merged = np.degrees(core.angle_between(direct, plan.qc)).max()
     assert merged > error + 1e-3 and rk.measure_error_deg(Target(cam), plan) == pytest.approx(merged, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [9, 67_585, 80_001])
+def test_the_worst_samples_are_those_a_full_partition_finds(n):
+    # The measure's candidates for the largest error: the 33 least closeness values, found among
+    # blocks with the least minima; a NaN (a zero-length held quaternion) hides no value.
+    from addon.blender.bake import rotation_keys as rk
+    rng = np.random.default_rng(n)
+    for trial in range(20):
+        v = np.round(rng.random(n), 3 if trial % 2 else 12)
+        v[rng.integers(0, n, 3)] = np.nan
+        v[rng.integers(0, n)] = -1.0
+        k = min(32, n - 1)
+        got = np.sort(v[rk._least(v)])
+        assert np.array_equal(got, np.sort(v[np.argpartition(v, k)[:k + 1]]), equal_nan=True)

@@ -155,13 +155,13 @@ def test_shared_solve_equals_each_channel(rng):
         assert np.array_equal(got[:, c], one)
 
 
-@pytest.mark.parametrize("first", [1.0, 3000.0, 200_000.0])
-def test_sorted_times_equal_the_same_times_shuffled(rng, first):
+@pytest.mark.parametrize("first, channels", [(1.0, 4), (3000.0, 4), (200_000.0, 4), (1.0, 12)])
+def test_sorted_times_equal_the_same_times_shuffled(rng, first, channels):
     # Sorted times take the path that solves repeated frame cubics once (a bake's keys on every
     # frame, handles at thirds, checks at eighths); shuffled times solve each one. Same bits.
     n = 3000
     x = first + np.arange(n, dtype=np.float64)
-    ys = np.cumsum(rng.normal(0, 0.01, (n, 4)), axis=0)
+    ys = np.cumsum(rng.normal(0, 0.01, (n, channels)), axis=0)
     ys[:, 2] = 0.5                                           # flat
     slope = np.gradient(ys, axis=0)
     pairs = rng.choice(np.arange(0, n - 2, 3), 30, replace=False)       # neighbours at offsets of their own
@@ -174,6 +174,14 @@ def test_sorted_times_equal_the_same_times_shuffled(rng, first):
     shuffled = np.empty_like(got)
     shuffled[order] = fe.evaluate_shared(*args, t[order])
     assert np.array_equal(got.view(np.int64), shuffled.view(np.int64))
+
+
+def test_no_channels_give_no_values():
+    x = np.arange(1.0, 400.0)
+    none = np.zeros((len(x), 0))
+    got = fe.evaluate_shared(x, x - 1 / 3, x + 1 / 3, none, none, none, np.full(len(x), 2), "CONSTANT",
+                             np.arange(8.0, 8 * 399.0) / 8)
+    assert got.shape == (8 * 399 - 8, 0)
 
 
 def blender_search(x, frame, thresh=np.float32(0.0001)):

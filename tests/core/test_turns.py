@@ -219,3 +219,18 @@ def test_long_turn_detours_are_the_segments_that_travel_half_a_turn_off():
             said += len(got)
     assert said > 0
     assert long_turn_detours(q, t, keys, kt, None) == []
+
+
+@pytest.mark.parametrize("degrees, frames", [((400, 30), (1, 1.1, 5)), ((1600, 1600, 1600), (1, 2, 3, 4))])
+def test_a_turn_the_check_times_cannot_follow_is_not_said(degrees, frames):
+    # A spin about one axis, which SQUAD follows exactly, too fast for 8 checks a frame (or between
+    # keys a tenth of a frame apart): its samples cannot show the turn, so no detour is claimed.
+    from addon.core.turns import long_turn_detours
+    angle = np.radians(np.r_[0, np.cumsum(degrees)])
+    keys = core.make_continuous(np.stack([np.cos(angle / 2), 0 * angle, 0 * angle, np.sin(angle / 2)], axis=1))
+    turns = np.zeros((len(degrees), 3))
+    turns[:, 2] = np.radians(degrees)
+    t = core.sample_grid(np.asarray(frames, float), 8)
+    q = core.sample(keys, frames, t, "SQUAD", turns=turns)
+    assert long_turn_detours(q, t, keys, np.asarray(frames, float), turns) == []
+

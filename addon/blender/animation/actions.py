@@ -8,7 +8,7 @@ and evaluating them :mod:`.curves`.
 
 import bpy
 
-__all__ = ["ROTATION_PATHS", "SLOTTED", "rotation_path", "action_fcurves", "slot_identifier", "object_fcurves",
+__all__ = ["ROTATION_PATHS", "SLOTTED", "rotation_path", "action_fcurves", "slot_identifier", "find_fcurves", "object_fcurves",
            "assign_action", "ensure_action", "remove_fcurves", "ensure_fcurve"]
 
 _ROT_PATH = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
@@ -43,6 +43,16 @@ def action_fcurves(action, slot_ident=None):
         return list(action.fcurves)
     bag = _channelbag(action, slot_ident)
     return list(bag.fcurves) if bag is not None else []
+
+
+def find_fcurves(action, slot_ident, data_path, width):
+    """The F-curves ``data_path`` [0..width) of ``action`` (the slot ``slot_ident``'s on 4.4+), found by
+    name, not by reading every curve: a list, or None where one of them is missing."""
+    if action is None:
+        return None
+    pool = action.fcurves if not SLOTTED else getattr(_channelbag(action, slot_ident), "fcurves", None)
+    found = [pool.find(data_path, index=i) for i in range(width)] if pool is not None else [None]
+    return None if any(fc is None for fc in found) else found
 
 
 def slot_identifier(idb):

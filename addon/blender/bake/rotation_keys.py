@@ -22,6 +22,7 @@ from ...core.derivatives import sample_with_derivative
 from ...core.grid import sorted_union
 from ...core.hermite import bezier_keys
 from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
+from ..animation.actions import find_fcurves
 from ..animation.curves import evaluate_bulk, evaluate_sets, written_keys
 from ..animation.keyframes import INTERPOLATION_VALUES, write_bezier_keys
 
@@ -201,7 +202,8 @@ def _least(values, block=256):
     if len(values) <= 8 * block * (k + 1):
         return np.argpartition(values, k)[:k + 1]
     whole = len(values) // block * block
-    lows = np.append(values[:whole].reshape(-1, block).min(axis=1), values[whole:].min(initial=np.inf))
+    lows = np.append(np.fmin.reduce(values[:whole].reshape(-1, block), axis=1),    # NaN-blind, as argpartition
+                     np.fmin.reduce(values[whole:], initial=np.inf))
     first = np.argpartition(lows, k)[:k + 1] * block
     pool = (first[:, None] + np.arange(block)).ravel()
     pool = pool[pool < len(values)]
@@ -209,8 +211,11 @@ def _least(values, block=256):
 
 
 def _curves(target, path, width):
-    found = {fc.array_index: fc for fc in target.own(target.curves(), path)}
-    return [found[i] for i in range(width)]
+    found = find_fcurves(target.action, target.slot_identifier(), target.path(path), width)
+    if found is None:
+        by_index = {fc.array_index: fc for fc in target.own(target.curves(), path)}
+        found = [by_index[i] for i in range(width)]
+    return found
 
 
 def held_values(target, path, width, tc):
