@@ -154,7 +154,8 @@ def turn_detours(options, quats, frames, turns, times, curve):
         return []
     i, travelled, turned = max(found, key=lambda f: abs(f[1] - f[2]))
     a, b = frames[i], frames[i + 1]
-    more = f" ({len(found) - 1} more segments too)" if len(found) > 1 else ""
+    others = len(found) - 1
+    more = f" ({others} more segment{'s' if others > 1 else ''} too)" if others else ""
     return [warning(f"SQUAD turns {np.degrees(travelled):.0f}° between frames {a:g} and {b:g}, where the animation "
                     f"turns {np.degrees(turned):.0f}°: its tangents swing past the turn{more}; SLERP, or a key pose "
                     "in between, keeps it", f"frames {a:g}-{b:g}")]
