@@ -11,7 +11,7 @@ import numpy as np
 from .. import core
 
 __all__ = ["Flight", "FLIGHTS", "RIGS", "SAMPLES", "gimbal_dive", "barrel_roll", "flythrough", "orbit",
-           "RECORDINGS", "recording", "recorded_camera", "shoulder_swing", "camera_crane"]
+           "RECORDINGS", "recording", "recorded_camera", "shoulder_swing", "arm_wave", "camera_crane"]
 
 
 class Flight:
@@ -179,6 +179,27 @@ def shoulder_swing():
     return f
 
 
+def arm_wave():
+    """An arm waves: the shoulder lifts and the elbow bends and twists, two bones keyed in quaternion mode.
+
+    The rig of ``shoulder_swing`` with ``UpperArm`` and ``Forearm`` both keyed, at five key poses
+    24 frames apart: the shoulder lifts up to 110° and swings forward, the elbow folds up to 150°
+    while the forearm turns. Bake the two bones in one step (``--bone UpperArm --bone Forearm``,
+    or both selected in Pose Mode); Blender's W/X/Y/Z curves dip in |q| on the big elbow folds.
+    """
+    frames = [1, 25, 49, 73, 97]
+    lift_axis = np.array([0.2, 1.0, -0.3]) / np.linalg.norm([0.2, 1.0, -0.3])
+    lift = core.multiply(core.from_axis_angle(lift_axis, np.radians([0.0, 70.0, 110.0, 90.0, 10.0])),
+                         core.from_axis_angle([0.0, 0.0, 1.0], np.radians([0.0, 20.0, 35.0, -15.0, 0.0])))
+    fold = core.multiply(core.from_axis_angle([0.0, 0.0, 1.0], np.radians([0.0, 150.0, 20.0, 140.0, 0.0])),
+                         core.from_axis_angle([1.0, 0.0, 0.0], np.radians([0.0, 40.0, -30.0, 60.0, 0.0])))
+    f = Flight("arm_wave", frames, np.zeros((5, 3)), lift, "XYZ", arm_wave.__doc__.splitlines()[0],
+               key_mode="QUATERNION")
+    f.bone = "UpperArm"
+    f.bones = {"UpperArm": f.quaternions, "Forearm": core.make_continuous(core.normalize(fold))}
+    return f
+
+
 def camera_crane():
     """A camera on a crane arm: the arm bone swings and booms, keyed in quaternion mode.
 
@@ -197,6 +218,6 @@ def camera_crane():
 
 
 # Samples with a rig: a bone's key poses (Flight.bone names it), in the same listing.
-RIGS = {"shoulder_swing": shoulder_swing, "camera_crane": camera_crane}
+RIGS = {"shoulder_swing": shoulder_swing, "arm_wave": arm_wave, "camera_crane": camera_crane}
 # Every sample by name: camera flights first (the demo's), then the rigs.
 SAMPLES = {**FLIGHTS, **RIGS}

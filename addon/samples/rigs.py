@@ -1,5 +1,5 @@
-"""Sample rigs, built by code: a character's arm and a camera crane, each with one bone keyed in
-quaternion mode (Blender's default for bones) and its key poses captured."""
+"""Sample rigs, built by code: a character's arm (one bone keyed, or two) and a camera crane, the
+bones keyed in quaternion mode (Blender's default for bones) and their key poses captured."""
 
 import bpy
 import numpy as np
@@ -41,7 +41,8 @@ def _limb(box, rig, bone, length, coll):
 def build_rig(flight, scene, box):
     """Build the rig of sample ``flight`` (a :data:`..samples.flights.RIGS` flight) into ``scene``
     (shown in the window, with its environment); ``box(name, center, size, color, coll)`` makes a
-    box. Returns the object the sample flies: the armature (its bone ``flight.bone`` keyed) or,
+    box. Returns the object the sample flies: the armature (its bone ``flight.bone`` keyed, or each
+    of ``flight.bones``: name -> key quaternions) or,
     for the crane, the camera the keyed bone carries (the scene camera)."""
     coll = bpy.data.collections.new("Rig")
     scene.collection.children.link(coll)
@@ -67,10 +68,11 @@ def build_rig(flight, scene, box):
         cam.location, cam.rotation_euler = (1.0, -7.0, 4.0), (np.radians(80.0), 0, np.radians(8.0))
         flown = rig
     scene.camera = cam
-    pb = rig.pose.bones[flight.bone]
-    pb.rotation_mode = "QUATERNION"
-    key_property(pb, "rotation_quaternion", flight.frames, flight.quaternions)
-    capture(BoneTarget(rig, flight.bone))
+    for name, quats in getattr(flight, "bones", {flight.bone: flight.quaternions}).items():
+        pb = rig.pose.bones[name]
+        pb.rotation_mode = "QUATERNION"
+        key_property(pb, "rotation_quaternion", flight.frames, quats)
+        capture(BoneTarget(rig, name))
     return flown
 
 

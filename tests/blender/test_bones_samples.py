@@ -42,6 +42,37 @@ def test_shoulder_swing_dips_in_blender_and_follows_squad_baked(registered):
         assert np.abs(after[b][0] - others[b][0]).max() < 1e-6
 
 
+def test_arm_wave_bakes_its_two_bones_in_one_step_through_the_cli(registered, tmp_path):
+    # Two keyed bones: Blender's own curves of the elbow dip in |q|; one CLI bake of both keeps
+    # each bone's key poses (the depsgraph's, before), follows SQUAD through them, keeps |q| = 1
+    # and leaves the torso as it was.
+    user = tmp_path / "user"
+    arm, out = tmp_path / "wave.blend", tmp_path / "baked.blend"
+    assert run_cli(["samples", "build", "arm_wave", "--output", str(arm)], user).returncode == 0
+    bpy.ops.wm.open_mainfile(filepath=str(arm))
+    rig = bpy.data.objects["Rig"]
+    frames = np.array([k.frame for k in rig.pose.bones["Forearm"].qflight.keys])
+    assert len(frames) == 5 and len(rig.pose.bones["UpperArm"].qflight.keys) == 5
+    t = np.arange(frames[0], frames[-1] + 1e-9, 1 / 8)
+    assert bone_curves_norm(rig, "Forearm", t).min() < 0.85
+    bones = ["UpperArm", "Forearm"]
+    keys = {b: quats_of(m[0]) for b, m in pose_matrices(rig, bones, frames).items()}
+    torso = pose_matrices(rig, ["Torso"], np.arange(-1, 100))["Torso"][0]
+    r = run_cli(["bake", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm",
+                 "--tolerance", "0", "--save", str(out)], user)
+    assert r.returncode == 0, r.stderr
+    assert [line.split(":")[0] for line in r.stdout.splitlines()] == ["baked 'Rig' bone 'UpperArm'",
+                                                                      "baked 'Rig' bone 'Forearm'"]
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    rig = bpy.data.objects["Rig"]
+    baked = {b: quats_of(m[0]) for b, m in pose_matrices(rig, bones, t).items()}
+    for b in bones:
+        assert angle_deg(baked[b], oracle(keys[b], frames, t)).max() < 0.01, b
+        assert np.abs(bone_curves_norm(rig, b, t) - 1).max() < 1e-3, b
+    after = pose_matrices(rig, ["Torso"], np.arange(-1, 100))["Torso"][0]
+    assert np.abs(after - torso).max() < 1e-6
+
+
 def test_camera_crane_bakes_the_arm_from_the_camera(registered):
     scene, cam = build_sample("camera_crane", bpy.context.scene)
     rig = cam.parent
@@ -59,7 +90,7 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
     user = tmp_path / "user"
     listed = run_cli(["samples", "list"], user)
     names = [line.split()[0] for line in listed.stdout.splitlines()]
-    assert names[-2:] == ["shoulder_swing", "camera_crane"]
+    assert names[-3:] == ["shoulder_swing", "arm_wave", "camera_crane"]
     arm = tmp_path / "arm.blend"
     assert run_cli(["samples", "build", "shoulder_swing", "--output", str(arm)], user).returncode == 0
     before = arm.read_bytes()

@@ -22,7 +22,8 @@ def test_help_and_listing(tmp_path):
     out = cli("samples", "list", tmp=tmp_path)
     assert out.returncode == 0
     assert [line.split()[0] for line in out.stdout.splitlines()] == ["gimbal_dive", "barrel_roll", "flythrough", "orbit",
-                                                                  "recorded_camera", "shoulder_swing", "camera_crane"]
+                                                                  "recorded_camera", "shoulder_swing", "arm_wave",
+                                                                  "camera_crane"]
     for sub in ("samples", "bake", "compare", "render", "report", "demo"):
         h = cli(sub, "--help", tmp=tmp_path)
         assert h.returncode == 0 and "usage: qflight " + sub in h.stdout

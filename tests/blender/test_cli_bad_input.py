@@ -97,7 +97,7 @@ RANGES = [
     (["render", "--prepare", "{d}/f.blend", "--keep-panels"], "render",
      "--keep-panels is for a one-shot render and cannot go with --prepare"),
     (["samples", "build"], "samples", "samples build needs a sample NAME; accepted: gimbal_dive, barrel_roll, "
-     "flythrough, orbit, recorded_camera, shoulder_swing, camera_crane"),
+     "flythrough, orbit, recorded_camera, shoulder_swing, arm_wave, camera_crane"),
     (["samples", "list", "orbit"], "samples", "samples list takes no NAME and no --output (use samples build NAME "
      "--output F.blend)"),
     (["bake", "--method", "LERP"], "bake", "argument --method: invalid choice: 'LERP' (choose from 'SLERP', 'SQUAD')"),
