@@ -33,6 +33,7 @@ from addon import core  # noqa: E402
 from addon.blender.animation import actions  # noqa: E402
 from addon.blender.animation.bone_target import bone_path_prefix  # noqa: E402
 from addon.blender.bake import batch, rotation_keys  # noqa: E402
+from graph_editor import graph_op  # noqa: E402
 
 CHECK = 8
 TOL = 0.05
@@ -96,24 +97,7 @@ def error_deg(rig, name, tc, exact):
 
 def decimate(rig, name, margin):
     """Graph Editor ▸ Key ▸ Decimate (Error Margin) on one bone's rotation curves, headless."""
-    ctx = bpy.context
-    area = ctx.window.screen.areas[0]
-    old = area.type
-    path = bone_path_prefix(name) + "rotation_quaternion"
-    for fc in actions.object_fcurves(rig):
-        fc.select = fc.hide = False
-        fc.select, fc.hide = fc.data_path == path, fc.data_path != path
-    try:
-        area.type = "GRAPH_EDITOR"
-        region = next(r for r in area.regions if r.type == "WINDOW")
-        with ctx.temp_override(window=ctx.window, area=area, region=region, space_data=area.spaces.active,
-                               active_object=rig, selected_objects=[rig], selected_editable_objects=[rig]):
-            bpy.ops.graph.select_all(action="SELECT")
-            bpy.ops.graph.decimate(mode="ERROR", remove_error_margin=margin)
-    finally:
-        area.type = old
-        for fc in actions.object_fcurves(rig):
-            fc.hide = False
+    graph_op(rig, "decimate", bone_path_prefix(name) + "rotation_quaternion", mode="ERROR", remove_error_margin=margin)
 
 
 def best_decimate(rig, name, tc, exact, steps=12):

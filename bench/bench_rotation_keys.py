@@ -30,6 +30,7 @@ from addon import core  # noqa: E402
 from addon.core.sparse import reduce_keys, rotation_span_errors  # noqa: E402
 from addon.blender.animation import actions
 from addon.blender.animation import keyframes
+from graph_editor import graph_op  # noqa: E402
 from rotation_flights import FLIGHTS  # noqa: E402
 
 CHECK = 8
@@ -66,26 +67,8 @@ def key_count(obj):
 
 
 def decimate(obj, margin):
-    """Graph Editor ▸ Key ▸ Decimate (Error Margin) on obj's rotation curves, headless."""
-    ctx = bpy.context
-    area = ctx.window.screen.areas[0]
-    old = area.type
-    obj.select_set(True)
-    ctx.view_layer.objects.active = obj
-    for fc in actions.object_fcurves(obj):
-        fc.select = fc.data_path == "rotation_quaternion"
-        fc.hide = fc.data_path != "rotation_quaternion"
-    try:
-        area.type = "GRAPH_EDITOR"
-        region = next(r for r in area.regions if r.type == "WINDOW")
-        with ctx.temp_override(window=ctx.window, area=area, region=region, space_data=area.spaces.active,
-                               active_object=obj, selected_objects=[obj], selected_editable_objects=[obj]):
-            bpy.ops.graph.select_all(action="SELECT")
-            t0 = time.perf_counter()
-            bpy.ops.graph.decimate(mode="ERROR", remove_error_margin=margin)
-            return time.perf_counter() - t0
-    finally:
-        area.type = old
+    """Graph Editor ▸ Key ▸ Decimate (Error Margin) on obj's rotation curves, headless; its time."""
+    return graph_op(obj, "decimate", "rotation_quaternion", mode="ERROR", remove_error_margin=margin)
 
 
 def best_decimate(cam, tol, tc, exact, steps=14):

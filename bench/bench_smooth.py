@@ -27,7 +27,7 @@ import bpy
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [os.path.join(HERE, "..")]
+sys.path[:0] = [os.path.join(HERE, ".."), HERE]
 import addon  # noqa: E402
 from addon import core  # noqa: E402
 from addon.blender.animation import actions, keyframes  # noqa: E402
@@ -35,6 +35,7 @@ from addon.blender.animation.curves import evaluate_bulk  # noqa: E402
 from addon.blender.compare.native import euler_keys  # noqa: E402
 from addon.core.smoothing import rms_angular_acceleration  # noqa: E402
 from addon.samples.flights import recording  # noqa: E402
+from graph_editor import graph_op  # noqa: E402
 
 DEG = 1.0
 CHECK = 8
@@ -77,29 +78,6 @@ def put_back(obj, snap):
         fc.update()
 
 
-def graph_op(obj, name, **kw):
-    """A Graph Editor operator on every key of obj's rotation_euler curves, headless; its time."""
-    ctx = bpy.context
-    area = ctx.window.screen.areas[0]
-    old = area.type
-    obj.select_set(True)
-    ctx.view_layer.objects.active = obj
-    for fc in actions.object_fcurves(obj):
-        fc.select = fc.data_path == "rotation_euler"
-        fc.hide = fc.data_path != "rotation_euler"
-    try:
-        area.type = "GRAPH_EDITOR"
-        region = next(r for r in area.regions if r.type == "WINDOW")
-        with ctx.temp_override(window=ctx.window, area=area, region=region, space_data=area.spaces.active,
-                               active_object=obj, selected_objects=[obj], selected_editable_objects=[obj]):
-            bpy.ops.graph.select_all(action="SELECT")
-            t0 = time.perf_counter()
-            getattr(bpy.ops.graph, name)(**kw)
-            return time.perf_counter() - t0
-    finally:
-        area.type = old
-
-
 def figures(q_tc, tc, rec, qc, seconds, keys):
     f = rec.frames
     at = np.searchsorted(tc, f)
@@ -128,7 +106,7 @@ def smooth_keys(cam, snap, limit, tc, rec, qc, most=40):
     best, seconds = None, 0.0
     put_back(cam, snap)
     for passes in range(1, most + 1):
-        seconds += graph_op(cam, "smooth")
+        seconds += graph_op(cam, "smooth", "rotation_euler")
         fig = dict(figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames)),
                    passes=passes)
         if _better(best, fig, limit):
@@ -140,7 +118,7 @@ def butterworth(cam, snap, limit, tc, rec, qc):
     best = None
     for cutoff in np.geomspace(0.1, 12.0, 30):          # Hz at 24 fps: low smooths more
         put_back(cam, snap)
-        seconds = graph_op(cam, "butterworth_smooth", cutoff_frequency=float(cutoff), filter_order=4,
+        seconds = graph_op(cam, "butterworth_smooth", "rotation_euler", cutoff_frequency=float(cutoff), filter_order=4,
                            samples_per_frame=1, blend=1.0, blend_in_out=1)
         fig = dict(figures(held(cam, "rotation_euler", rec.frames), tc, rec, qc, seconds, len(rec.frames)),
                    cutoff=float(cutoff))
