@@ -5,7 +5,8 @@ section 13): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-
 extrapolation; the handle correction; the frame cubic built in float, solved in closed form in
 double (:mod:`._cubic`: first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
 multiply-adds (:mod:`._bezier`). Sorted times between keys more than 3e-4 apart, all Bezier (what a
-bake measures), take a path of their own: solves that repeat are done once, bit for bit the same. CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
+bake measures), take a path of their own: solves that repeat are done once, bit for bit the same.
+CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
 double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked; numpy's own SIMD
 kernels on other CPUs may differ).
 """
