@@ -193,7 +193,7 @@ def check_command_line(args):
             raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(SAMPLES)}")
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
-    if args.command != "bake" and len(getattr(args, "bone", None) or ()) > 1:
+    if args.command not in ("bake", "fix-flips") and len(getattr(args, "bone", None) or ()) > 1:
         raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
     if args.command == "render":
         farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None

@@ -143,3 +143,30 @@ def test_samples_list_and_the_cli_bone_options(tmp_path):
     after = pose_matrices(rig, ["Torso", "Forearm"], everywhere)
     for b in after:
         assert np.abs(after[b][0] - others[b][0]).max() < 1e-6, b
+
+
+def test_keys_at_every_sample_that_cannot_follow_the_curve_are_said_per_bone(registered, capfd):
+    # Constant Speed re-times arm_wave's SQUAD through the elbow's near-reversal at frame 49 at full
+    # speed: keys on every frame cannot follow it (Tolerance 0 promises 0.01°). The bake says so,
+    # naming each bone with the figure it reports; with 8 subframes a frame it is within the bound.
+    scene, rig = build_sample("arm_wave", bpy.context.scene)
+    bones = [{"name": "UpperArm"}, {"name": "Forearm"}]
+    for subframes, said in ((1, True), (8, False)):
+        capfd.readouterr()
+        assert run("bake", rig, bones=bones, tolerance_deg=0.0, timing="CONSTANT_SPEED", subframes=subframes) == {
+            "FINISHED"}
+        out = capfd.readouterr().out
+        for b in ("UpperArm", "Forearm"):
+            error = rig.pose.bones[b].qflight.last_error_deg
+            line = f"Warning: 'Rig:{b}': Blender plays the keys up to {error:.4f}° off the exact curve"
+            assert (line in out) == said == (error > 0.01), (b, error, out)
+
+
+def test_fix_flips_takes_several_bones(tmp_path):
+    user = tmp_path / "user"
+    arm = tmp_path / "wave.blend"
+    assert run_cli(["samples", "build", "arm_wave", "--output", str(arm)], user).returncode == 0
+    r = run_cli(["fix-flips", "--blend", str(arm), "--object", "Rig", "--bone", "UpperArm", "--bone", "Forearm"], user)
+    assert r.returncode == 0, r.stderr
+    assert "'Rig' bone 'UpperArm' has no quaternion flips" in r.stderr
+    assert "'Rig' bone 'Forearm' has no quaternion flips" in r.stderr

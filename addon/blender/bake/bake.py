@@ -27,7 +27,7 @@ from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
 from .smoothed import bake_smoothed
 
-__all__ = ["BakeResult", "above_tolerance", "prepare", "bake", "STEPS"]
+__all__ = ["BakeResult", "DENSE_BOUND_DEG", "dense_off", "above_tolerance", "prepare", "bake", "STEPS"]
 
 STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
@@ -63,6 +63,19 @@ def _location(target, plan, frames, locs, t, curve_t, options):
         keyed = np.searchsorted(t, frames) if options.timing == "KEYED" else ()
         loc_idx = reduce_keys(len(t), location_span_errors(t, p), max(options.location_tolerance, 1e-6), keyed)
     return loc_keys, p, loc_idx
+
+
+# Tolerance 0 keys every sample and promises Blender's evaluation within this of the exact curve.
+DENSE_BOUND_DEG = 0.01
+
+
+def dense_off(error_deg, options):
+    """The warning for keys at every sample that Blender plays farther off the exact curve than
+    :data:`DENSE_BOUND_DEG` (a sentence), or None."""
+    if options.tolerance_deg > 0 or error_deg is None or error_deg <= DENSE_BOUND_DEG:
+        return None
+    return (f"Blender plays the keys up to {error_deg:.4f}° off the exact curve: it turns too sharply between "
+            f"samples for keys at every sample to follow; more Subframes (now {options.subframes}) keep it closer")
 
 
 def above_tolerance(error_deg, tolerance_deg, frames):
@@ -145,6 +158,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
         result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
+    elif dense_off(result.max_error_deg, options):
+        result.warnings.append(dense_off(result.max_error_deg, options))
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))

@@ -7,7 +7,7 @@ every bone as it was; the operator's one undo step then covers the whole batch.
 import time
 
 from ...problems import raise_refusals
-from .bake import bake, prepare
+from .bake import bake, dense_off, prepare
 from .rotation_keys import measure_errors_deg
 
 __all__ = ["check_bakeable", "bake_all"]
@@ -34,12 +34,14 @@ def bake_all(jobs, progress=None):
     defer = many and len(set(target for target, _ in jobs)) == len(jobs)
     results = [bake(target, options, _naming(progress, target) if many else progress, not defer, ready)
                for (target, options), ready in zip(jobs, prepared)]
-    waiting = [r for r in results if r.unmeasured is not None]
+    waiting = [(r, options) for r, (_, options) in zip(results, jobs) if r.unmeasured is not None]
     t0 = time.perf_counter()
-    for r, error in zip(waiting, measure_errors_deg([r.unmeasured for r in waiting])):
+    for (r, options), error in zip(waiting, measure_errors_deg([r.unmeasured for r, _ in waiting])):
         r.max_error_deg, r.unmeasured = error, None
+        if dense_off(error, options):
+            r.warnings.append(dense_off(error, options))
     share = (time.perf_counter() - t0) / max(len(waiting), 1)
-    for r in waiting:
+    for r, _ in waiting:
         r.seconds += share
     return results
 

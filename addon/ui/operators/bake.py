@@ -74,18 +74,19 @@ class QFLIGHT_OT_bake(bpy.types.Operator):
         finally:
             wm.progress_end()
         for (target, request), result in zip(jobs, results):
-            self._said(target, request, result)
+            self._said(target, request, result, len(jobs) > 1)
         return {"FINISHED"}
 
-    def _said(self, target, request, result):
-        """Store a target's bake figures for the Flight tab and report them."""
+    def _said(self, target, request, result, many=False):
+        """Store a target's bake figures for the Flight tab and report them (``many``: one of
+        several targets, so its warnings name it)."""
         settings = target.settings
         settings.last_keys, settings.last_samples = result.rotation_keys, result.samples
         settings.last_error_deg, settings.last_time_ms = result.max_error_deg, result.seconds * 1e3
         smoothing = result.smoothing
         settings.last_jitter_before = smoothing.jitter_before if smoothing else 0.0
         settings.last_jitter_after = smoothing.jitter_after if smoothing else 0.0
-        report_problems(self, result.warnings)
+        report_problems(self, [f"'{target.name}': {w}" for w in result.warnings] if many else result.warnings)
         what = f" '{target.bone_name}'" if target.kind == "BONE" else ""
         if smoothing:
             self.report({"INFO"}, f"Baked a smoothed recording{what} into '{settings.flight_action.name}': "
