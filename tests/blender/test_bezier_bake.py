@@ -240,6 +240,14 @@ def test_keys_blender_plays_above_the_tolerance_are_said(registered, capfd, star
     out = capfd.readouterr().out
     assert f"Blender plays the keys up to {f_err:.4f}° off, above the 0.01° tolerance: at frame {start + 97} " \
            f"Blender keeps times to 1/{step} of a frame" in out
+    assert run("bake", cam, tolerance_deg=0.0) == {"FINISHED"}      # keys at every frame: the same reason
+    f_err, _ = errors_deg(cam)
+    out = capfd.readouterr().out
+    if f_err > 0.01:
+        assert f"Blender plays the keys up to {f_err:.4f}° off the exact curve: at frame {start + 97} Blender keeps " \
+               f"times to 1/{step} of a frame; keys nearer frame 0 keep it" in out, out
+    else:
+        assert "off the exact curve" not in out
 
 
 def test_two_key_poses_a_frame_apart_bake_sparse_without_a_refit(registered, capfd):

@@ -69,22 +69,29 @@ def _location(target, plan, frames, locs, t, curve_t, options):
 DENSE_BOUND_DEG = 0.01
 
 
-def dense_off(error_deg, options):
+def dense_off(error_deg, options, frames):
     """The warning for keys at every sample that Blender plays farther off the exact curve than
-    :data:`DENSE_BOUND_DEG` (a sentence), or None."""
+    :data:`DENSE_BOUND_DEG` (a sentence), or None: far from frame 0 float32 frames are the reason,
+    else a curve turning too sharply between samples."""
     if options.tolerance_deg > 0 or error_deg is None or error_deg <= DENSE_BOUND_DEG:
         return None
-    return (f"Blender plays the keys up to {error_deg:.4f}° off the exact curve: it turns too sharply between "
-            f"samples for keys at every sample to follow; more Subframes (now {options.subframes}) keep it closer")
+    coarse = _coarse_frames(frames, "keys nearer frame 0 keep it")
+    why = coarse or (": it turns too sharply between samples for keys at every sample to follow; more "
+                     f"Subframes (now {options.subframes}) keep it closer")
+    return f"Blender plays the keys up to {error_deg:.4f}° off the exact curve{why}"
+
+
+def _coarse_frames(frames, fix="keys nearer frame 0 or a larger tolerance keep it"):
+    """Why Blender plays keys off far from frame 0 (float32 frames) and ``fix``, or '' near it."""
+    far = float(np.abs(frames).max())
+    step = float(np.spacing(np.float32(far)))
+    return f": at frame {far:g} Blender keeps times to 1/{round(1 / step)} of a frame; {fix}" if step >= 2.0 ** -12 else ""
 
 
 def above_tolerance(error_deg, tolerance_deg, frames):
     """The warning for sparse keys Blender plays farther off than the tolerance (a sentence)."""
-    far = float(np.abs(frames).max())
-    step = float(np.spacing(np.float32(far)))
-    why = (f": at frame {far:g} Blender keeps times to 1/{round(1 / step)} of a frame; keys nearer frame 0 "
-           "or a larger tolerance keep it") if step >= 2.0 ** -12 else ""
-    return f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance{why}"
+    return f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance" \
+        + _coarse_frames(frames)
 
 
 def prepare(target, options):
@@ -158,8 +165,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
         result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
-    elif dense_off(result.max_error_deg, options):
-        result.warnings.append(dense_off(result.max_error_deg, options))
+    elif dense_off(result.max_error_deg, options, frames):
+        result.warnings.append(dense_off(result.max_error_deg, options, frames))
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))

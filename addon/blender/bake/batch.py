@@ -37,9 +37,10 @@ def bake_all(jobs, progress=None):
     waiting = [(r, options) for r, (_, options) in zip(results, jobs) if r.unmeasured is not None]
     t0 = time.perf_counter()
     for (r, options), error in zip(waiting, measure_errors_deg([r.unmeasured for r, _ in waiting])):
+        keys = r.unmeasured[1].keys.x
         r.max_error_deg, r.unmeasured = error, None
-        if dense_off(error, options):
-            r.warnings.append(dense_off(error, options))
+        if dense_off(error, options, keys):
+            r.warnings.append(dense_off(error, options, keys))
     share = (time.perf_counter() - t0) / max(len(waiting), 1)
     for r, _ in waiting:
         r.seconds += share
