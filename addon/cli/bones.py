@@ -53,6 +53,8 @@ def bones_of(obj, names, command="bake"):
 def capturable(obj, names):
     """``names`` (bones of the armature ``obj`` to capture), checked: a bone its animation does not
     key is refused, naming the bones it does (``CliError``)."""
+    if not names:
+        return names
     animated = animated_bones(obj)
     for n in names:
         if n not in animated:

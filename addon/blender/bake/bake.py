@@ -165,8 +165,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
         result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
-    elif dense_off(result.max_error_deg, options, frames):
-        result.warnings.append(dense_off(result.max_error_deg, options, frames))
+    elif said := dense_off(result.max_error_deg, options, frames):
+        result.warnings.append(said)
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))
