@@ -5,18 +5,84 @@ The cubic's coefficients are float expressions of the handle frames, then double
 roots are solved in closed form in double (Cardano, or trigonometric for three real
 roots), rounded to float, and the first in [-1e-10, 1.000001] in C order is taken. The
 segment parts that do not depend on the time come from ``_bezier.segments``.
+
+The roots' exp, log, cos and acos are numpy's, except where the float32 rounding of a root
+could depend on which library computed them: those few are solved again with the C
+library's, which Blender calls (:mod:`._libm`). So the result is the C library's on every
+CPU, whatever kernels numpy dispatches to.
 """
 
 import numpy as np
 
+from ._libm import C, EPS, NUMPY, ULPS, sqrt3d, sqrt3d_spread
+
 __all__ = ["findzero", "repeats"]
 
 _LO, _HI = np.float32(-1.0e-10), np.float32(1.000001)    # the roots solve_cubic accepts
+_EPS = EPS
 
 
-def _cbrt(v):
-    """Blender's ``sqrt3d``: ``exp(log|v| / 3)`` with the sign of ``v``, 0 at 0."""
-    return np.where(v == 0.0, 0.0, np.copysign(np.exp(np.log(np.abs(v)) / 3.0), v))
+def _cardano(q, d, a, lib):
+    """One real root: ``sqrt3d(-q + √d) + sqrt3d(-q - √d) - a``; with numpy also its spread."""
+    s = np.sqrt(d)
+    (ca, la), (cb, lb) = sqrt3d(-q + s, lib), sqrt3d(-q - s, lib)
+    root = ca + cb - a
+    if not lib.vectorized:
+        return (root,), None
+    spread = sqrt3d_spread(ca, la)             # the two cube roots', then one rounding of each sum
+    spread += sqrt3d_spread(cb, lb)
+    spread += _EPS * (np.abs(ca) + np.abs(cb) + np.abs(root) + np.abs(a))
+    return (root,), (spread,)
+
+
+def _double(q, a, lib):
+    """d == 0: ``2 sqrt3d(-q) - a`` and ``-sqrt3d(-q) - a``; with numpy also their spreads."""
+    tz, log = sqrt3d(-q, lib)
+    roots = (2 * tz - a, -tz - a)
+    if not lib.vectorized:
+        return roots, None
+    s = sqrt3d_spread(tz, log)
+    return roots, tuple(k * s + _EPS * (k * np.abs(tz) + np.abs(r) + np.abs(a)) for k, r in zip((2, 1), roots))
+
+
+def _trigonometric(q, p3, tp, a, lib):
+    """Three real roots, in ``solve_cubic``'s order; with numpy also their spreads."""
+    phi = lib.acos(-q / np.sqrt(-p3))
+    pc = lib.cos(phi / 3)
+    qc = np.sqrt(3 - 3 * pc * pc)
+    roots = (2 * tp * pc - a, -tp * (pc + qc) - a, -tp * (pc - qc) - a)
+    if not lib.vectorized:
+        return roots, None
+    # acos and cos each ULPS off (|cos'| <= 1) and phi / 3 rounded: pc's spread; 3 - 3 pc² then moves
+    # by 6 |pc| of it (and three roundings of at most 3), qc by sqrt's whole range over that.
+    dpc = _EPS * ((2 * ULPS + 1) * np.abs(phi) / 3 + 2 * ULPS * np.abs(pc))
+    x = 3 - 3 * pc * pc
+    dx = 6 * np.abs(pc) * dpc + 9 * _EPS
+    dqc = np.sqrt(x + dx) - np.sqrt(np.maximum(x - dx, 0.0)) + _EPS * qc
+    t = np.abs(tp)
+    rounding = _EPS * (2 * t * (np.abs(pc) + qc) + np.abs(a))
+    return roots, (2 * t * dpc + rounding + _EPS * np.abs(roots[0]),
+                   t * (dpc + dqc) + rounding + _EPS * np.abs(roots[1]),
+                   t * (dpc + dqc) + rounding + _EPS * np.abs(roots[2]))
+
+
+def _solve(branch, args, u, found, at):
+    """``branch``'s roots of the times ``at`` (its ``args`` theirs): with numpy, then again with the
+    C library (:mod:`._libm`) where twice the libraries' spread could move a root's float32
+    rounding; the first accepted root of each into ``u[at]``, ``found[at]``."""
+    roots, spreads = branch(*args, NUMPY)
+    unsure = None
+    for r, s in zip(roots, spreads):
+        s = 2 * s + 1e-300                         # never 0: subnormal ulps
+        move = (r - s).astype(np.float32) != (r + s).astype(np.float32)      # NaN: solved again
+        unsure = move if unsure is None else unsure | move
+    i = np.flatnonzero(unsure)
+    if i.size:
+        exact, _ = branch(*(v[i] for v in args), C)
+        roots = tuple(r.copy() for r in roots)
+        for r, e in zip(roots, exact):
+            r[i] = e
+    _accept(u, found, at, *roots)
 
 
 def _accept(u, found, at, *roots):
@@ -89,20 +155,13 @@ def findzero(seg, j, t):
         three = ~(one | zero)                      # three real roots (trigonometric), NaN included
         r = None if one.all() else np.flatnonzero(one)
         if r is None or r.size:                    # one real root (Cardano)
-            qr, dr, ar = _part(r, q, d, a)
-            s = np.sqrt(dr)
-            _accept(u, found, _part(r, at)[0], _cbrt(-qr + s) + _cbrt(-qr - s) - ar)
+            _solve(_cardano, _part(r, q, d, a), u, found, _part(r, at)[0])
         r = np.flatnonzero(zero)
         if r.size:
-            tz = _cbrt(-q[r])
-            _accept(u, found, at[r], 2 * tz - a[r], -tz - a[r])
+            _solve(_double, (q[r], a[r]), u, found, at[r])
         r = np.flatnonzero(three)
         if r.size:
-            phi = np.arccos(-q[r] / np.sqrt(-seg["p3"][jc[r]]))
-            tp, pc = seg["tp"][jc[r]], np.cos(phi / 3)
-            qc = np.sqrt(3 - 3 * pc * pc)
-            ar = a[r]
-            _accept(u, found, at[r], 2 * tp * pc - ar, -tp * (pc + qc) - ar, -tp * (pc - qc) - ar)
+            _solve(_trigonometric, (q[r], seg["p3"][jc[r]], seg["tp"][jc[r]], a[r]), u, found, at[r])
     if ic is None:
         return u, found
     i = np.flatnonzero(~cub)

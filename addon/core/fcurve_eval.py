@@ -7,8 +7,9 @@ double (:mod:`._cubic`: first root in [-1e-10, 1.000001], none: 0.0); the value 
 multiply-adds (:mod:`._bezier`). Sorted times between keys more than 3e-4 apart, all Bezier (what a
 bake measures), take a path of their own: solves that repeat are done once, bit for bit the same.
 CONSTANT, LINEAR and BEZIER keys, sorted as ``fcurve.update()`` leaves them. The
-double exp, log, cos, acos are numpy's: the C library's on Linux x86-64 (checked; numpy's own SIMD
-kernels on other CPUs may differ).
+double exp, log, cos, acos are the C library's, as Blender's, on every CPU: numpy's where no
+float32 root could depend on which library computed them, the C library's where one could
+(:mod:`._libm`; numpy's kernels assumed within 8 units in the last place).
 """
 
 import functools

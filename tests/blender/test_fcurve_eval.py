@@ -4,14 +4,18 @@ Thousands of random F-curves are written to a scratch action (slotted on 4.4+) i
 read back as Blender stores them (after ``fcurve.update()`` has recalculated the
 handles, or exactly as written for the curves that skip it), and evaluated both ways
 at keys, within and just beyond the 1e-4-frame key threshold, between keys and
-outside the range. Every value must be the same float32, bit for bit.
+outside the range. Every value must be the same float32, bit for bit, with the kernels numpy
+dispatches to on this CPU and, in a subprocess, with its baseline kernels.
 """
+
+import os
 
 import bpy
 import numpy as np
 import pytest
 
 from addon.core import fcurve_eval as fe
+from tests import dispatch
 
 _HANDLE = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items
 _IPO = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items
@@ -239,3 +243,13 @@ def test_sorted_times_repeated_solves(first):
         got = fe.evaluate_shared(k0.x, k0.lx, k0.rx, *ys, k0.interpolation, "CONSTANT", times)
         for i, fc in enumerate(curves):
             assert_same(got[:, i], blender(fc, times), f"{name}, channel {i}")
+
+
+@pytest.mark.skipif(os.environ.get(dispatch.MARK) == "1", reason="already the baseline run")
+def test_every_value_is_blenders_with_numpys_baseline_kernels(request):
+    """This file's tests again in a subprocess with numpy's optional CPU features off: the values
+    are Blender's whichever kernels numpy runs (on an AVX-512 CPU the run above used numpy's own
+    AVX-512 exp, log, cos and acos; here every machine also checks the baseline)."""
+    here = [item for item in request.session.items if item.path == request.path and item.name != request.node.name]
+    run = dispatch.baseline_run(str(request.path), "-k", "not baseline_kernels", blender=bpy.app.binary_path or None)
+    dispatch.assert_baseline_passes(run, len(here))
