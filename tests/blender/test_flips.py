@@ -195,3 +195,62 @@ def test_fix_flips_on_a_pose_bone_from_the_cli(tmp_path):
     assert all(Quaternion(a).rotation_difference(Quaternion(b)).angle < 1e-5 for a, b in zip(before_keys, after_keys))
     assert bone_steps().sum() == pytest.approx(57, abs=1.0)        # now the short way
     assert tuple(arm.pose.bones["Other"].rotation_quaternion) == pytest.approx(tuple(Quaternion((0, 0, 1), 0.4)))
+
+
+# Dot products of the stored neighbouring keys (float32), from poses near 0° apart (-0.999: stored on the far
+# side) to near 180° (a dot just below 0), down to float32's smallest normal and subnormal numbers and the
+# smallest product of two float32 keys (subnormal²), and unflipped ones just above 0 (and exactly 0: 180°
+# either way, so negating shortens nothing).
+TINY, SUBNORMAL = float(np.finfo(np.float32).tiny), float(np.float32(1e-45))
+FLIPPED = (-0.999, -0.9, -0.5, -0.1, -1e-3, -1e-6, -TINY, -SUBNORMAL, -SUBNORMAL ** 2)
+UNFLIPPED = (0.0, SUBNORMAL ** 2, SUBNORMAL, TINY, 1e-6, 1e-3, 0.5)
+
+
+def apart_by(dot, name="Dot"):
+    """Keys at FRAMES: q0, q1 with q0·q1 = ``dot`` as stored, and q2 40° on from q1 (stored on its side)."""
+    if abs(dot) == SUBNORMAL ** 2:                                   # W the only overlap, subnormal in both
+        q0, q1 = np.array([SUBNORMAL, 0.6, 0.8, 0.0]), np.array([math.copysign(SUBNORMAL, dot), 0.0, 0.0, 1.0])
+    else:                                                            # q1 = dot·q0 + sin·p, p ⟂ q0
+        q0 = np.array([0.8, 0.6, 0.0, 0.0])
+        q1 = dot * q0 + math.sqrt(1.0 - dot * dot) * np.array([0.0, 0.0, 0.6, 0.8])
+    q2 = Quaternion(q1) @ Quaternion((1.0, 0.3, 0.0), math.radians(40))
+    obj = bpy.data.objects.new(name, None)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.rotation_mode = "QUATERNION"
+    for f, q in zip(FRAMES, (q0, q1, q2)):
+        obj.rotation_quaternion = tuple(q)
+        obj.keyframe_insert("rotation_quaternion", frame=f)
+    return obj
+
+
+def stored_dots(obj):
+    """Dot products of neighbouring stored keys (numpy, float64 of the float32 key values)."""
+    keys = quaternion_keys(obj)
+    q = np.array([np.array(keys[("rotation_quaternion", i)][0], dtype=np.float32)[1::2] for i in range(4)],
+                 dtype=np.float64).T
+    return np.einsum("ij,ij->i", q[1:], q[:-1])
+
+
+@pytest.mark.parametrize("dot", FLIPPED + UNFLIPPED)
+def test_fix_flips_finds_every_flip_from_near_0_to_near_180_degrees_and_only_those(registered, capfd, dot):
+    obj = apart_by(dot)
+    before, at_keys = quaternion_keys(obj), world(obj, FRAMES)
+    stored = stored_dots(obj)
+    assert np.sign(stored[0]) == np.sign(dot) and abs(stored[0] - dot) <= 1e-6 * abs(dot) + 1e-44
+    assert stored[1] > 0.9                                           # the second segment: continuous
+    apart = [angle_deg(a.to_quaternion(), b.to_quaternion()) for a, b in zip(at_keys, at_keys[1:])]
+    assert apart[0] == pytest.approx(math.degrees(2 * math.acos(min(abs(dot), 1.0))), abs=1e-2)
+    if dot <= -0.1:                                                  # Blender's own curves: the long way
+        assert travel(obj, 1, 25) > 360 - apart[0] - 5
+    capfd.readouterr()
+    assert run("fix_flips", obj) == {"FINISHED"}
+    said = capfd.readouterr().out
+    assert max(angle_deg(a.to_quaternion(), b.to_quaternion()) for a, b in zip(world(obj, FRAMES), at_keys)) < 1e-4
+    if dot < 0:
+        assert "negated the keys at frames 25, 49" in said
+        assert (stored_dots(obj) > 0).all()
+    else:
+        assert "'Dot' has no quaternion flips: its keys were already continuous" in said
+        assert quaternion_keys(obj) == before
+        assert (stored_dots(obj) >= 0).all()
+    assert travel(obj, 1, 25) < apart[0] + 10 and travel(obj, 25, 49) < apart[1] + 10    # the short way

@@ -2,8 +2,9 @@
 
 Linked data and tweak mode, Euler orders that constraints borrow from the target,
 animated delta rotations, a keyed rotation mode, F-curve modifiers and extrapolation
-on the channels a bake replaces, solo NLA tracks, Time Stretching, and targets
-Blender does not evaluate. :mod:`.planner` gathers them per operation.
+on the channels a bake replaces, solo NLA tracks, an action or NLA strip that blends
+where a sign change of its keys would show, strip actions other IDs share, Time
+Stretching, and targets Blender does not evaluate. :mod:`.planner` gathers them per operation.
 """
 
 import bpy
@@ -12,7 +13,8 @@ from ... import core
 from ...problems import Refused, refusal, warning
 
 __all__ = ["BORROWED_ORDER", "editable_problem", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
-           "curve_warnings", "solo_problem", "time_problem", "evaluation_problem", "refuse_unevaluated"]
+           "curve_warnings", "solo_problem", "blended_action_problem", "strip_problem", "time_problem",
+           "evaluation_problem", "refuse_unevaluated"]
 
 # Constraints whose "Default" Euler order is the owner's rotation mode (XYZ in
 # quaternion or axis-angle mode): attribute holding that order, per type.
@@ -128,6 +130,63 @@ def solo_problem(target, action="a bake"):
     return refusal(f"NLA track '{solo}' of '{target.name}' is solo, so Blender ignores the active action where "
                    f"{action} writes its rotation: turn off the track's solo (or push the animation into it) first",
                    solo)
+
+
+def blended_action_problem(target, action="Fix Quaternion Flips"):
+    """A refusal when Blender blends ``target``'s action over its NLA other than Replace at influence 1, so
+    that negating the action's quaternion keys would change the rotation at them, or None. The NLA blends
+    the action whenever an unmuted track holds a strip (muted strips too), unless a track is solo (then
+    the action is not evaluated at all)."""
+    ad = target.animation_data
+    if ad is None or not ad.use_nla or any(t.is_solo for t in ad.nla_tracks):
+        return None
+    track = next((t for t in ad.nla_tracks if not t.mute and len(t.strips)), None)
+    if track is None or (ad.action_blend_type == "REPLACE" and ad.action_influence >= 1.0):
+        return None
+    return refusal(f"the action of '{target.name}' blends ({ad.action_blend_type.title()}, influence "
+                   f"{ad.action_influence:g}) over NLA track '{track.name}': negating its keys would change the "
+                   f"blended rotation; {action} needs Replace at influence 1", track.name)
+
+
+def _strip_users(target, strip):
+    """The IDs other than ``target``'s that use ``strip``'s action (its slot on 4.4+): quoted names, or a count."""
+    slot = getattr(strip, "action_slot", None)
+    if slot is not None:
+        return [f"'{u.name}'" for u in slot.users() if u != target.id]
+    action, ad = strip.action, target.animation_data          # 4.2: the action's users, less this ID's
+    own = (ad.action == action) + sum(s.action == action for t in ad.nla_tracks for s in t.strips)
+    count = action.users - int(action.use_fake_user) - own
+    if count <= 0:
+        return []
+    names = [f"'{o.name}'" for o in bpy.data.objects if o != target.id and o.animation_data is not None
+             and (o.animation_data.action == action
+                  or any(s.action == action for t in o.animation_data.nla_tracks for s in t.strips))]
+    return names or [f"{count} other user{'s' if count > 1 else ''}"]
+
+
+def strip_problem(target, track, strip, action="Fix Quaternion Flips"):
+    """A refusal when ``action`` cannot negate the quaternion keys of the action in NLA ``strip`` of ``track``:
+    it is linked, blends where a sign change shows (not Replace or Combine at full influence), or another ID
+    uses it too; or None."""
+    act, where = strip.action, f"NLA track '{track.name}' strip '{strip.name}'"
+    if _linked(act):
+        kind = "linked from a library" if act.library else "a library override"
+        return refusal(f"the action '{act.name}' of {where} of '{target.name}' is {kind}: make it local first",
+                       act.name)
+    blends = [strip.blend_type.title()] if strip.blend_type not in ("REPLACE", "COMBINE") else []
+    blends += ["animated influence"] if strip.use_animated_influence else []
+    if strip.blend_in or strip.blend_out:
+        blends.append(f"blends in {strip.blend_in:g}, out {strip.blend_out:g} frames")
+    if blends:
+        return refusal(f"{where} of '{target.name}' blends ({', '.join(blends)}): negating its keys would change "
+                       f"the blended rotation; {action} needs Replace or Combine at full influence", strip.name)
+    others = _strip_users(target, strip)
+    if others:
+        users = ", ".join(others[:3]) + (" …" if len(others) > 3 else "")
+        return refusal(f"the action '{act.name}' of {where} is also used by {users}: "
+                       f"{action} edits only an action '{target.name}' alone uses; make it single-user first",
+                       act.name)
+    return None
 
 
 def time_problem(action="a bake"):

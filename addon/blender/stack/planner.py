@@ -11,11 +11,12 @@ import numpy as np
 
 from ...core.turns import long_turn_detours
 from ...problems import refusal, refusals, warning, warnings
+from ..animation.actions import action_fcurves
 from . import checks, readers, smoothing_checks, sources
 from .original import user_curves, user_delta, user_rotation_mode
 
 __all__ = ["Plan", "plan_bake", "plan_smoothing", "smoothing_departure", "capture_problems", "compare_problems",
-           "fix_flips_problems"]
+           "fix_flips_problems", "flip_strips"]
 
 
 def _names(channels):
@@ -53,9 +54,33 @@ def capture_problems(target):
                         checks.time_problem("Capture")) if p]
 
 
+def flip_strips(target):
+    """The NLA strips Blender may evaluate for ``target`` (unmuted, on unmuted tracks, NLA on) whose action
+    keys its ``rotation_quaternion``: list of ``(track, strip, curves)``, bottom track first."""
+    ad = target.animation_data
+    if ad is None or not ad.use_nla:
+        return []
+    out = []
+    for track in (t for t in ad.nla_tracks if not t.mute):
+        for strip in (s for s in track.strips if not s.mute and s.action is not None):
+            slot = getattr(strip, "action_slot", None)
+            curves = target.own(action_fcurves(strip.action, slot.identifier if slot else None), "rotation_quaternion")
+            if curves:
+                out.append((track, strip, curves))
+    return out
+
+
 def fix_flips_problems(target):
-    """Refusals of Fix Quaternion Flips on ``target`` (it edits the user's own action)."""
-    return [p for p in (checks.editable_problem(target),) if p]
+    """Refusals of Fix Quaternion Flips on ``target``. It edits the user's own action where that keys the
+    quaternion (refused where the NLA blends the action so that its keys' signs show), else the actions of
+    the NLA strips that do (:func:`flip_strips`; refused where one blends so, is linked, or another ID uses
+    it too)."""
+    editable = checks.editable_problem(target)
+    if editable:
+        return [editable]
+    if target.own(user_curves(target), "rotation_quaternion"):
+        return [p for p in (checks.blended_action_problem(target),) if p]
+    return [p for track, strip, _ in flip_strips(target) for p in (checks.strip_problem(target, track, strip),) if p]
 
 
 def compare_problems(target):
