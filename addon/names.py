@@ -1,4 +1,5 @@
-"""One-line answers about names: an unknown name with suggestions, long text cut to fit (plain Python).
+"""One-line answers about names: an unknown name with suggestions, a list of names cut to fit,
+long text cut to fit (plain Python).
 
 ``unknown_name("object", "--object", "camera", names)`` answers::
 
@@ -7,12 +8,17 @@
 never the whole list: at most three suggestions (a different letter case first, then
 the closest spellings by :mod:`difflib`), the count of the others, and the whole
 sentence within ``limit`` characters however long the names are.
+
+Every list of names a message shows (what is accepted, the animated bones, the words not
+understood) goes through :func:`cut_list`: whole names, as many as fit, then ``and N more``::
+
+    'x' is not a sample; accepted: gimbal_dive, barrel_roll, flythrough and 5 more
 """
 
 import difflib
 import os
 
-__all__ = ["unknown_name", "suggestions", "shorten", "shorten_path"]
+__all__ = ["unknown_name", "suggestions", "shorten", "shorten_path", "cut_list", "names_line", "not_accepted"]
 
 ELLIPSIS = "…"
 
@@ -58,6 +64,53 @@ def _plural(kind, count):
     if count == 1:
         return kind
     return kind[:-1] + "ies" if kind.endswith("y") and kind[-2:-1] not in "aeiou" else kind + "s"
+
+
+def cut_list(names, width, kind="name", sep=", "):
+    """``names`` joined by ``sep`` in at most ``width`` characters: as many whole names as fit, in
+    their order, then `` and N more`` for the rest (``'orbit, flythrough and 6 more'``).
+
+    A name is never cut: when not even the first one fits beside its `` and N more``, the names
+    are counted instead (``'8 samples'``, of ``kind``). Never longer than ``width``."""
+    items = [str(n) for n in names]
+    whole = sep.join(items)
+    if len(whole) <= width:
+        return whole
+    total, shown, used = len(items), 0, 0
+    for k, item in enumerate(items[:-1], 1):         # all of them did not fit
+        used += len(item) + (len(sep) if k > 1 else 0)
+        if used + len(f" and {total - k} more") > width:
+            break                                    # longer with every name: none further fits
+        shown = k
+    if shown:
+        return sep.join(items[:shown]) + f" and {total - shown} more"
+    return shorten(f"{total} {_plural(kind, total)}", width)
+
+
+def names_line(head, names, tail="", limit=200, kind="name"):
+    """``head`` + :func:`cut_list` of ``names`` + ``tail`` in at most ``limit`` characters: the list
+    gets the room the two leave (where that is under 40 and the list must be cut, ``head`` is cut in
+    the middle to make room)."""
+    names = [str(n) for n in names]
+    room = limit - len(head) - len(tail)
+    listed = cut_list(names, room, kind)
+    if room < 40 and len(listed) < len(", ".join(names)):
+        head = shorten(head, max(limit - len(tail) - 40, limit // 3))
+        listed = cut_list(names, limit - len(head) - len(tail), kind)
+    return shorten(head + listed + tail, limit)
+
+
+def _article(kind):
+    return "an" if kind[:1].lower() in "aeiou" else "a"
+
+
+def not_accepted(value, kind, accepted, option="", limit=200):
+    """``--method 'LERP' is not a method; accepted: SLERP, SQUAD`` in at most ``limit`` characters:
+    the value given (cut in the middle when long), what it is not, and :func:`cut_list` of ``accepted``."""
+    head = f"{option} " if option else ""
+    said = f" is not {_article(kind)} {kind}; accepted: "
+    given = shorten(repr(str(value)), max(min(62, limit - len(head) - len(said) - 40), 8))
+    return names_line(head + given + said, accepted, limit=limit, kind=kind)
 
 
 def _quoted(names):

@@ -11,6 +11,8 @@ names the setting, the value and the accepted range.
 import math
 import re
 
+from .names import shorten
+
 __all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
            "GIMBAL_MARGIN", "SMOOTH", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
            "check_values", "check_index", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
@@ -22,6 +24,11 @@ _FLT_MAX = 3.4028234663852886e38     # Blender stores float properties as float3
 def _limit(v):
     """A range limit, exactly: 1048574, not 1.04857e+06."""
     return str(int(v)) if float(v).is_integer() else _fmt(v)
+
+
+def _given(text):
+    """A word as the user typed it, quoted, cut in the middle when long (the message keeps its reason)."""
+    return shorten(repr(text), 62)
 
 
 def _fmt(v):
@@ -57,11 +64,13 @@ class Range:
         """Return ``value`` as ``kind`` if accepted, else raise ``ValueError`` naming ``name``."""
         name = name or self.label
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"{name} {value!r} is not a number; accepted: {self.accepted}")
-        if self.kind is int and (not math.isfinite(value) or value != int(value)):
-            raise ValueError(f"{name} {_fmt(value)} is not a whole number; accepted: {self.accepted}")
-        if not math.isfinite(value) or not self.lo <= value <= self.hi:
-            raise ValueError(f"{name} {_fmt(value)} is out of range; accepted: {self.accepted}")
+            raise ValueError(f"{name} {_given(value)} is not a number; accepted: {self.accepted}")
+        finite = isinstance(value, int) or math.isfinite(value)       # a huge int overflows isfinite
+        if self.kind is int and (not finite or value != int(value)):
+            raise ValueError(f"{name} {shorten(_fmt(value), 40)} is not a whole number; "
+                             f"accepted: {self.accepted}")
+        if not finite or not self.lo <= value <= self.hi:
+            raise ValueError(f"{name} {shorten(_fmt(value), 40)} is out of range; accepted: {self.accepted}")
         value = self.kind(value)
         if self.even and value % 2:
             raise ValueError(f"{name} {value} is odd (H.264 needs even sizes); accepted: {self.accepted}")
@@ -72,7 +81,7 @@ class Range:
         try:
             value = int(text) if self.kind is int else float(text)
         except (TypeError, ValueError):
-            raise ValueError(f"{name or self.label} {text!r} is not a "
+            raise ValueError(f"{name or self.label} {_given(text)} is not a "
                              f"{'whole number' if self.kind is int else 'number'}; accepted: {self.accepted}") from None
         return self.check(value, name)
 
@@ -162,7 +171,7 @@ def parse_frames(text, name="--frames"):
     """``'A..B'`` (negative frames and 0 allowed, e.g. ``-20..10``) or ``'A-B'`` for A, B >= 0."""
     m = _FRAMES_RE.match(text) or _OLD_FRAMES_RE.match(text)
     if not m:
-        raise ValueError(f"{name} {text!r} is not a frame range; accepted: START..END, "
+        raise ValueError(f"{name} {_given(text)} is not a frame range; accepted: START..END, "
                          f"e.g. 1..50 or -20..10, frames from {FRAME.lo} to {FRAME.hi}")
     return check_frame_range(int(m.group(1)), int(m.group(2)), name)
 
@@ -171,9 +180,10 @@ def parse_size(text, name="--panel-size"):
     """``'WxH'`` with both in :data:`PANEL_SIZE`."""
     m = re.match(r"^\s*(\d+)\s*[xX×]\s*(\d+)\s*$", text)
     if not m:
-        raise ValueError(f"{name} {text!r} is not a size; accepted: WIDTHxHEIGHT, e.g. 480x270, "
+        raise ValueError(f"{name} {_given(text)} is not a size; accepted: WIDTHxHEIGHT, e.g. 480x270, "
                          f"{PANEL_SIZE.accepted}")
-    return tuple(PANEL_SIZE.check(int(v), f"{name} {text}: {part}") for part, v in zip(("width", "height"), m.groups()))
+    return tuple(PANEL_SIZE.check(int(v), f"{name} {shorten(text, 40)}: {part}")
+                 for part, v in zip(("width", "height"), m.groups()))
 
 
 def parse_panels(text, name="--panels"):
@@ -181,7 +191,7 @@ def parse_panels(text, name="--panels"):
     names = [p.strip().lower() for p in text.split(",")]
     unknown = [p for p in names if p not in PANEL_NAMES]
     if unknown or len(set(names)) != len(names) or not 2 <= len(names) <= 4:
-        why = (f"unknown panel {unknown[0]!r}" if unknown else
+        why = (f"unknown panel {_given(unknown[0])}" if unknown else
                "a panel is named twice" if len(set(names)) != len(names) else f"{len(names)} panel(s)")
-        raise ValueError(f"{name} {text!r}: {why}; accepted: 2 to 4 of {','.join(PANEL_NAMES)}")
+        raise ValueError(f"{name} {_given(text)}: {why}; accepted: 2 to 4 of {','.join(PANEL_NAMES)}")
     return {p.upper() for p in names}

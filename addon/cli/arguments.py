@@ -1,16 +1,18 @@
 """The CLI's command line: the parser and the checks that need no bpy.
 
 Every option's range comes from :mod:`addon.options` (``--help`` shows them); an
-option given twice is refused; argparse's errors are one line.
+option given twice is refused; argparse's errors are one line of at most
+:data:`~.errors.LINE` characters, a list in them (the accepted choices, the words not
+understood) cut at whole names with "and N more" (:func:`addon.names.cut_list`).
 """
 
 import argparse
 import os
 import re
 
-from .. import options
+from .. import names, options
 from ..samples.flights import FLIGHTS, SAMPLES
-from .errors import CliError
+from .errors import LINE, MESSAGE, CliError
 
 __all__ = ["parser", "check_command_line", "join_signed"]
 
@@ -35,9 +37,15 @@ class _OnceTrue(argparse._StoreTrueAction):
         super().__call__(parser, namespace, values, option_string)
 
 
+# What a choice is, by its option's dest: "--method 'LERP' is not a method; accepted: ...".
+_KINDS = {"command": "command", "action": "samples action", "name": "sample", "sample": "sample",
+          "method": "method", "timing": "timing", "euler_order": "Euler order", "engine": "render engine",
+          "panel": "panel"}
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage block): ``qflight CMD: error: ...``, exit 2;
-    an option given twice is refused."""
+    """argparse with one-line errors (no usage block) within :data:`LINE` characters:
+    ``qflight CMD: error: ...``, exit 2; an option given twice is refused."""
 
     def __init__(self, *a, **kw):
         super().__init__(*a, **kw)
@@ -45,12 +53,33 @@ class _Parser(argparse.ArgumentParser):
         self.register("action", "store", _Once)
         self.register("action", "store_true", _OnceTrue)
 
+    def _room(self):
+        return LINE - len(f"{self.prog}: error: ")
+
+    def _check_value(self, action, value):
+        """An invalid choice: the value given, what it is not, and the accepted ones, cut to fit."""
+        if action.choices is not None and value not in action.choices:
+            option = action.option_strings[0] if action.option_strings else ""
+            kind = _KINDS.get(action.dest, action.dest.replace("_", " "))
+            raise argparse.ArgumentError(None, names.not_accepted(value, kind, list(action.choices), option,
+                                                                  self._room()))
+
+    def parse_args(self, args=None, namespace=None):
+        args, extra = self.parse_known_args(args, namespace)
+        if extra:                                    # the words not understood, each cut, the list cut to fit
+            self.error(names.names_line("unrecognized arguments: ", [names.shorten(w, 60) for w in extra],
+                                        limit=self._room(), kind="argument"))
+        return args
+
     def error(self, message):
         m = re.match(r"argument ([^:]+): (.*)$", message, re.S)
         if m and m.group(2).startswith(m.group(1).split("/")[-1] + " "):
             message = m.group(2)                     # the option is named in the message already
         message = re.sub(r"\s*\n\s*", " ", message.strip())     # one line; the value's own spaces kept
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        m = re.match(r"(ambiguous option: \S+ could match )(.*)$", message)
+        if m:                                        # the options it could be, a list like any other
+            message = names.names_line(m.group(1), m.group(2).split(", "), limit=self._room(), kind="option")
+        self.exit(2, f"{self.prog}: error: {names.shorten(message, self._room())}\n")
 
 
 def _typed(parse, option):
@@ -67,7 +96,7 @@ def _path(option):
     """A path option's word: not empty or blank (an unset shell variable), not ``-`` (no stdin/stdout here)."""
     def check(text, name):
         if not text.strip():
-            raise ValueError(f"{name} {text!r}: an empty path is no file name")
+            raise ValueError(f"{name} {names.shorten(repr(text), 40)}: an empty path is no file name")
         if text.strip() == "-":
             raise ValueError(f"{name} '-': standard input/output is not supported; give a file name "
                              "(./- for a file named '-')")
@@ -190,7 +219,8 @@ def check_command_line(args):
     """Refuse contradictory or incomplete command lines (no bpy needed). Raises ``CliError``."""
     if args.command == "samples":
         if args.action == "build" and not args.name:
-            raise CliError(f"samples build needs a sample NAME; accepted: {', '.join(SAMPLES)}")
+            raise CliError(names.names_line("samples build needs a sample NAME; accepted: ", SAMPLES,
+                                            limit=MESSAGE, kind="sample"))
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
     if args.command not in ("bake", "fix-flips") and len(getattr(args, "bone", None) or ()) > 1:

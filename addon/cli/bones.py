@@ -3,26 +3,15 @@
 from ..blender.animation.bone_target import BoneTarget, animated_bones
 from ..blender.animation.target import Target
 from ..blender.stack.carrier import carried_target
-from ..names import unknown_name
-from .errors import CliError
+from ..names import names_line, unknown_name
+from .errors import MESSAGE, CliError
 
-__all__ = ["LIMIT", "names_line", "bones_of", "capturable", "flown", "compared_target", "named"]
-
-LIMIT = 200          # characters of a refusal line
+__all__ = ["bones_of", "capturable", "flown", "compared_target", "named"]
 
 
-def names_line(head, names, tail=""):
-    """``head`` + as many of ``names`` as fit in :data:`LIMIT` characters (``…`` for the rest) + ``tail``."""
-    shown = []
-    for n in names:
-        cut = len(names) - len(shown) - 1
-        rest = f", … ({cut} more)" if cut else ""
-        if len(head) + len(", ".join(shown + [n])) + len(rest) + len(tail) + 2 > LIMIT:
-            break
-        shown.append(n)
-    more = len(names) - len(shown)
-    text = ", ".join(shown) + (f", … ({more} more)" if more and shown else f"{more} bones" if more else "")
-    return (head + text + tail)[:LIMIT]
+def _animated_line(head, animated):
+    """``head`` + the animated bones, as many whole names as fit the line, then "and N more"."""
+    return names_line(head + "(animated: ", animated, ")", limit=MESSAGE, kind="bone")
 
 
 def bones_of(obj, names, command="bake"):
@@ -34,19 +23,21 @@ def bones_of(obj, names, command="bake"):
             rides = (f"it rides bone '{obj.parent_bone}' of '{obj.parent.name}': leave out --bone, or give "
                      f"--object {obj.parent.name!r}") if obj.parent is not None and obj.parent_type == "BONE" else \
                 "--bone names a bone of --object ARMATURE"
-            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; {rides}"[:LIMIT])
+            raise CliError(f"--bone {names[0]!r}: '{obj.name}' is a {obj.type.lower()}, not an armature; {rides}")
         for n in names:
             if obj.pose.bones.get(n) is None:
-                said = unknown_name("bone", "--bone", n, [pb.name for pb in obj.pose.bones], limit=150)
-                raise CliError(said.replace(": no such bone", f": '{obj.name}' has no such bone", 1))
+                has = f": '{obj.name}' has no such bone"
+                said = unknown_name("bone", "--bone", n, [pb.name for pb in obj.pose.bones],
+                                    limit=MESSAGE - len(has) + len(": no such bone"))
+                raise CliError(said.replace(": no such bone", has, 1))
         return list(dict.fromkeys(names))
     if obj.type == "ARMATURE":
         animated = animated_bones(obj)
         if not animated:
             raise CliError(f"--object {obj.name!r}: is an armature with no animated bones; key a bone and "
                            f"{command} it with --bone NAME")
-        raise CliError(names_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME "
-                                  "(animated: ", animated, ")"))
+        raise CliError(_animated_line(f"--object {obj.name!r}: is an armature; {command} its bones with --bone NAME ",
+                                      animated))
     return None
 
 
@@ -60,9 +51,9 @@ def capturable(obj, names):
         if n not in animated:
             if not animated:
                 raise CliError(f"--bone {n!r}: '{obj.name}' keys no rotation or location of any bone; "
-                               f"key the bone, then bake it"[:LIMIT])
-            raise CliError(names_line(f"--bone {n!r}: '{obj.name}' keys no rotation or location of it "
-                                      "(animated: ", animated, ")"))
+                               f"key the bone, then bake it")
+            raise CliError(_animated_line(f"--bone {n!r}: '{obj.name}' keys no rotation or location of it ",
+                                          animated))
     return names
 
 

@@ -19,7 +19,7 @@ from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
 from ..samples.flights import SAMPLES
 from .bones import bones_of, capturable, compared_target, flown, named
-from .errors import CliError, error_line
+from .errors import LINE, CliError, error_line
 from .render import cmd_render
 from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
 
@@ -93,8 +93,8 @@ def cmd_fix_flips(args, folders):
     for t, fixed in zip(targets, frames):
         what = f"'{obj.name}'" + (f" bone '{t.bone_name}'" if t.kind == "BONE" else "")
         many = "s" if len(fixed) != 1 else ""
-        say(f"fixed the quaternion flips of {what}: negated the key{many} at frame{many} "
-            f"{', '.join(f'{f:g}' for f in fixed)}" if fixed else
+        say(names.names_line(f"fixed the quaternion flips of {what}: negated the key{many} at frame{many} ",
+                             [f"{f:g}" for f in fixed], limit=LINE - len("qflight: "), kind="frame") if fixed else
             f"{what} has no quaternion flips: its keys were already continuous")
     if save:
         save_blend(save, folders)

@@ -5,15 +5,15 @@ import shlex
 
 import bpy
 
-from .. import files, options
+from .. import files, names, options
 from ..console import blender_reports
-from ..blender.compare.twins import twins_of
+from ..blender.compare.twins import panel_twins
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
 from ..blender.output.farm import prepare_farm_panels, prepared_job_values
 from ..blender.output.report_inputs import clip_labels, clip_speeds
 from .bones import compared_target, named
-from .errors import CliError
+from .errors import MESSAGE, CliError
 from .session import checked, object_of, op, open_blend, output, save_blend, say
 
 __all__ = ["cmd_render"]
@@ -41,7 +41,7 @@ def cmd_render(args, folders):
     open_blend(args)
     obj = object_of(args)
     target = compared_target(obj, args.bone, "render")
-    twins = twins_of(target.name)
+    twins = panel_twins(target.name)            # the Smoothed twin too, where Compare made it
     if not twins:
         raise CliError(f"'{target.name}' has no comparison twins: run `compare` first")
     if not (args.panel or args.compose or args.prepare):
@@ -66,7 +66,8 @@ def cmd_render(args, folders):
         if args.panel:
             kind = args.panel.upper()
             if kind not in twins:
-                raise CliError(f"--panel {args.panel}: no such twin; accepted: {', '.join(k.lower() for k in twins)}")
+                raise CliError(names.names_line(f"--panel {args.panel}: no such twin; accepted: ",
+                                                [k.lower() for k in twins], limit=MESSAGE, kind="twin"))
             scenes = clip.prepare_panels(bpy.context.scene, {kind: twins[kind]}, req)
             say(f"rendering panel {args.panel} frames {first}..{last}")
             folders.make(clip.panel_dir(req.output, kind))

@@ -100,11 +100,10 @@ RANGES = [
      "flythrough, orbit, recorded_camera, shoulder_swing, arm_wave, camera_crane"),
     (["samples", "list", "orbit"], "samples", "samples list takes no NAME and no --output (use samples build NAME "
      "--output F.blend)"),
-    (["bake", "--method", "LERP"], "bake", "argument --method: invalid choice: 'LERP' (choose from 'SLERP', 'SQUAD')"),
+    (["bake", "--method", "LERP"], "bake", "--method 'LERP' is not a method; accepted: SLERP, SQUAD"),
     (["bake", "--tolerance"], "bake", "argument --tolerance: expected one argument"),
     (["bake", "--foo"], None, "unrecognized arguments: --foo"),
-    (["fly"], None, "argument command: invalid choice: 'fly' (choose from 'samples', 'bake', 'compare', 'render', "
-     "'report', 'fix-flips', 'demo')"),
+    (["fly"], None, "'fly' is not a command; accepted: samples, bake, compare, render, report, fix-flips, demo"),
     ([], None, "the following arguments are required: command"),
 ]
 

@@ -130,8 +130,8 @@ REFUSED = [
      "euler,quaternion,slerp,squad"),
     (["render", "--panels", "euler"], 2, "qflight render: error: --panels 'euler': 1 panel(s); accepted: 2 to 4 of "
      "euler,quaternion,slerp,squad"),
-    (["compare", "--euler-order", "xyz"], 2, "qflight compare: error: argument --euler-order: invalid choice: 'xyz' "
-     "(choose from 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX')"),
+    (["compare", "--euler-order", "xyz"], 2, "qflight compare: error: --euler-order 'xyz' is not an Euler order; "
+     "accepted: XYZ, XZY, YXZ, YZX, ZXY, ZYX"),
     # contradictory: preparing into the file it reads (also through a link to it)
     (["render", "--blend", "{d}/compared.blend", "--prepare", "{d}/compared.blend"], 2, "qflight render: error: "
      "--prepare {d}/compared.blend: is the --blend file itself; prepare into another file (the farm's copy), so the "
