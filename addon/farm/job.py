@@ -16,7 +16,7 @@ from .. import files
 __all__ = ["TEMPLATE", "PANELS", "template_text", "fill_template", "write_job"]
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "comparison_job.yaml")
-PANELS = ("Euler", "Quaternion", "Slerp", "Squad")          # "QF Panel <name>" scenes
+PANELS = ("Euler", "Quaternion", "Slerp", "Squad", "Smoothed")   # "QF Panel <name>" scenes (Smoothed: Smooth above 0)
 _PARAMETERS = {"PreparedBlend": str, "Output": str, "FrameStart": int, "FrameEnd": int,
                "ChunkSize": int, "BlenderCommand": str}
 _PATHS = ("PreparedBlend", "Output")

@@ -28,8 +28,9 @@ def _even(v):
 
 
 def grid(n):
-    """(columns, rows) for n panels: 2 side by side, 3-4 as 2×2."""
-    return (n, 1) if n <= 2 else (2, 2)
+    """(columns, rows) for n panels: 2 side by side, 3-4 as 2×2, 5-6 as 3×2 (a slot left
+    empty is plain background)."""
+    return (n, 1) if n <= 2 else (2, 2) if n <= 4 else (3, (n + 2) // 3)
 
 
 class Layout:

@@ -14,7 +14,8 @@ __all__ = ["COLORS", "speed_chart", "roll_chart", "horizon_tilt_deg", "mini_trac
 
 # One colour per twin, the same in every picture, in the clip and in the report.
 COLORS = {"EULER": (0.85, 0.20, 0.15, 1.0), "QUATERNION": (0.95, 0.60, 0.05, 1.0),
-          "SLERP": (0.20, 0.45, 0.85, 1.0), "SQUAD": (0.15, 0.65, 0.30, 1.0)}
+          "SLERP": (0.20, 0.45, 0.85, 1.0), "SQUAD": (0.15, 0.65, 0.30, 1.0),
+          "SMOOTHED": (0.62, 0.32, 0.80, 1.0)}
 _INK, _GRID, _KEY = (0.1, 0.1, 0.1, 1.0), (0.90, 0.90, 0.90, 1.0), (0.45, 0.45, 0.45, 1.0)
 _WHITE = (1.0, 1.0, 1.0, 1.0)
 KEY_TICK = (0.5, 0.5, 0.5, 1.0)   # key frames on the clip's speed traces

@@ -190,3 +190,38 @@ def test_a_farm_clip_with_live_speeds_is_the_one_shot_clip_with_them(registered,
     assert tuple(bpy.data.movieclips.load(out).size) == tuple(ref.size) != tuple(bpy.data.movieclips.load(plain).size)
     for f in range(1, FRAMES[1] - FRAMES[0] + 2):
         assert np.abs(clip_frame(one, f) - clip_frame(out, f)).max() < 2 / 255
+
+
+def test_the_smoothed_twin_is_a_farm_step_of_its_own(registered, tmp_path):
+    # Compare with Smooth above 0 made a fifth twin: the job renders its panel as chunks of a
+    # step's own, and the composed clip is the one-shot five-panel clip.
+    scene, cam = build_sample("recorded_camera", bpy.context.scene)
+    assert run("compare", cam) == {"FINISHED"}
+    compared, frames = str(tmp_path / "compared.blend"), (119, 120)
+    bpy.ops.wm.save_as_mainfile(filepath=compared, copy=True)
+    one = str(tmp_path / "one.mp4")
+    assert run("render_comparison", cam, filepath=one, panel_width=PW, panel_height=PH, frame_start=frames[0],
+               frame_end=frames[1], fps=24) == {"FINISHED"}
+    clip_path = str(tmp_path / "shots" / "clip.mp4")
+    prepared, job_path = str(tmp_path / "p.blend"), str(tmp_path / "j.yaml")
+    out = cli("render", "--blend", compared, "--frames", f"{frames[0]}..{frames[1]}", "--panel-size", f"{PW}x{PH}",
+              "--output", clip_path, "--prepare", prepared, "--job", job_path, tmp=tmp_path)
+    assert out.returncode == 0, out.stderr
+    doc = yaml.safe_load(open(job_path).read())
+    panel = doc["steps"][0]["parameterSpace"]["taskParameterDefinitions"][0]
+    assert panel["range"] == ["Euler", "Quaternion", "Slerp", "Squad", "Smoothed"]
+    assert openjd("check", job_path).returncode == 0
+    res = openjd("run", job_path, "--step", "Compose", "--run-dependencies", "-p", "ChunkSize=1",
+                 "-p", f"BlenderCommand={blender_command(tmp_path)}")
+    assert res.returncode == 0, res.stdout[:1500] + "\n...\n" + res.stdout[-1500:]
+    assert [res.stdout.count(f"ChunkStart(INT) = {f}") for f in frames] == [5, 5]       # a chunk a frame a panel
+    assert res.stdout.count("Panel(STRING) = Smoothed") == 2
+    panels = tmp_path / "shots" / "clip_panels"
+    assert sorted(os.listdir(panels)) == ["euler", "quaternion", "slerp", "smoothed", "squad"]
+    assert sorted(os.listdir(panels / "smoothed")) == [f"f_{f:04d}.png" for f in range(frames[0], frames[1] + 1)]
+    mc, ref = bpy.data.movieclips.load(clip_path), bpy.data.movieclips.load(one)
+    assert mc.frame_duration == 2 and tuple(mc.size) == tuple(ref.size)
+    w = tuple(ref.size)[0]
+    assert 3 * PW < w < 4 * PW                                             # three columns: five panels
+    for f in (1, 2):
+        assert np.abs(clip_frame(one, f) - clip_frame(clip_path, f)).max() < 2 / 255

@@ -22,10 +22,15 @@ from ..stack.readers import CHANGED
 from .bone_twins import copy_rig
 from .twin_copy import copy_with_own_action, own_rotation
 
-__all__ = ["TWINS", "twins_of", "copy_object", "set_delta", "comparison_notes"]
+__all__ = ["TWINS", "SMOOTHED", "PANELS", "twins_of", "panel_twins", "copy_object", "set_delta",
+           "comparison_notes"]
 
 # kind -> label; the order is the order of panels and rows everywhere.
 TWINS = {"EULER": "Euler", "QUATERNION": "Quaternion", "SLERP": "SLERP", "SQUAD": "SQUAD"}
+# The fifth twin Compare makes with Smooth above 0 (:mod:`.smoothing`): measured apart from the four
+# (against the recording), but a clip panel like them, after them.
+SMOOTHED = "SMOOTHED"
+PANELS = dict(TWINS, SMOOTHED="Smoothed")
 _ROTATION_DRIVEN = sources.ROTATION_PATHS + sources.DELTA_ROTATION_PATHS + ("rotation_mode",)
 
 
@@ -35,6 +40,14 @@ def twins_of(source):
     found = {twin_kind(o): o for o in (coll.objects if coll else ())
              if source_name(o) == source and twin_kind(o) in TWINS}
     return {k: found[k] for k in TWINS if k in found}
+
+
+def panel_twins(source):
+    """The twins of the object named ``source`` that the clip shows, one panel each: :func:`twins_of`
+    and, when Compare made it (Smooth above 0), the Smoothed twin last (dict kind -> object)."""
+    coll = bpy.data.collections.get(COLLECTION)
+    smoothed = [o for o in (coll.objects if coll else ()) if source_name(o) == source and twin_kind(o) == SMOOTHED]
+    return dict(twins_of(source), **({SMOOTHED: smoothed[0]} if smoothed else {}))
 
 
 def copy_object(target, kind, label, coll):

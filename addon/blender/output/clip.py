@@ -62,8 +62,9 @@ class ClipRequest:
             raise ValueError("no comparison twins: run Compare first")
         if self.panels is not None:
             unknown = sorted(set(self.panels) - set(twins))
-            if unknown or not 2 <= len(self.panels) <= 4:
-                raise ValueError(f"panels must be 2 to 4 of {', '.join(k.lower() for k in twins)}, "
+            most = max(len(twins), 2)
+            if unknown or not 2 <= len(self.panels) <= most:
+                raise ValueError(f"panels must be 2 to {most} of {', '.join(k.lower() for k in twins)}, "
                                  f"got {', '.join(p.lower() for p in self.panels) or 'none'}")
         if not (1 <= self.fps <= 1000 and self.fps_base > 0):
             raise ValueError(f"frame rate {self.fps}/{self.fps_base:g} is not a frame rate: fps 1 to 1000, "

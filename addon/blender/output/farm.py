@@ -1,8 +1,8 @@
 """A prepared file's comparison clip, composed after a farm rendered its panels.
 
-``render --prepare`` saves one "QF Panel <twin>" scene per comparison twin
-(:func:`prepare_farm_panels`: an object's twins and a pose bone's alike, each scene made to
-render alone with plain Blender); a farm renders their image sequences
+``render --prepare`` saves one "QF Panel <twin>" scene per comparison twin, the Smoothed one
+included where Compare made it (:func:`prepare_farm_panels`: an object's twins and a pose bone's
+alike, each scene made to render alone with plain Blender); a farm renders their image sequences
 (``addon/farm/comparison_job.yaml``); :func:`compose_prepared`, in that file, reads
 what the panels were prepared with (twins, panel size, frame rate, the flight's
 labels and title) and calls :func:`.clip.compose`.
@@ -13,7 +13,7 @@ import bpy
 from ... import options
 from ..animation.bone_target import source_target
 from ..animation.twin_marks import render_alone
-from ..compare.twins import TWINS
+from ..compare.twins import PANELS
 from . import clip
 from .report_inputs import clip_labels, clip_speeds
 
@@ -36,8 +36,8 @@ def prepare_farm_panels(source, twins, req, show_speed=False):
 
 def prepared_panels():
     """kind -> panel scene of the open file, in the comparison's twin order."""
-    found = {sc["qflight_panel"]: sc for sc in bpy.data.scenes if sc.get("qflight_panel") in TWINS}
-    return {k: found[k] for k in TWINS if k in found}
+    found = {sc["qflight_panel"]: sc for sc in bpy.data.scenes if sc.get("qflight_panel") in PANELS}
+    return {k: found[k] for k in PANELS if k in found}
 
 
 def _source(scenes):

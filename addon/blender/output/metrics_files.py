@@ -11,6 +11,7 @@ from ...core.verdicts import with_verdicts
 from ...render.images import save_png
 from ...render.globe import trace_chart
 from ...render.plots import horizon_tilt_deg, roll_chart, speed_chart
+from ..compare.smoothing import remeasured_smoothing
 from ..compare.twins import TWINS
 
 __all__ = ["comparison_document", "remeasured_document", "write_metrics", "check_metrics_path", "CSV_FIELDS",
@@ -41,8 +42,16 @@ def comparison_document(source_name, options, key_frames, key_quats, metrics):
 
 def remeasured_document(doc, metrics):
     """``doc`` with new ``metrics`` (kind -> figures): the twins' figures, their verdicts
-    and the claims measured on the twins are all replaced, so nothing in it is stale."""
+    and the claims measured on the twins are all replaced, and the Smoothed twin's figures
+    against the recording are measured again (:func:`..compare.smoothing.remeasured_smoothing`;
+    left out when that twin is gone), so nothing in it is stale."""
     out = dict(doc, twins=with_verdicts(metrics, TWINS), seed_claims=dict(doc["seed_claims"]))
+    if "smoothing" in doc:
+        figures = remeasured_smoothing(doc)
+        if figures is None:
+            del out["smoothing"]
+        else:
+            out["smoothing"] = figures
     out["seed_claims"].pop("gimbal_lock", None)
     g = gimbal_claim(metrics)
     if g is not None:

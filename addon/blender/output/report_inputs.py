@@ -51,12 +51,12 @@ def clip_speeds(twins, first, last, target):
 
 def clip_labels(source):
     """kind -> the name each twin goes by in the clip and the report (``source``: the flight's target)."""
-    order = "XYZ"
     comparison = target_of(source).settings.comparison
-    if comparison:
-        order = json.loads(comparison).get("euler_order", order)
+    doc = json.loads(comparison) if comparison else {}
+    order, smooth = doc.get("euler_order", "XYZ"), doc.get("smoothing", {}).get("smooth_deg")
     return {"EULER": f"Euler {order} (Blender)", "QUATERNION": "Quaternion W/X/Y/Z (Blender)",
-            "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)"}
+            "SLERP": "SLERP (Quaternion Flight)", "SQUAD": "SQUAD (Quaternion Flight)",
+            "SMOOTHED": f"Smoothed{f' {smooth:g}°' if smooth else ''} (Quaternion Flight)"}
 
 
 def key_pose_rows(target):

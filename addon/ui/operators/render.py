@@ -6,7 +6,7 @@ from ... import options
 from ...progress import Progress
 from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import source_of
-from ...blender.compare.twins import TWINS, twins_of
+from ...blender.compare.twins import PANELS, SMOOTHED, panel_twins
 from ...blender.output import clip
 from ...blender.output.clip import clip_request
 from ...blender.output.report_inputs import clip_labels, clip_speeds
@@ -49,9 +49,10 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         name="Keep Panel Images", default=False,
         description="Keep each panel's PNG sequence in <output>_panels (refused if it holds images already)")
     panels: bpy.props.EnumProperty(
-        name="Panels", options={"ENUM_FLAG"}, default={"EULER", "QUATERNION", "SLERP", "SQUAD"},
-        items=[(k, v, f"Show the {v} twin") for k, v in TWINS.items()],
-        description="Which twins to show (2 to 4)")
+        name="Panels", options={"ENUM_FLAG"}, default=set(PANELS),
+        items=[(k, v, f"Show the {v} twin" + (" (where Compare made it: Smooth above 0)" if k == SMOOTHED else ""))
+               for k, v in PANELS.items()],
+        description="Which twins to show (2 to 5: Smoothed where Compare made it)")
     show_speed: bpy.props.BoolProperty(name="Live Angular Speed", default=False,
                                        description="Show each twin's angular speed under its panel, frame by frame, "
                                                    "with a speed trace and a moving cursor")
@@ -68,7 +69,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
         if obj is not None and (obj.type == "ARMATURE" or obj.parent_type == "BONE"):
             return True                              # the request finds the bone's comparison
         src = source_of(obj)
-        if src is None or not twins_of(src.name):
+        if src is None or not panel_twins(src.name):
             cls.poll_message_set("Run Compare on the active object first")
             return False
         return True
@@ -88,7 +89,7 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
 
     def _request(self, context):
         src = self._source(context)
-        twins = twins_of(src.name)
+        twins = panel_twins(src.name)
         if not twins:
             raise ValueError(f"'{src.name}' has no comparison twins: run Compare first")
         is_set = self.properties.is_property_set
@@ -101,7 +102,8 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
             last = last if is_set("frame_end") else int(frames[-1])
         sc = context.scene
         fps = self.fps if is_set("fps") else None
-        panels = [k for k in TWINS if k in self.panels]
+        # Smoothed is a panel where Compare made its twin (Smooth above 0), and only there
+        panels = [k for k in PANELS if k in self.panels and (k in twins or k != SMOOTHED)]
         req = clip_request(self.filepath, first, last, self.engine, self.panel_width, self.panel_height, fps,
                            f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
         req.validate(twins)
