@@ -16,9 +16,10 @@ MARK = "QFLIGHT_BASELINE_RUN"          # set in the subprocess: the run that is 
 
 
 def optional_cpu_features():
-    """numpy's dispatchable (optional) CPU features: what remains with them off is the baseline."""
-    core = getattr(np, "_core", None) or np.core
-    return list(core._multiarray_umath.__cpu_dispatch__)
+    """numpy's dispatchable (optional) CPU features that this CPU has: with them off, numpy runs its
+    baseline kernels (a feature the CPU lacks is left out: numpy would warn that it cannot disable it)."""
+    umath = (getattr(np, "_core", None) or np.core)._multiarray_umath
+    return [k for k in umath.__cpu_dispatch__ if umath.__cpu_features__.get(k)]
 
 
 def baseline_run(test_file, *pytest_args, blender=None):
