@@ -19,7 +19,6 @@ from ._libm import C, EPS, NUMPY, ULPS, sqrt3d, sqrt3d_spread
 __all__ = ["findzero", "repeats"]
 
 _LO, _HI = np.float32(-1.0e-10), np.float32(1.000001)    # the roots solve_cubic accepts
-_EPS = EPS
 
 
 def _cardano(q, d, a, lib):
@@ -31,7 +30,7 @@ def _cardano(q, d, a, lib):
         return (root,), None
     spread = sqrt3d_spread(ca, la)             # the two cube roots', then one rounding of each sum
     spread += sqrt3d_spread(cb, lb)
-    spread += _EPS * (np.abs(ca) + np.abs(cb) + np.abs(root) + np.abs(a))
+    spread += EPS * (np.abs(ca) + np.abs(cb) + np.abs(root) + np.abs(a))
     return (root,), (spread,)
 
 
@@ -42,7 +41,7 @@ def _double(q, a, lib):
     if not lib.vectorized:
         return roots, None
     s = sqrt3d_spread(tz, log)
-    return roots, tuple(k * s + _EPS * (k * np.abs(tz) + np.abs(r) + np.abs(a)) for k, r in zip((2, 1), roots))
+    return roots, tuple(k * s + EPS * (k * np.abs(tz) + np.abs(r) + np.abs(a)) for k, r in zip((2, 1), roots))
 
 
 def _trigonometric(q, p3, tp, a, lib):
@@ -55,15 +54,15 @@ def _trigonometric(q, p3, tp, a, lib):
         return roots, None
     # acos and cos each ULPS off (|cos'| <= 1) and phi / 3 rounded: pc's spread; 3 - 3 pc² then moves
     # by 6 |pc| of it (and three roundings of at most 3), qc by sqrt's whole range over that.
-    dpc = _EPS * ((2 * ULPS + 1) * np.abs(phi) / 3 + 2 * ULPS * np.abs(pc))
+    dpc = EPS * ((2 * ULPS + 1) * np.abs(phi) / 3 + 2 * ULPS * np.abs(pc))
     x = 3 - 3 * pc * pc
-    dx = 6 * np.abs(pc) * dpc + 9 * _EPS
-    dqc = np.sqrt(x + dx) - np.sqrt(np.maximum(x - dx, 0.0)) + _EPS * qc
+    dx = 6 * np.abs(pc) * dpc + 9 * EPS
+    dqc = np.sqrt(x + dx) - np.sqrt(np.maximum(x - dx, 0.0)) + EPS * qc
     t = np.abs(tp)
-    rounding = _EPS * (2 * t * (np.abs(pc) + qc) + np.abs(a))
-    return roots, (2 * t * dpc + rounding + _EPS * np.abs(roots[0]),
-                   t * (dpc + dqc) + rounding + _EPS * np.abs(roots[1]),
-                   t * (dpc + dqc) + rounding + _EPS * np.abs(roots[2]))
+    rounding = EPS * (2 * t * (np.abs(pc) + qc) + np.abs(a))
+    return roots, (2 * t * dpc + rounding + EPS * np.abs(roots[0]),
+                   t * (dpc + dqc) + rounding + EPS * np.abs(roots[1]),
+                   t * (dpc + dqc) + rounding + EPS * np.abs(roots[2]))
 
 
 def _solve(branch, args, u, found, at):
