@@ -96,7 +96,8 @@ def main():
         kl = np.array([tuple(p.location) for p in s.keys])
         t = core.sample_grid(kf, 1)
         dense = BakeRequest(method="SQUAD", tolerance_deg=0.0)
-        plan = br.plan_keys(kq, kf, t, dense)
+        flight = core.Flight(kq, kf, "SQUAD")
+        plan = br.plan_keys(flight, t, dense)
 
         bare_obj = bpy.data.objects.new("Bare", None)
         bpy.context.scene.collection.objects.link(bare_obj)
@@ -121,15 +122,15 @@ def main():
         t_bare = {m: median(lambda m=m: bare(m), setup=fresh_action) for m in ("SMOOTH", "LINEAR")}
         t_bare_rot, t_keying, r_keying = paired(
             lambda: keyframes.write_bezier_keys(bare_obj, "rotation_quaternion", plan.keys, plan.aligned),
-            lambda: br.write_keys(Target(bare_obj), br.plan_keys(kq, kf, t, dense)), setup=fresh_action)
-        tc, qc = br.check_values(kq, kf, t, dense)
+            lambda: br.write_keys(Target(bare_obj), br.plan_keys(flight, t, dense)), setup=fresh_action)
+        tc, qc = br.check_values(flight, t, dense.subframes)
         plan.tc, plan.qc = tc, qc
         br.write_keys(Target(bare_obj), plan)
         t_measure = median(lambda: br.measure_error_deg(Target(bare_obj), plan))
-        t_measure_check = median(lambda: br.check_values(kq, kf, t, dense))
+        t_measure_check = median(lambda: br.check_values(flight, t, dense.subframes))
         fits = {}
         for tol in (0.01, 0.05):
-            curve = br.exact_curve(kq, kf, t, BakeRequest(tolerance_deg=tol))
+            curve = br.exact_curve(flight, t, 1)
             keyed = np.searchsorted(t, kf)
             fits[tol] = (median(lambda: fit_keys(curve, tol, keyed), repeats=3),
                          len(fit_keys(curve, tol, keyed)[0]))
@@ -195,9 +196,39 @@ def main():
               f"its default channels {t_nla_default * 1e3:.1f} ms")
         print(f"  sparse bake at 0.01 deg       {t_sparse * 1e3:8.1f} ms  {s.last_keys} rotation keys, "
               f"max error {s.last_error_deg:.4f} deg (evaluated on the written F-curves)")
+        _print_profile(lambda: op("bake", cam, method="SQUAD", tolerance_deg=0.0), t_bare["SMOOTH"])
     finally:
         addon.unregister()
     return 0
+
+
+# The phases of a dense bake, by the library function that does each (cumulative profile times).
+_PHASES = (("reading the key poses, the stack's plan, the Flight", "bake.py", "prepare"),
+           ("the exact curve and slopes at the samples, the handles", "rotation_keys.py", "plan_keys"),
+           ("writing the rotation keys (the bare write's work)", "rotation_keys.py", "write_keys"),
+           ("the exact curve at the check times", "rotation_keys.py", "check_values"),
+           ("Blender's evaluation of the written curves there, the error", "rotation_keys.py", "measure_error_deg"),
+           ("noticing hand edits (the flight action's fingerprint, before and after)", "fingerprint.py",
+            "flight_fingerprint"))
+
+
+def _print_profile(bake, bare_ms, repeats=5):
+    """Where a dense bake's time goes, from a cProfile of ``repeats`` bakes: each phase in ms a bake
+    and as a multiple of the bare write (``bare_ms`` seconds), so the ratio's rest is named."""
+    import cProfile
+    import pstats
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(repeats):
+        bake()
+    prof.disable()
+    stats = pstats.Stats(prof).stats
+    whole = sum(v[3] for k, v in stats.items() if k[2] == "bake" and k[0].endswith("bake.py")) / repeats
+    print(f"  where a dense bake's time goes (cProfile, {repeats} bakes, {whole * 1e3:.1f} ms each with the "
+          f"profiler's overhead):")
+    for label, file, fn in _PHASES:
+        secs = sum(v[3] for k, v in stats.items() if k[2] == fn and k[0].endswith(file)) / repeats
+        print(f"    {label:74s} {secs * 1e3:6.1f} ms  {secs / bare_ms:4.2f}x the bare write")
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ from .slerp import slerp
 from .sampling import METHODS, sample, squad
 from .grid import sample_grid
 from .derivatives import derivative, angular_velocity
+from .flight import Flight, TIMINGS
 
 __all__ = [
     "multiply", "conjugate", "norm", "normalize", "inverse", "dot", "exp", "log", "power",
@@ -20,4 +21,5 @@ __all__ = [
     "angle_between", "make_continuous", "look_at",
     "ORDERS", "from_euler", "to_euler",
     "slerp", "squad", "METHODS", "sample", "sample_grid", "derivative", "angular_velocity",
+    "Flight", "TIMINGS",
 ]

@@ -32,9 +32,10 @@ import numpy as np
 
 from ._checks import as_times
 from .algebra import hamilton
-from .sampling import prepare_segments, sample, segment_tracks
+from .sampling import evaluate, prepare_segments, segment_tracks
 
-__all__ = ["derivative", "sample_with_derivative", "angular_velocity", "SIDES"]
+__all__ = ["derivative", "sample_with_derivative", "evaluate_with_derivative", "angular_velocity", "SIDES",
+           "check_side", "rate_of_turn"]
 
 SIDES = ("right", "left")
 _SERIES_BELOW = 1e-3
@@ -82,10 +83,9 @@ def _outer_weights(x, theta, sin_t, cos_t):
     return ratio, slope, F
 
 
-def _squad_du(q, kt, t, seg, clamp, L, long):
+def _squad_du(q, kt, t, seg, tracks):
     """SQUAD and its u-derivative at ``t`` (segments ``seg``), component-major (4, n)."""
-
-    p1, th1, a, b, p2, th2 = segment_tracks(q, kt, L, long, "SQUAD", clamp)
+    p1, th1, a, b, p2, th2 = tracks
     u = (t - kt[seg]) / np.diff(kt)[seg]
     A, dA = _track(q[:-1].T, p1.T, th1, seg, u)
     B, dB = _track(a.T, p2.T, th2, seg, u)
@@ -113,10 +113,24 @@ def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, 
     q : ndarray, shape times.shape + (4,)
     dq_dt : ndarray, shape times.shape + (4,), per frame
     """
+    check_side(side)
+    q, kt, L, long = prepare_segments(keys, key_times, method, turns)
+    tracks = segment_tracks(q, kt, L, long, method, clamp) if len(q) > 1 else None
+    return evaluate_with_derivative(q, kt, tracks, method, times, side)
+
+
+def check_side(side):
+    """``side`` if it is one of :data:`SIDES`, else ``ValueError``."""
     if side not in SIDES:
         raise ValueError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
-    q, kt, L, long = prepare_segments(keys, key_times, method, turns)
-    t_in = as_times(times)
+    return side
+
+
+def evaluate_with_derivative(q, kt, tracks, method, times, side="right", name="times"):
+    """The curve of prepared keys and its time derivative at ``times``, given its segment
+    ``tracks`` (as :func:`addon.core.sampling.evaluate`): what :func:`sample_with_derivative`
+    returns, the one home of the derivative formulas."""
+    t_in = as_times(times, name)
     shape = t_in.shape
     t = t_in.ravel()
     if len(q) == 1 or len(t) == 0:
@@ -126,11 +140,11 @@ def sample_with_derivative(keys, key_times, times, method="SQUAD", clamp=False, 
     h = np.diff(kt)
     tc = np.clip(t, kt[0], kt[-1])
     if method == "SLERP":
-        p, theta = segment_tracks(q, kt, L, long, "SLERP")
+        p, theta = tracks
         u = (tc - kt[seg]) / h[seg]
         val, du = _track(np.ascontiguousarray(q[:-1].T), np.ascontiguousarray(p.T), theta, seg, u)
     else:
-        val, du = _squad_du(q, kt, tc, seg, clamp, L, long)
+        val, du = _squad_du(q, kt, tc, seg, tracks)
     du /= h[seg]
     du[:, outside] = 0.0
     return val.T.reshape(shape + (4,)), du.T.reshape(shape + (4,))
@@ -172,8 +186,16 @@ def angular_velocity(keys, key_times, times, method="SQUAD", clamp=False, side="
     -------
     ndarray, shape times.shape + (3,)
     """
-    dq = derivative(keys, key_times, times, method, clamp, side, turns)
-    q = sample(keys, key_times, times, method, clamp, turns)
+    check_side(side)
+    q, kt, L, long = prepare_segments(keys, key_times, method, turns)
+    tracks = segment_tracks(q, kt, L, long, method, clamp) if len(q) > 1 else None
+    return rate_of_turn(evaluate(q, kt, tracks, method, times),
+                        evaluate_with_derivative(q, kt, tracks, method, times, side)[1], body)
+
+
+def rate_of_turn(q, dq, body=False):
+    """Angular velocity from the unit quaternions ``q`` and their rates ``dq`` (..., 4): ``2 (dq) q*``
+    (world axes) or ``2 q* (dq)`` (``body``), the vector part, shape (..., 3)."""
     conj = q * np.array([1.0, -1.0, -1.0, -1.0])
     prod = hamilton(conj, dq) if body else hamilton(dq, conj)
     return 2.0 * prod[..., 1:]

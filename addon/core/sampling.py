@@ -8,7 +8,7 @@ from .rotation import make_continuous
 from .squad import knot_velocities, squad_controls
 from .turns import as_turns, wind_keys, wound_track, control_logs
 
-__all__ = ["METHODS", "sample", "prepare_keys", "prepare_segments", "segment_tracks", "squad"]
+__all__ = ["METHODS", "sample", "evaluate", "prepare_keys", "prepare_segments", "segment_tracks", "squad"]
 
 # Method name -> the fewest keys it needs. A single key is a constant hold for every
 # method, so each needs one; the table is where a method needing more would say so.
@@ -119,7 +119,18 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False, turns=None):
         ``out[:, k]`` is contiguous, as per-channel F-curve writes want.
     """
     q, kt, L, long = prepare_segments(keys, key_times, method, turns)
-    t_in = as_times(times)
+    tracks = segment_tracks(q, kt, L, long, method, clamp) if len(q) > 1 else None
+    return evaluate(q, kt, tracks, method, times)
+
+
+def evaluate(q, kt, tracks, method, times, name="times"):
+    """The curve of prepared keys (:func:`prepare_segments`) at ``times``, given its segment
+    ``tracks`` (:func:`segment_tracks`; None for one key): what :func:`sample` returns.
+
+    This is the one evaluation of the curve; :class:`addon.core.flight.Flight` calls it with the
+    tracks it built once.
+    """
+    t_in = as_times(times, name)
     shape = t_in.shape
     t = np.clip(t_in.ravel(), kt[0], kt[-1])
     n = len(t)
@@ -130,7 +141,6 @@ def sample(keys, key_times, times, method="SQUAD", clamp=False, turns=None):
     seg = segment_of(kt, t)
     h = np.diff(kt)
     q0 = q[:-1]
-    tracks = segment_tracks(q, kt, L, long, method, clamp)
     p, theta = tracks[:2]
     q0T, pT = np.ascontiguousarray(q0.T), np.ascontiguousarray(p.T)
     if method == "SLERP":

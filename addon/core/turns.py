@@ -35,7 +35,7 @@ import numpy as np
 from .algebra import hamilton
 
 __all__ = ["LONG_TURN", "DETOUR", "as_turns", "nearest_log", "wind_keys", "wound_track", "control_logs",
-           "long_turn_detours"]
+           "long_turn_detours", "segment_detours"]
 
 # Segments whose measured turn is longer than this (radians) follow it.
 LONG_TURN = np.pi
@@ -191,6 +191,12 @@ def long_turn_detours(curve, t, keys, key_times, turns):
     list of (i, travelled, turned): segment ``i`` (from key ``i``), radians, those said only
     """
     _, L, long = wind_keys(keys, turns)
+    return segment_detours(curve, t, key_times, L, long)
+
+
+def segment_detours(curve, t, key_times, L, long):
+    """:func:`long_turn_detours` of keys already wound: their logs ``L`` (K−1, 3) or None and
+    the ``long`` (K−1,) mask :func:`wind_keys` gave."""
     if L is None:
         return []
     out = []

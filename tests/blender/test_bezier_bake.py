@@ -277,7 +277,7 @@ def test_the_measured_error_is_that_of_the_curves_blender_holds(cam, tol):
     frames, quats = poses(cam)
     request = BakeOptions(method="SQUAD", tolerance_deg=tol)
     t = core.sample_grid(frames, 1)
-    plan, error = rk.bake_rotation(Target(cam), quats, frames, t, request)
+    plan, error = rk.bake_rotation(Target(cam), core.Flight(quats, frames, "SQUAD"), t, request)
     fcs = [curves(cam)[i] for i in range(4)]
     for i, fc in enumerate(fcs):
         kp = fc.keyframe_points

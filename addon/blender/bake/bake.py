@@ -15,7 +15,6 @@ from ... import core
 from ...operation_options import MAX_SAMPLES
 from ...core.paths import interpolate_locations
 from ...core.sparse import location_span_errors, reduce_keys
-from ...core.timing import constant_speed_times
 from ...problems import raise_refusals
 from ..animation.keyframes import write_channels
 from ..animation.actions import remove_fcurves
@@ -27,7 +26,7 @@ from .location_path import key_poses_path, write_key_pose_path
 from .rotation_keys import bake_rotation
 from .smoothed import bake_smoothed
 
-__all__ = ["BakeResult", "DENSE_BOUND_DEG", "dense_off", "above_tolerance", "prepare", "bake", "STEPS"]
+__all__ = ["BakeResult", "BakeStart", "DENSE_BOUND_DEG", "dense_off", "above_tolerance", "prepare", "bake", "STEPS"]
 
 STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
@@ -94,13 +93,23 @@ def above_tolerance(error_deg, tolerance_deg, frames):
         + _coarse_frames(frames)
 
 
+class BakeStart:
+    """What a bake of a target starts from (:func:`prepare`), read and checked before anything is
+    written: the key poses' ``frames`` (K,) and channel ``locations`` (K, 3) (deltas taken out),
+    the ``flight`` through their channel rotations (:class:`addon.core.flight.Flight`, built once
+    with the bake's method, clamp, timing and easing), Capture's ``notes`` and the stack's ``plan``."""
+
+    def __init__(self, frames, locations, flight, notes, plan):
+        self.frames, self.locations, self.flight, self.notes, self.plan = frames, locations, flight, notes, plan
+
+
 def prepare(target, options):
-    """What a bake of ``target`` with ``options`` starts from: ``(frames, locations, quats, turns,
-    notes, plan)`` (:func:`..poses.key_list.key_poses_with_turns`, :func:`..stack.planner.plan_bake`
-    and, with Smooth above 0, :func:`..stack.planner.plan_smoothing`).
+    """What a bake of ``target`` with ``options`` starts from: a :class:`BakeStart`
+    (:func:`..poses.key_list.key_poses_with_turns`, :func:`..stack.planner.plan_bake` and, with
+    Smooth above 0, :func:`..stack.planner.plan_smoothing`). Changes nothing.
 
     Raises ``ValueError`` for a target that cannot be edited, has no key poses or spans more
-    samples than a bake may write.
+    samples than a bake may write; the plan's refusals are in ``plan.problems``.
     """
     raise_refusals([checks.editable_problem(target)])          # before reading anything else
     frames, locs, quats, turns, notes = key_poses_with_turns(target)
@@ -115,7 +124,13 @@ def prepare(target, options):
     plan = planner.plan_bake(target, locs)
     if options.smooth_deg > 0:
         planner.plan_smoothing(target, plan, options, frames)
-    return frames, locs, quats, turns, notes, plan
+    # Key poses are local transforms, deltas included: the channels get them without the
+    # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
+    # (Each turn is in its key pose's own axes, which the delta leaves as they are.)
+    quats = core.multiply(core.conjugate(plan.delta), quats)
+    flight = core.Flight(quats, frames, options.method, options.clamp, turns, options.timing,
+                         options.ease_in, options.ease_out)
+    return BakeStart(frames, locs - sources.delta_locations(target, frames), flight, notes, plan)
 
 
 def bake(target, options, progress=None, measure=True, prepared=None):
@@ -124,34 +139,28 @@ def bake(target, options, progress=None, measure=True, prepared=None):
 
     With ``measure`` False a dense bake leaves its error to measure: ``max_error_deg`` is None
     and ``unmeasured`` says what to measure (:func:`.batch.bake_all` measures bones together).
-    ``prepared``: what :func:`prepare` gave for ``target`` and ``options``, if it was called already.
+    ``prepared``: the :class:`BakeStart` :func:`prepare` gave for ``target`` and ``options``, if
+    it was called already.
 
     Raises ``ValueError`` (``Refused`` for the stack's refusals) with the reason, before
     changing anything, when the target cannot be baked.
     """
     say = progress or (lambda msg: None)
     t_start = time.perf_counter()
-    frames, locs, quats, turns, notes, plan = prepared or prepare(target, options)
+    start = prepared or prepare(target, options)
+    frames, locs, flight, plan = start.frames, start.locations, start.flight, start.plan
     result = BakeResult()
-    result.warnings += notes
+    result.warnings += start.notes
     if len(frames) == 1:
         result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
     result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
-    # Key poses are local transforms, deltas included: the channels get them without the
-    # delta (rotation D · R, location + delta_location), so the evaluated pose is the key pose.
-    # (Each turn is in its key pose's own axes, which the delta leaves as they are.)
-    quats = core.make_continuous(core.multiply(core.conjugate(plan.delta), quats))
-    locs = locs - sources.delta_locations(target, frames)
     if options.smooth_deg > 0:
-        return _bake_smoothed(target, plan, frames, locs, quats, options, result, say, t_start)
+        return _bake_smoothed(target, start, options, result, say, t_start)
 
     t = core.sample_grid(frames, options.subframes)      # every key time is a sample
     n = len(t)
     say(f"sampling {n} times with {options.method}")
-    curve_t = t
-    if options.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        curve_t = constant_speed_times(quats, frames, t, options.method, options.ease_in, options.ease_out,
-                                       options.clamp, turns)
+    curve_t = flight.curve_times(t)
     loc_keys, p, loc_idx = _location(target, plan, frames, locs, t, curve_t, options)
     n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
     edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
@@ -159,8 +168,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
         result.warnings.append(edited)
     say("choosing and writing the rotation keys")
     ensure_flight_action(target, plan.delta)
-    rotation, result.max_error_deg = bake_rotation(target, quats, frames, t, options, turns, measure)
-    result.warnings += [p.sentence for p in planner.turn_detours(options, quats, frames, turns, rotation.tc, rotation.qc)]
+    rotation, result.max_error_deg = bake_rotation(target, flight, t, options, measure)
+    result.warnings += [p.sentence for p in planner.turn_detours(flight, rotation.tc, rotation.qc)]
     if result.max_error_deg is None:
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
@@ -183,14 +192,14 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     return result
 
 
-def _bake_smoothed(target, plan, frames, locs, quats, options, result, say, t_start):
+def _bake_smoothed(target, start, options, result, say, t_start):
     """The rest of :func:`bake` with Smooth above 0 (:mod:`.smoothed`)."""
     edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
     if edited:
         result.warnings.append(edited)
-    say(f"smoothing {len(frames)} recorded poses within {options.smooth_deg:g}°")
-    ensure_flight_action(target, plan.delta)
-    figures, result.samples, _ = bake_smoothed(target, plan, frames, locs, quats, options)
+    say(f"smoothing {len(start.frames)} recorded poses within {options.smooth_deg:g}°")
+    ensure_flight_action(target, start.plan.delta)
+    figures, result.samples, _ = bake_smoothed(target, start, options)
     result.warnings += [p.sentence for p in planner.smoothing_departure(options, figures.max_departure_deg,
                                                                          figures.departure_frame)]
     target.settings.flight_fingerprint = flight_fingerprint(target)

@@ -15,9 +15,9 @@ __all__ = ["check_bakeable", "bake_all"]
 
 def check_bakeable(target, options):
     """Raise ``ValueError`` (``Refused``) when ``target`` cannot be baked with ``options``; nothing is
-    written. Returns what :func:`.bake.prepare` gave (a bake starts from it)."""
+    written. Returns the :class:`~.bake.BakeStart` :func:`.bake.prepare` gave (a bake starts from it)."""
     prepared = prepare(target, options)
-    raise_refusals(prepared[-1].problems)
+    raise_refusals(prepared.plan.problems)
     return prepared
 
 

@@ -18,10 +18,8 @@ import numpy as np
 
 from ... import core
 from ...core.bezier_fit import ExactCurve, fit_keys
-from ...core.derivatives import sample_with_derivative
 from ...core.grid import sorted_union
 from ...core.hermite import bezier_keys
-from ...core.timing import constant_speed_times, constant_speed_velocity, passing_times
 from ..animation.actions import find_fcurves
 from ..animation.curves import evaluate_bulk, evaluate_sets, written_keys
 from ..animation.keyframes import INTERPOLATION_VALUES, write_bezier_keys
@@ -71,85 +69,73 @@ def _separate(t, anchors):
     return np.union1d(t[(gap >= _SAME_FRAME) | np.isin(t, anchors)], anchors)
 
 
-def _key_times(quats, frames, t, request, turns=None):
+def _key_times(flight, t):
     """The rotation key candidates: the samples, kept apart from the key poses (Keyed) or,
     for SLERP re-timed to constant speed, with the frames where the flight passes its
     inner key poses (its corners) added, to be keys with FREE handles."""
-    if request.timing != "CONSTANT_SPEED":
-        return _separate(t, frames)
-    if request.method != "SLERP" or len(frames) < 3:
-        return t
-    corners = passing_times(quats, frames, "SLERP", request.ease_in, request.ease_out, request.clamp, turns)[1:-1]
-    return _separate(t, corners)
+    if flight.timing != "CONSTANT_SPEED":
+        return _separate(t, flight.key_times)
+    return _separate(t, flight.corners()) if len(flight.corners()) else t
 
 
-def _exact(quats, frames, times, request, turns=None):
+def _exact(flight, times):
     """Exact values, left and right slopes (per frame) at ``times``, and the corners mask."""
-    method, clamp = request.method, request.clamp
     corners = np.zeros(len(times), bool)
-    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        args = (quats, frames, times, method, request.ease_in, request.ease_out, clamp)
-        curve_t, right = constant_speed_velocity(*args, turns=turns)
-        left = right
-        if method == "SLERP" and len(frames) > 2:
-            passing = passing_times(quats, frames, method, request.ease_in, request.ease_out, clamp, turns)
-            corners = np.isin(times, passing[1:-1])
-            curve_t[corners] = frames[1:-1][np.searchsorted(passing[1:-1], times[corners])]
-            _, right = constant_speed_velocity(*args, side="right", curve_times=curve_t, turns=turns)
-            _, left = constant_speed_velocity(*args, side="left", curve_times=curve_t, turns=turns)
-        return core.sample(quats, frames, curve_t, method, clamp, turns), left, right, corners
-    q, right = sample_with_derivative(quats, frames, times, method, clamp, side="right", turns=turns)
+    kt, at = flight.key_times, flight.corners()
+    if flight.retimed:
+        curve_t = flight.curve_times(times)
+        if len(at):                          # SLERP passes its inner key poses at corners: exactly there
+            corners = np.isin(times, at)
+            curve_t[corners] = kt[1:-1][np.searchsorted(at, times[corners])]
+        right = flight.velocity(times, "right", curve_t)
+        left = flight.velocity(times, "left", curve_t) if len(at) else right
+        return flight.curve(curve_t), left, right, corners
+    q, right = flight.curve_with_derivative(times, "right")
     left = right
-    if method == "SLERP" and len(frames) > 2:
+    if len(at):
         # SQUAD is C1; SLERP's velocity jumps at its inner key poses, and only there.
-        corners = np.isin(times, frames[1:-1])
+        corners = np.isin(times, at)
         left = right.copy()
-        left[corners] = core.derivative(quats, frames, times[corners], method, side="left", turns=turns)
+        left[corners] = flight.curve_with_derivative(times[corners], "left")[1]
     return q, left, right, corners
 
 
-def _exact_values(quats, frames, times, request, turns=None):
-    if request.timing == "CONSTANT_SPEED" and len(frames) > 1:
-        times = constant_speed_times(quats, frames, times, request.method, request.ease_in,
-                                     request.ease_out, request.clamp, turns)
-    return core.sample(quats, frames, times, request.method, request.clamp, turns)
+def check_values(flight, t, subframes):
+    """The check grid (:func:`check_per_frame` a frame at ``subframes`` samples a frame, the
+    samples ``t`` and the key times) and ``flight`` there: ``(tc (m,), qc (m, 4))``."""
+    tc = sorted_union(core.sample_grid(flight.key_times, check_per_frame(subframes)), t)
+    return tc, flight.sample(tc)
 
 
-def check_values(quats, frames, t, request, turns=None):
-    """The check grid (:func:`check_per_frame` a frame, the samples ``t`` and the key times)
-    and the exact curve there: ``(tc (m,), qc (m, 4))``."""
-    tc = sorted_union(core.sample_grid(frames, check_per_frame(request.subframes)), t)
-    return tc, _exact_values(quats, frames, tc, request, turns)
-
-
-def exact_curve(quats, frames, t, request, turns=None):
-    """The exact curve at the sample times ``t`` and on the check grid: :class:`ExactCurve`
-    (``turns``: each segment's turn, as for :func:`addon.core.sample`)."""
-    q, left, right, corners = _exact(quats, frames, t, request, turns)
-    curve = ExactCurve(t, q, left, right, *check_values(quats, frames, t, request, turns))
+def exact_curve(flight, t, subframes):
+    """``flight`` (:class:`addon.core.flight.Flight`) at the sample times ``t`` and on the check
+    grid: :class:`ExactCurve`."""
+    q, left, right, corners = _exact(flight, t)
+    curve = ExactCurve(t, q, left, right, *check_values(flight, t, subframes))
     curve.corners = corners
     return curve
 
 
-def plan_keys(quats, frames, t, request, turns=None, less_deg=0.0):
-    """Choose and shape the rotation keys (no bpy calls): a :class:`RotationKeys`.
+def plan_keys(flight, t, request, less_deg=0.0):
+    """Choose and shape the rotation keys of ``flight`` (no bpy calls): a :class:`RotationKeys`.
 
-    A dense plan (tolerance 0) needs no check grid; its ``tc``, ``qc`` are None until
-    :func:`bake_rotation` measures it. A sparse one keeps within the tolerance less the
-    float32 slack (at least half the tolerance), less ``less_deg`` (at least a quarter).
+    ``request`` gives the tolerance and subframes. A dense plan (tolerance 0) needs no check
+    grid; its ``tc``, ``qc`` are None until :func:`bake_rotation` measures it. A sparse one keeps
+    within the tolerance less the float32 slack (at least half the tolerance), less
+    ``less_deg`` (at least a quarter).
     """
     t0 = time.perf_counter()
-    t = _key_times(quats, frames, t, request, turns)
+    t = _key_times(flight, t)
     n = len(t)
     if request.tolerance_deg > 0 and n > 2:
-        curve = exact_curve(quats, frames, t, request, turns)
+        curve = exact_curve(flight, t, request.subframes)
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
-        keyed = np.searchsorted(t, frames) if request.timing == "KEYED" else np.flatnonzero(curve.corners)
+        keyed = np.searchsorted(t, flight.key_times) if flight.timing == "KEYED" else np.flatnonzero(corners)
         tol = max(request.tolerance_deg - _float32_slack_deg(curve), _FIRST * request.tolerance_deg) - less_deg
         keep, lam_l, lam_r = fit_keys(curve, max(tol, _FLOOR * request.tolerance_deg), keyed)
     else:
-        q, left, right, corners = _exact(quats, frames, t, request, turns)
+        q, left, right, corners = _exact(flight, t)
         tc = qc = None
         keep, lam_l, lam_r = slice(None), 1.0, 1.0
     keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
@@ -229,9 +215,9 @@ def held_values(target, path, width, tc):
     return evaluate_bulk(_curves(target, path, width), tc)
 
 
-def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
-    """Plan, write and measure the rotation keys (``turns`` (K−1, 3): each segment's turn, as
-    for :func:`addon.core.sample`). Returns ``(plan, max_error_deg)``.
+def bake_rotation(target, flight, t, request, measure=True):
+    """Plan, write and measure the rotation keys of ``flight`` (:class:`addon.core.flight.Flight`)
+    at the samples ``t``, within ``request``'s tolerance. Returns ``(plan, max_error_deg)``.
 
     Sparse keys are fitted within the tolerance less the float32 slack; where Blender's
     evaluation of the written keys is still above the tolerance, they are fitted once more
@@ -240,16 +226,16 @@ def bake_rotation(target, quats, frames, t, request, turns=None, measure=True):
     keys with ``measure`` False are left to measure (error None; :func:`measure_errors_deg` of
     ``(target, plan)``), as a batch of bones does, together.
     """
-    plan = plan_keys(quats, frames, t, request, turns)
+    plan = plan_keys(flight, t, request)
     write_keys(target, plan)
     if plan.tc is None:
-        plan.tc, plan.qc = check_values(quats, frames, t, request, turns)
+        plan.tc, plan.qc = check_values(flight, t, request.subframes)
     if not measure and request.tolerance_deg <= 0:
         return plan, None
     error = measure_error_deg(target, plan)
     if not plan.fitted or error <= request.tolerance_deg:     # every sample keyed: nothing to fit tighter
         return plan, error
-    again = plan_keys(quats, frames, t, request, turns, 2.0 * (error - request.tolerance_deg))
+    again = plan_keys(flight, t, request, 2.0 * (error - request.tolerance_deg))
     write_keys(target, again)
     second = measure_error_deg(target, again)
     if second <= error:

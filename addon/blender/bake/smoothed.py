@@ -51,15 +51,16 @@ def _write_spline(target, path, spline):
     return len(spline.knots)
 
 
-def bake_smoothed(target, plan, frames, locs, quats, options):
-    """Write the smoothed flight of the recording ``frames`` (K,), ``locs`` (K, 3), ``quats``
-    (K, 4) (channel values: deltas taken out, sign-continuous) into ``target``'s flight action,
-    which must be assigned. Returns ``(Smoothing, samples, check times)``."""
+def bake_smoothed(target, start, options):
+    """Write the smoothed flight of the recording ``start`` (:class:`.bake.BakeStart`: its frames
+    (K,), channel locations (K, 3) and the flight through its channel rotations, read between the
+    recorded frames on its own timing) into ``target``'s flight action, which must be assigned.
+    Returns ``(Smoothing, samples, check times)``."""
+    frames, locs, plan = start.frames, start.locations, start.plan
     per = check_per_frame(options.subframes)
     t = core.sample_grid(frames, 1)                 # the recording's frames (and any key times between)
     tc = core.sample_grid(frames, per)
-    q = core.sample(quats, frames, t, options.method, options.clamp)
-    qc = core.sample(quats, frames, tc, options.method, options.clamp)
+    q, qc = start.flight.curve(t), start.flight.curve(tc)
     rotation = smooth_rotations(t, q, tc, qc, _MARGIN * options.smooth_deg - 1e-5)
     n_rot = _write_spline(target, "rotation_quaternion", rotation.spline)
     held = core.normalize(held_values(target, "rotation_quaternion", 4, tc))

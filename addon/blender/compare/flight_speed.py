@@ -29,7 +29,7 @@ def measure_flight(target, method, subframes, clamp=None):
 
     Sampled on ``core.sample_grid(key frames, subframes)``; the speed jump at each
     interior key is the difference of the curve's analytic one-sided angular
-    velocities there (``core.angular_velocity``, sides 'left' and 'right').
+    velocities there (:meth:`addon.core.flight.Flight.angular_velocity`, sides 'left' and 'right').
     ``clamp`` (default: the target's Clamp Overshoot setting) as in the bake. Where the key
     poses were captured at the same frames, the turns past 180° that Capture kept are followed.
     Returns ``(figures, message)``; raises ``ValueError`` with the reason when the
@@ -43,14 +43,13 @@ def measure_flight(target, method, subframes, clamp=None):
     scaled = sources.animated(target, ("scale", "delta_scale"))
     _, quats = matrix_poses(sources.evaluated_basis(target, frames),
                             sources.signed_columns(target, frames if scaled else None))
-    quats = core.make_continuous(quats)
     clamp = target.settings.clamp if clamp is None else bool(clamp)
     turns = _captured_turns(target, frames)
+    flight = core.Flight(quats, frames, method, clamp, turns)
     times = core.sample_grid(frames, subframes)
-    fig = speed_figures(core.sample(quats, frames, times, method, clamp, turns), times)
+    fig = speed_figures(flight.sample(times), times)
     inner = frames[1:-1]
-    left, right = (core.angular_velocity(quats, frames, inner, method, clamp, side=side, turns=turns)
-                   for side in ("left", "right"))
+    left, right = (flight.angular_velocity(inner, side=side) for side in ("left", "right"))
     fig["max_key_jump"] = float(np.degrees(np.linalg.norm(right - left, axis=-1)).max()) if len(inner) else 0.0
     message = (f"{method} through {len(frames)} keys: peak {fig['peak']:.2f}°/frame at frame "
                f"{fig['peak_frame']:g}, mean {fig['mean']:.2f}°/frame, "

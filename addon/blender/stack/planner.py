@@ -9,7 +9,6 @@ refusals of Capture and Compare. Callers raise the refusals
 
 import numpy as np
 
-from ...core.turns import long_turn_detours
 from ...problems import refusal, refusals, warning, warnings
 from ..animation.actions import action_fcurves
 from . import checks, readers, smoothing_checks, sources
@@ -167,16 +166,17 @@ def smoothing_departure(options, measured_deg, frame):
     return [p for p in (smoothing_checks.departure_problem(options, measured_deg, frame),) if p]
 
 
-def turn_detours(options, quats, frames, turns, times, curve):
-    """After a SQUAD bake with Keyed timing of the key poses ``quats`` at ``frames``: the warning
-    when its curve (``curve`` (n, 4) at the check ``times``) travels more than half a turn more
-    or less than a segment's turn past half a turn (:func:`addon.core.turns.long_turn_detours`),
+def turn_detours(flight, times, curve):
+    """After a SQUAD bake with Keyed timing of ``flight`` (:class:`addon.core.flight.Flight`): the
+    warning when its curve (``curve`` (n, 4) at the check ``times``) travels more than half a turn
+    more or less than a segment's turn past half a turn (:meth:`~addon.core.flight.Flight.detours`),
     naming the worst, as a list."""
-    if options.method != "SQUAD" or options.timing != "KEYED" or times is None:
+    if flight.method != "SQUAD" or flight.timing != "KEYED" or times is None:
         return []
-    found = long_turn_detours(curve, times, quats, frames, turns)
+    found = flight.detours(curve, times)
     if not found:
         return []
+    frames = flight.key_times
     i, travelled, turned = max(found, key=lambda f: abs(f[1] - f[2]))
     a, b = frames[i], frames[i + 1]
     others = len(found) - 1
