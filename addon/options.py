@@ -6,6 +6,11 @@ Blender field does), operators take it as soft limits and refuse out-of-range va
 from scripts with a report (no silent clamping), and the CLI parses its options with
 it and documents it in ``--help``. A value outside is refused with one line that
 names the setting, the value and the accepted range.
+
+A :class:`Setting` is one setting of an options value (``addon.operation_options``),
+declared once as the metadata of its dataclass field: label, one-line doc, type, default,
+range (a :class:`Range`: its limits, default and unit) or choices; the Flight tab's and
+the operators' properties, the CLI's options and docs/settings.md are made from it.
 """
 
 import math
@@ -13,7 +18,7 @@ import re
 
 from .names import shorten
 
-__all__ = ["Range", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
+__all__ = ["Range", "Setting", "TOLERANCE", "BAKE_SUBFRAMES", "EASE", "LOCATION_TOLERANCE", "COMPARE_SUBFRAMES",
            "GIMBAL_MARGIN", "SMOOTH", "MEASURE_SAMPLES", "PANEL_SIZE", "FPS", "FRAME", "KEY_FRAME", "PANEL_NAMES",
            "check_values", "check_index", "fps_pair", "parse_frames", "parse_size", "parse_panels", "check_frame_range"]
 
@@ -97,6 +102,72 @@ class Range:
         return f"{text}; {self.accepted}" if text else self.accepted
 
 
+class Setting:
+    """One setting of an options value, declared once (the metadata of its dataclass field).
+
+    Parameters
+    ----------
+    label : str, the name users read (the property's name)
+    doc : str, one line: the property's description and the CLI's help
+    range : Range, for a number: its kind, limits, default and unit
+    choices : tuple of str, for a choice: the accepted identifiers, in the library's order
+    items : tuple of (identifier, name, description), the menu of a choice, in menu order
+    default : the default of a choice or an on/off setting (a number's is its range's)
+    what : str, what a refusal calls it: "unknown method 'X': use one of ...", "Tolerance -1 is out of
+        range; ..." (default: the label without a trailing " (°)")
+    cli : str, the CLI option that sets it, if any
+    ui : dict, how the Flight tab shows it (``precision``, ``subtype``)
+    """
+
+    def __init__(self, label, doc, range=None, choices=None, items=None, default=None, what=None, cli=None,
+                 ui=None):
+        self.label, self.doc, self.range, self.cli, self.ui = label, doc, range, cli, dict(ui or {})
+        self.choices = tuple(choices) if choices is not None else None
+        self.items = tuple(items) if items is not None else \
+            (tuple((c, c, "") for c in self.choices) if self.choices else None)
+        self.kind = range.kind if range else str if choices else bool
+        self.default = range.default if range else default if choices else bool(default)
+        self.what = what or self.name
+        if self.choices is not None:
+            assert {i[0] for i in self.items} == set(self.choices), f"{label}: menu out of step with its choices"
+            assert self.default in self.choices, f"{label}: default {self.default!r} is not a choice"
+
+    @property
+    def name(self):
+        """The label without a trailing " (°)" (the unit is said where the value is)."""
+        return self.label.removesuffix(" (°)")
+
+    @property
+    def unit(self):
+        return self.range.unit if self.range else ""
+
+    @property
+    def description(self):
+        """The property's description: the doc, and for a number its range."""
+        return self.range.help(self.doc) if self.range else self.doc
+
+    def check(self, value):
+        """Return ``value`` as the setting's type if accepted, else raise ``ValueError``."""
+        if self.range is not None:
+            return self.range.check(value, self.what)
+        if self.choices is not None:
+            if value not in self.choices:
+                raise ValueError(f"unknown {self.what} {value!r}: use one of {', '.join(self.choices)}")
+            return value
+        return bool(value)
+
+    def rna(self, operator=False):
+        """``(bpy.props function name, keywords)`` of the setting's property: hard limits on a
+        PropertyGroup, soft limits only on an operator (``operator=True``), whose execute refuses."""
+        kw = dict(name=self.label, description=self.description, default=self.default, **self.ui)
+        if self.range is not None:
+            kw = self.range.op_prop(**kw) if operator else self.range.prop(**kw)
+            return ("IntProperty" if self.kind is int else "FloatProperty"), kw
+        if self.choices is not None:
+            return "EnumProperty", dict(kw, items=self.items)
+        return "BoolProperty", kw
+
+
 # The bake's default: the fewest Bezier keys within 0.01° of the exact curve (0 keys every sample).
 TOLERANCE = Range("Tolerance", float, 0.0, 10.0, 0.01, "degrees")
 # Smoothing a recording: the largest departure from it (0 = off, the flight passes through every pose).
@@ -114,7 +185,8 @@ FRAME = Range("Frame", int, -1048574, 1048574, 1, "")
 KEY_FRAME = Range("Frame", float, -1048574, 1048574, 1, "(subframes allowed)")   # a key pose's time
 PANEL_NAMES = ("euler", "quaternion", "slerp", "squad")
 
-# Operator/property identifier -> its range (what check_values knows).
+# Operator/property identifier -> its range (what check_values knows). The options values of
+# addon.operation_options do not use it: each checks its fields against their own declarations.
 _BY_NAME = {"tolerance_deg": TOLERANCE, "subframes": BAKE_SUBFRAMES, "ease_in": EASE, "ease_out": EASE,
             "location_tolerance": LOCATION_TOLERANCE,
             "smooth_deg": SMOOTH, "margin_deg": GIMBAL_MARGIN,

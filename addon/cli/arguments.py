@@ -11,6 +11,7 @@ import os
 import re
 
 from .. import names, options
+from ..operation_options import BakeOptions, CompareOptions, settings
 from ..samples.flights import FLIGHTS, SAMPLES
 from .errors import LINE, MESSAGE, CliError
 
@@ -37,10 +38,13 @@ class _OnceTrue(argparse._StoreTrueAction):
         super().__call__(parser, namespace, values, option_string)
 
 
+# The declared settings that have a CLI option (addon.operation_options: choices, range, default, doc).
+_SETTINGS = [s for kind in (BakeOptions, CompareOptions) for s in settings(kind).values() if s.cli]
+
 # What a choice is, by its option's dest: "--method 'LERP' is not a method; accepted: ...".
 _KINDS = {"command": "command", "action": "samples action", "name": "sample", "sample": "sample",
-          "method": "method", "timing": "timing", "euler_order": "Euler order", "engine": "render engine",
-          "panel": "panel"}
+          "engine": "render engine", "panel": "panel",
+          **{s.cli[2:].replace("-", "_"): s.what for s in _SETTINGS if s.choices}}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -108,9 +112,28 @@ def _range(r, option):
     return _typed(r.parse, option)
 
 
+def _setting(sp, options_type, name, own_default=False, **kw):
+    """Add the option of setting ``name`` of ``options_type``, made from its declaration: the
+    choices or the range (refused outside, documented in ``--help``), the help text, and with
+    ``own_default`` the default; else the option's default is None, the object's own setting."""
+    s = settings(options_type)[name]
+    default = f"{s.default:g}" if s.range else s.default
+    text = s.doc + (f"; default {default}" if own_default else
+                    f"; default: the object's {s.name} setting ({default} on a new object)")
+    if s.range is not None:
+        kw.update(type=_range(s.range, s.cli), help=s.range.help(text))
+    elif s.choices is not None:
+        kw.update(choices=list(s.choices), help=text)
+    else:
+        kw.update(action="store_true", help=s.doc)
+    if own_default and s.kind is not bool:
+        kw["default"] = s.default
+    sp.add_argument(s.cli, **{k: v.replace("%", "%%") if k == "help" else v for k, v in kw.items()})
+
+
 # Options whose value may start with '-' (a negative number or frame range): argparse
 # would take "--frames -20..10" for two options, so they are joined as "--frames=-20..10".
-_SIGNED = {"--frames", "--tolerance", "--fps", "--subframes", "--panel-size", "--smooth"}
+_SIGNED = {"--frames", "--fps", "--panel-size", *(s.cli for s in _SETTINGS if s.range)}
 
 
 def join_signed(argv):
@@ -144,22 +167,17 @@ def parser():
     common(b)
     b.add_argument("--bone", action="append", metavar="NAME",
                    help="a bone of --object ARMATURE to bake (repeat for several bones, baked in one step)")
-    b.add_argument("--method", choices=["SLERP", "SQUAD"])
-    b.add_argument("--timing", choices=["KEYED", "CONSTANT_SPEED"])
-    b.add_argument("--tolerance", type=_range(o.TOLERANCE, "--tolerance"), metavar="DEG",
-                   help=o.TOLERANCE.help(f"default {o.TOLERANCE.default:g}: the fewest keys within that angle; "
-                                         "0 keys every sample"))
-    b.add_argument("--subframes", type=_range(o.BAKE_SUBFRAMES, "--subframes"), metavar="N",
-                   help=o.BAKE_SUBFRAMES.help("samples per frame"))
-    b.add_argument("--smooth", type=_range(o.SMOOTH, "--smooth"), metavar="DEG",
-                   help=o.SMOOTH.help("a recorded camera: a smooth flight within DEG of the recording, as few "
-                                      "keys; default: the object's Smooth setting"))
+    _setting(b, BakeOptions, "method")                # each default: the object's own setting
+    _setting(b, BakeOptions, "timing")
+    _setting(b, BakeOptions, "tolerance_deg", metavar="DEG")
+    _setting(b, BakeOptions, "subframes", metavar="N")
+    _setting(b, BakeOptions, "smooth_deg", metavar="DEG")
     b.add_argument("--save", type=_path("--save"), metavar="FILE.blend", help="save the result as this .blend")
     c = sub.add_parser("compare", help="build the comparison twins and measure them")
     common(c)
     c.add_argument("--bone", action="append", metavar="NAME", help="the bone of --object ARMATURE to compare (one)")
-    c.add_argument("--euler-order", default="XYZ", choices=["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
-    c.add_argument("--euler-filter", action="store_true", help="Blender's Euler filter on the Euler twin")
+    _setting(c, CompareOptions, "euler_order", own_default=True)
+    _setting(c, CompareOptions, "euler_filter", own_default=True)
     c.add_argument("--metrics", type=_path("--metrics"), metavar="FILE.json|DIR",
                    help="also write the metrics: FILE.json, FILE.csv and FILE_speed.png, FILE_roll.png, "
                         "FILE_trace.png beside it; an existing folder (or a path ending in /) gets metrics.json "

@@ -3,85 +3,39 @@ and ``PoseBone.qflight``."""
 
 import bpy
 
-from .. import core, options
-from ..core.paths import LOCATION_INTERPOLATIONS
-from ..core.timing import TIMINGS
+from ..operation_options import BakeOptions, CompareOptions, settings
 
 __all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "QFLIGHT_PG_bone_name", "BAKE_SETTINGS", "bake_setting",
-           "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
+           "compare_setting", "setting_property", "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
 
-METHOD_ITEMS = (
-    ("SQUAD", "SQUAD", "Smooth spherical cubic through the key poses: even angular speed, "
-     "no jumps at the keys"),
-    ("SLERP", "SLERP", "Great-circle arcs at constant speed between key poses; "
-     "the speed changes abruptly at each key"),
-)
-TIMING_ITEMS = (
-    ("KEYED", "Keyed", "Reach each key pose at its own frame"),
-    ("CONSTANT_SPEED", "Constant Speed", "Re-time the whole flight to turn at one steady angular "
-     "speed over the same duration (key poses are passed at other frames)"),
-)
-LOCATION_ITEMS = (
-    ("SMOOTH", "Smooth", "C1 spline through the key locations, on the same timing"),
-    ("LINEAR", "Linear", "Straight lines between key locations"),
-)
-assert {i[0] for i in METHOD_ITEMS} == set(core.METHODS), "method menu out of step with core"
-assert {i[0] for i in TIMING_ITEMS} == set(TIMINGS), "timing menu out of step with core"
-assert {i[0] for i in LOCATION_ITEMS} == set(LOCATION_INTERPOLATIONS), "location menu out of step"
+# The bake settings: each declared once, as the metadata of its BakeOptions field (label,
+# description, default, range or menu); the Flight tab's (Object.qflight) and qflight.bake's
+# properties are made from it.
+BAKE_SETTINGS = settings(BakeOptions)
+METHOD_ITEMS, TIMING_ITEMS, LOCATION_ITEMS = (BAKE_SETTINGS[n].items
+                                              for n in ("method", "timing", "location_interpolation"))
 
 
-# The bake settings, defined once: the Flight tab's (Object.qflight) and qflight.bake's.
-# Numeric limits come from addon.options (the ranges the CLI uses too): hard limits on
-# the Flight tab's fields, soft limits on the operator, whose execute refuses a
-# script's out-of-range value with a report instead of clamping it.
-BAKE_SETTINGS = {
-    "method": (bpy.props.EnumProperty, None, dict(
-        name="Method", items=METHOD_ITEMS, default="SQUAD",
-        description="How the orientation is interpolated between key poses")),
-    "clamp": (bpy.props.BoolProperty, None, dict(
-        name="Clamp Overshoot", default=False,
-        description="SQUAD: limit the turn at each key pose so the camera never swings past a pose "
-                    "and back (as Auto Clamped handles against Auto); off is Shoemake's SQUAD")),
-    "timing": (bpy.props.EnumProperty, None, dict(
-        name="Timing", items=TIMING_ITEMS, default="KEYED", description="When the flight passes each key pose")),
-    "ease_in": (bpy.props.FloatProperty, options.EASE, dict(
-        name="Ease In", default=0.0, subtype="FACTOR",
-        description="Fraction of the flight spent speeding up (Constant Speed)")),
-    "ease_out": (bpy.props.FloatProperty, options.EASE, dict(
-        name="Ease Out", default=0.0, subtype="FACTOR",
-        description="Fraction of the flight spent slowing down (Constant Speed)")),
-    "tolerance_deg": (bpy.props.FloatProperty, options.TOLERANCE, dict(
-        name="Tolerance (°)", default=options.TOLERANCE.default, precision=3,
-        description="In degrees. 0 keys every sample; above 0, write the fewest keys that keep "
-                    f"Blender's own evaluation within this angle of the exact curve ({options.TOLERANCE.accepted})")),
-    "location_tolerance": (bpy.props.FloatProperty, options.LOCATION_TOLERANCE, dict(
-        name="Location Tolerance", default=0.001, precision=4, subtype="DISTANCE",
-        description="With Tolerance above 0: largest position error of the sparse location keys")),
-    "subframes": (bpy.props.IntProperty, options.BAKE_SUBFRAMES, dict(
-        name="Subframes", default=1,
-        description=f"Samples per frame (more than 1 for motion blur); {options.BAKE_SUBFRAMES.accepted}")),
-    "location_interpolation": (bpy.props.EnumProperty, None, dict(
-        name="Location", items=LOCATION_ITEMS, default="SMOOTH",
-        description="How the location moves between key poses")),
-    "smooth_deg": (bpy.props.FloatProperty, options.SMOOTH, dict(
-        name="Smooth (°)", default=options.SMOOTH.default, precision=2,
-        description="For a recorded camera (a key pose on every frame, with jitter): bake a smooth curve "
-                    "that stays within this many degrees of the recording at every frame, as few keys, "
-                    "instead of passing through every pose (location within Location Tolerance); "
-                    f"0 is off ({options.SMOOTH.accepted})")),
-}
+def setting_property(options_type, name, operator=False):
+    """A new property definition (for a class annotation) of the setting declared by field ``name``
+    of ``options_type`` (``BakeOptions``, ``CompareOptions``).
+
+    Numeric limits are hard on a PropertyGroup (the Flight tab's fields clamp what is typed,
+    as every Blender field does); ``operator=True`` gives the operator's form: soft limits
+    only, so that an out-of-range value from a script reaches ``execute`` and is refused there.
+    """
+    kind, kw = settings(options_type)[name].rna(operator)
+    return getattr(bpy.props, kind)(**kw)
 
 
 def bake_setting(name, operator=False):
-    """A new property definition of bake setting ``name`` (for a class annotation).
+    """A new property definition of bake setting ``name`` (see :func:`setting_property`)."""
+    return setting_property(BakeOptions, name, operator)
 
-    ``operator=True`` gives the operator's form: soft limits only, so that an
-    out-of-range value from a script reaches ``execute`` and is refused there.
-    """
-    kind, limits, kw = BAKE_SETTINGS[name]
-    if limits is not None:
-        kw = limits.op_prop(**kw) if operator else limits.prop(**kw)
-    return kind(**kw)
+
+def compare_setting(name, operator=False):
+    """A new property definition of Compare setting ``name`` (see :func:`setting_property`)."""
+    return setting_property(CompareOptions, name, operator)
 
 
 class QFLIGHT_PG_bone_name(bpy.types.PropertyGroup):
@@ -126,7 +80,7 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
         name="Aim At", type=bpy.types.Object,
         description="When set, Add Key Pose aims the camera at this object with a level horizon")
 
-    # Bake settings (the defaults of qflight.bake, defined once in BAKE_SETTINGS).
+    # Bake settings, one per BakeOptions field (the defaults of qflight.bake, declared there).
     method: bake_setting("method")
     clamp: bake_setting("clamp")
     timing: bake_setting("timing")
