@@ -32,7 +32,7 @@ import tempfile
 
 from . import files, names, progress
 
-__all__ = ["TAIL", "configure", "settings", "classify", "sort_lines", "Sorted", "blender_reports",
+__all__ = ["TAIL", "warn", "configure", "settings", "classify", "sort_lines", "Sorted", "blender_reports",
            "Capture", "take_tail", "failure_lines"]
 
 TAIL = 20                                     # held-back lines kept for a failure
@@ -64,6 +64,12 @@ def _warn_once(text):
     _state["warned"].add(text)
     progress.clear_line()
     print(f"qflight: warning: {text}", file=sys.stderr, flush=True)
+
+
+def warn(text):
+    """A warning of the command's work (an operation's): ``qflight: warning: TEXT`` on stderr, once per
+    command, as Blender's ``Warning:`` lines are."""
+    _warn_once(text)
 
 
 def configure(verbose=False, log=None, option="--log"):

@@ -9,8 +9,8 @@ With the bpy wheel's Python, from the repository root::
     python -m addon.cli COMMAND ...
 
 Commands: ``samples`` (list, build), ``bake``, ``compare``, ``render``, ``report`` and
-``demo`` (all of it for one sample). Each calls the same operators the Flight tab
-calls. The command line is parsed and every input and output checked before bpy is
+``demo`` (all of it for one sample). Each calls the operations the Flight tab's
+operators call (:mod:`addon.blender.operations`). The command line is parsed and every input and output checked before bpy is
 imported or any work starts (:mod:`.arguments`: ranges from :mod:`addon.options`,
 files through :mod:`addon.files`). Errors are one line on stderr and a non-zero exit
 code (2 for a bad command line, 1 when the work fails); progress goes to stderr.

@@ -15,13 +15,14 @@ import bpy
 
 import addon
 from .. import console, files, names, progress
-from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.compare.twins import twins_of
+from ..blender.operations import bake as bake_op, capture as capture_op, compare as compare_op, \
+    flips as flips_op, metrics as metrics_op, render as render_op
 from ..samples.flights import SAMPLES
-from .bones import bones_of, capturable, compared_target, flown, named
+from .bones import capturable, compared_target, label, targets_of
 from .errors import LINE, CliError, error_line
 from .render import cmd_render
-from .session import checked, flight_object, object_of, op, open_blend, output, save_blend, say
+from .session import checked, object_of, open_blend, operation, output, save_blend, say
 
 __all__ = ["run", "write_report"]
 
@@ -48,53 +49,41 @@ def cmd_bake(args, folders):
                                 subframes=args.subframes, smooth_deg=args.smooth).items() if v is not None}
     open_blend(args)
     obj = object_of(args)
-    bones = bones_of(obj, args.bone)
-    if bones:                                        # the armature's bones, in one step
-        new = [{"name": n} for n in capturable(obj, [n for n in bones if not obj.pose.bones[n].qflight.keys])]
-        if new:
-            op("capture_keys", obj, bones=new)
-        op("bake", obj, bones=[{"name": n} for n in bones], **kw)
-        for n in bones:
-            _say_baked(f"'{obj.name}' bone '{n}'", obj.pose.bones[n].qflight, args.smooth)
-        if save:
-            save_blend(save, folders)
-        return
-    settings, label = flown(obj)
-    if not settings.keys:
-        op("capture_keys", obj)
-    op("bake", obj, **kw)
-    _say_baked(label, settings, args.smooth)
+    targets = targets_of(obj, args.bone)             # the armature's bones, in one step
+    fresh = [t for t in targets if not t.settings.keys]
+    if args.bone:
+        capturable(obj, fresh)
+    if fresh:
+        operation(capture_op.op, fresh)
+    baked = operation(bake_op.op, targets, overrides=kw)
+    for target, request, result in zip(baked.targets, baked.requests, baked.results):
+        _say_baked(label(obj, target), request, result)
     if save:
         save_blend(save, folders)
 
 
-def _say_baked(label, s, smooth=None):
+def _say_baked(label, request, result):
     """The bake's result, on stdout (as compare's verdicts)."""
-    smooth = s.smooth_deg if smooth is None else smooth
-    if smooth > 0:
-        print(f"baked {label} smoothed within {smooth:g}°: {s.last_keys} rotation keys, largest departure "
-              f"from the recording {s.last_error_deg:.4f}°, jitter {s.last_jitter_before:.4f} → "
-              f"{s.last_jitter_after:.4f}°/frame²", flush=True)
+    smoothing = result.smoothing
+    if request.smooth_deg > 0:
+        before, after = (smoothing.jitter_before, smoothing.jitter_after) if smoothing else (0.0, 0.0)
+        print(f"baked {label} smoothed within {request.smooth_deg:g}°: {result.rotation_keys} rotation keys, "
+              f"largest departure from the recording {result.max_error_deg:.4f}°, jitter {before:.4f} → "
+              f"{after:.4f}°/frame²", flush=True)
     else:
-        print(f"baked {label}: {s.last_keys} rotation keys, max error {s.last_error_deg:.4f}°", flush=True)
+        print(f"baked {label}: {result.rotation_keys} rotation keys, max error {result.max_error_deg:.4f}°", flush=True)
 
 
 def cmd_fix_flips(args, folders):
     save = output(args.save, "--save")
     open_blend(args)
     obj = object_of(args)
-    bones = bones_of(obj, args.bone, "fix")
-    from ..blender.animation.bone_target import BoneTarget
-    from ..blender.animation.target import Target
-    from ..blender.stack.flips import flipped_keys
-    targets = [BoneTarget(obj, n) for n in bones] if bones else [Target(obj)]
-    frames = [flipped_keys(t) for t in targets]
-    op("fix_flips", obj, **({"bones": [{"name": n} for n in bones]} if bones else {}))
-    for t, fixed in zip(targets, frames):
-        what = f"'{obj.name}'" + (f" bone '{t.bone_name}'" if t.kind == "BONE" else "")
-        many = "s" if len(fixed) != 1 else ""
+    fixed = operation(flips_op.op, targets_of(obj, args.bone, "fix"))
+    for t, frames in zip(fixed.targets, fixed.frames):
+        what = f"'{t.id.name}'" + (f" bone '{t.bone_name}'" if t.kind == "BONE" else "")
+        many = "s" if len(frames) != 1 else ""
         say(names.names_line(f"fixed the quaternion flips of {what}: negated the key{many} at frame{many} ",
-                             [f"{f:g}" for f in fixed], limit=LINE - len("qflight: "), kind="frame") if fixed else
+                             [f"{f:g}" for f in frames], limit=LINE - len("qflight: "), kind="frame") if frames else
             f"{what} has no quaternion flips: its keys were already continuous")
     if save:
         save_blend(save, folders)
@@ -105,26 +94,22 @@ def cmd_compare(args, folders):
     metrics = checked(files.metrics_outputs, args.metrics, "--metrics") if args.metrics is not None else None
     open_blend(args)
     obj = object_of(args)
-    bones = bones_of(obj, args.bone, "compare")
-    named = {"bones": [{"name": bones[0]}]} if bones else {}
-    settings = obj.pose.bones[bones[0]].qflight if bones else flown(obj)[0]
-    if not settings.keys:
-        op("capture_keys", obj, **named)
-    op("compare", obj, euler_order=args.euler_order, euler_filter=args.euler_filter, **named)
-    _print_verdicts(settings)
+    target = compared_target(obj, args.bone, "compare")
+    if not target.settings.keys:
+        operation(capture_op.op, [target])
+    compared = operation(compare_op.op, [target],
+                         overrides=dict(euler_order=args.euler_order, euler_filter=args.euler_filter))
+    _print_verdicts(compared.document)
     if metrics:
         folders.make_parent(metrics[0])
-        op("export_metrics", obj, filepath=metrics[0], **named)
+        operation(metrics_op.op, [target], metrics_op.MetricsOptions(metrics[0]))
     if save:
         save_blend(save, folders)
 
 
-def _print_verdicts(settings):
-    doc = json.loads(settings.comparison)
-    for m in doc["twins"].values():
-        print(m["verdict"])
-    if "smoothing" in doc:
-        print(smoothing_sentence(doc["smoothing"]))
+def _print_verdicts(document):
+    for line in compare_op.verdicts(document):
+        print(line)
 
 
 def check_report_outputs(folder, clip_path=None, option="--output"):
@@ -135,22 +120,21 @@ def check_report_outputs(folder, clip_path=None, option="--output"):
         checked(files.check_output, os.path.join(folder, os.path.basename(clip_path)), option)
 
 
-def write_report(obj, folder, clip_path=None, clip_frames=None, target=None, bones=None):
-    """Export the metrics of ``obj``'s comparison (or ``target``'s: a bone, named by ``bones`` when
-    given on the command line) into ``folder`` and write index.html there.
+def write_report(obj, folder, clip_path=None, clip_frames=None, target=None):
+    """Export the metrics of ``obj``'s comparison (or ``target``'s: a bone) into ``folder`` and write
+    index.html there.
 
     ``clip_frames``: (first, last) scene frames the clip shows (default: the key range)."""
     from ..blender.output import metrics_files, report_inputs
-    from ..blender.animation.target import Target
     from ..render.report_html import write_report as write_html
-    target = target or Target(obj)
+    target = target or compared_target(obj, None, "report")
     if not target.settings.comparison:
         raise CliError(f"'{target.name}' has no comparison: run `compare` first")
     folder = checked(files.check_output, folder, "--output", folder=True)
     check_report_outputs(folder, clip_path)
     base = os.path.join(folder, "metrics.json")
-    op("export_metrics", obj, filepath=base, **named(target, bones))
-    with open(base) as f:
+    operation(metrics_op.op, [target], metrics_op.MetricsOptions(base))
+    with open(base) as f:                             # the report shows what the file says
         doc = json.load(f)
     plots = [os.path.join(folder, f"metrics_{n}.png") for n in metrics_files.PLOTS]
     extras = report_inputs.report_inputs(target, twins_of(target.name), *(clip_frames or ()))
@@ -180,7 +164,7 @@ def cmd_report(args, folders):
     elif frames is not None:
         raise CliError("--frames says which frames --clip shows: give --clip FILE.mp4 with it")
     folders.make(folder)
-    print(write_report(obj, folder, clip_path, clip_frames=frames, target=target, bones=args.bone))
+    print(write_report(obj, folder, clip_path, clip_frames=frames, target=target))
 
 
 def _clip_frames(clip_path, frames, target):
@@ -216,15 +200,15 @@ def cmd_demo(args, folders):
     scene, cam = build_sample(args.sample, bpy.context.scene)
     scene.name = args.sample
     say(f"built sample {args.sample}; comparing: four twins, measured on Blender's evaluation")
-    op("compare", cam)
-    _print_verdicts(cam.qflight)
+    target = compared_target(cam, None, "compare")
+    _print_verdicts(operation(compare_op.op, [target]).document)
     clip_path = os.path.join(out, "comparison.mp4")
     w, h = args.panel_size
     folders.make(out)
-    op("render_comparison", cam, filepath=clip_path, panel_width=w, panel_height=h)
+    operation(render_op.op, [target], render_op.ClipOptions(clip_path, panel_width=w, panel_height=h))
     folders.make(os.path.join(out, "report"))
     say("writing the report")
-    report_path = write_report(cam, os.path.join(out, "report"), clip_path)
+    report_path = write_report(cam, os.path.join(out, "report"), clip_path, target=target)
     save_blend(os.path.join(out, f"{args.sample}.blend"), folders)
     print(f"\nclip:   {clip_path}\nreport: {report_path}")
 

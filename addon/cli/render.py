@@ -8,13 +8,14 @@ import bpy
 from .. import files, names, options
 from ..console import blender_reports
 from ..blender.compare.twins import panel_twins
+from ..blender.operations import render as render_op
 from ..blender.output import clip
 from ..blender.output.clip import clip_request
 from ..blender.output.farm import prepare_farm_panels, prepared_job_values
 from ..blender.output.report_inputs import clip_labels, clip_speeds
-from .bones import compared_target, named
+from .bones import compared_target
 from .errors import MESSAGE, CliError
-from .session import checked, object_of, op, open_blend, output, save_blend, say
+from .session import checked, object_of, open_blend, operation, output, save_blend, say
 
 __all__ = ["cmd_render"]
 
@@ -46,16 +47,11 @@ def cmd_render(args, folders):
         raise CliError(f"'{target.name}' has no comparison twins: run `compare` first")
     if not (args.panel or args.compose or args.prepare):
         w, h = args.panel_size
-        kw = {"filepath": out, "engine": args.engine, "panel_width": w, "panel_height": h,
-              "keep_panels": args.keep_panels, "show_speed": args.speed}
-        if args.fps is not None:
-            kw["fps"] = args.fps
-        if args.frames is not None:
-            kw.update(frame_start=args.frames[0], frame_end=args.frames[1])
-        if args.panels:
-            kw["panels"] = args.panels
+        first, last = args.frames if args.frames is not None else (None, None)
+        options = render_op.ClipOptions(out, args.engine, w, h, args.fps, first, last, args.keep_panels,
+                                        tuple(sorted(args.panels)) if args.panels else None, args.speed)
         folders.make_parent(out)
-        op("render_comparison", obj, **kw, **named(target, args.bone))
+        operation(render_op.op, [target], options)
         print(out)
         return
     req = checked(_render_request, args, target)

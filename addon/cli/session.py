@@ -1,17 +1,18 @@
 """What every CLI command shares (with bpy): the one helper that opens and saves .blend files,
-the object the command works on, running an operator headless, and one-line messages."""
+the object the command works on, running an operation (:mod:`addon.blender.operations`), and
+one-line messages."""
 
 import re
 import sys
 
 import bpy
 
-from .. import files, names
+from .. import console, files, names
 from ..blender.animation.twin_marks import is_twin, source_name
 from ..console import blender_reports
 from .errors import CliError
 
-__all__ = ["save_blend", "check_blend", "say", "op", "open_blend", "flight_object", "output", "checked",
+__all__ = ["save_blend", "check_blend", "say", "operation", "open_blend", "output", "checked",
            "object_of"]
 
 _BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")     # plain, gzip, zstd
@@ -31,17 +32,17 @@ def checked(fn, *a, **kw):
         raise CliError(str(exc)) from None
 
 
-def op(name, obj, **kw):
-    """Run ``qflight.<name>`` on ``obj`` headless; its ERROR report becomes a ``CliError``.
-    Blender's echo of the reports is sorted (addon.console): warnings on stderr, no Info echoes."""
-    with bpy.context.temp_override(active_object=obj, object=obj, selected_objects=[obj]), blender_reports():
-        try:
-            return getattr(bpy.ops.qflight, name)("EXEC_DEFAULT", **kw)
-        except RuntimeError as exc:                  # an operator's ERROR report
-            lines = str(exc).strip().splitlines() or [type(exc).__name__]
-            if "Traceback" in lines[0]:              # the operator itself failed: its last line says why
-                raise CliError(f"qflight.{name} failed: {lines[-1].strip()}") from None
-            raise CliError(lines[0].removeprefix("Error: ")) from None
+def operation(op, targets, *args, **kw):
+    """Run the operation ``op(targets, ...)``; returns its result. Blender's own output meanwhile is
+    sorted (:mod:`addon.console`); the result's warnings go to stderr once each, its refusal
+    becomes the command's one error line (``CliError``)."""
+    with blender_reports():                      # a refusal raised inside: Blender's last lines are kept
+        result = op(targets, *args, **kw)
+        if result.refused:
+            raise CliError(result.refusal.sentence)
+    for w in result.warnings:
+        console.warn(w.sentence)
+    return result
 
 
 def check_blend(path, option="--blend"):
@@ -122,14 +123,3 @@ def save_blend(path, folders=None):
 def output(path, option, suffixes=(".blend",), folder=False):
     """``path`` checked as the output ``option`` (None when the option was not given)."""
     return checked(files.check_output, path, option, suffixes, folder) if path is not None else None
-
-
-def flight_object(args):
-    """Open ``--blend``, pick the object, capture its key poses if it has none yet."""
-    open_blend(args)
-    obj = object_of(args)
-    if not obj.qflight.keys:
-        op("capture_keys", obj)
-    return obj
-
-

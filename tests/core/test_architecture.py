@@ -1,6 +1,6 @@
 """The layout's rules, read from the code's own imports (``ast``; no module is imported).
 
-Layers, lowest first (README "Architecture"): a module may import its own layer and the
+Layers, lowest first (docs/architecture.md, "Layers"): a module may import its own layer and the
 layers below it, never one above; there is no import cycle between modules (imports
 inside functions count); core and the pictures import no bpy; no module of ``addon/``
 is over 300 lines and no folder of the Blender-facing code holds more than 12 modules.
@@ -26,10 +26,11 @@ LAYERS = {
     "addon.blender.bake": 6,
     "addon.blender.compare": 7,
     "addon.blender.output": 8,
-    "addon.samples": 9, "addon.samples.scenes": 9,
-    "addon.ui": 10,
-    "addon": 11,                     # the package's register(), which loads the UI
-    "addon.cli": 12,
+    "addon.blender.operations": 9,   # what the operators and the CLI share: above compare/output
+    "addon.samples": 10, "addon.samples.scenes": 10,
+    "addon.ui": 11,
+    "addon": 12,                     # the package's register(), which loads the UI
+    "addon.cli": 13,
 }
 NO_BPY = ("addon.core", "addon.render", "addon.options", "addon.problems", "addon.files", "addon.console",
           "addon.progress", "addon.names", "addon.operation_options", "addon.farm", "addon.samples.flights")
@@ -157,3 +158,30 @@ def test_the_twin_marker_has_one_home():
 def test_one_cli_error():
     defined = [m for m, p in MODULES.items() if re.search(r"^class CliError\b", open(p).read(), re.M)]
     assert defined == ["addon.cli.errors"]
+
+
+def _cli_sources():
+    return {m: p for m, p in MODULES.items() if m == "addon.cli" or m.startswith("addon.cli.")}
+
+
+def test_the_cli_calls_the_operations_not_the_operators():
+    """The CLI runs the product through ``addon.blender.operations`` (results as values): never
+    through ``bpy.ops.qflight``, and it reads no ``settings.last_*`` figure of the Flight tab."""
+    found = []
+    for m, p in _cli_sources().items():
+        tree = ast.parse(open(p, encoding="utf-8").read())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute):
+                if node.attr == "qflight" and isinstance(node.value, ast.Attribute) and node.value.attr == "ops":
+                    found.append(f"{m}:{node.lineno}: bpy.ops.qflight")
+                if node.attr.startswith("last_") and isinstance(node.ctx, ast.Load):
+                    found.append(f"{m}:{node.lineno}: .{node.attr}")
+            elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "getattr" \
+                    and len(node.args) > 1 and isinstance(node.args[1], ast.Constant) \
+                    and str(node.args[1].value).startswith("last_"):
+                found.append(f"{m}:{node.lineno}: getattr(..., {node.args[1].value!r})")
+        text = open(p, encoding="utf-8").read()
+        if re.search(r"ops\s*\.\s*qflight", text):
+            found.append(f"{m}: ops.qflight in its text")
+    assert _cli_sources() and not found, found
+

@@ -1,16 +1,19 @@
-"""Operators: thin adapters that read properties, build one options object, call the library and
-report (refusals and warnings one way: :func:`report_problems`)."""
+"""Operators: thin adapters that read properties, build one options object, call the operation
+(:mod:`addon.blender.operations`) and report its problems one way (:func:`report_problems`).
+
+What the target operators share is written once: the ``bones`` property and the target
+resolution (:class:`TargetOperator`), ``selected_bones`` (:class:`SelectedBonesOperator`), as
+glTF-Blender-IO shares its exporter properties in a mixin.
+"""
 
 import bpy
 
-from ...blender.animation.bone_target import BoneTarget, selected_bones
-from ...blender.animation.target import Target
-from ...blender.stack.carrier import carried_target
-from ...blender.animation.twin_marks import is_twin, source_name
-from ...problems import Refused, Problem, refusal, warning
+from ...blender.operations import targets as operation_targets
+from ...problems import Problem, warning
+from ..properties import QFLIGHT_PG_bone_name
 
-__all__ = ["poll_active_object", "twin_refused", "file_path_options", "report_problems", "report_error",
-           "active_target", "operation_targets", "bone_names"]
+__all__ = ["poll_active_object", "file_path_options", "report_problems", "report_result", "bone_names",
+           "TargetOperator", "SelectedBonesOperator"]
 
 
 def poll_active_object(cls, context):
@@ -29,33 +32,14 @@ def report_problems(op, problems):
         op.report({"ERROR"} if p.refuses else {"WARNING"}, p.sentence)
 
 
-def report_error(op, exc):
-    """Report a refusal (``ValueError``, ``Refused``, a file error) as the operator's one ERROR line;
-    returns ``{'CANCELLED'}``."""
-    problems = exc.problems[:1] if isinstance(exc, Refused) else [refusal(str(exc).strip().splitlines()[0]
-                                                                          if str(exc).strip() else type(exc).__name__)]
-    report_problems(op, problems)
-    return {"CANCELLED"}
-
-
-def twin_refused(op, obj):
-    """Report and return True when ``obj`` is a comparison twin: its keys are Compare's, not the user's."""
-    if is_twin(obj):
-        src = source_name(obj)
-        op.report({"ERROR"}, f"'{obj.name}' is a comparison twin of '{src}': "
-                             f"select '{src}' itself (Remove Comparison deletes the twins)")
-        return True
-    return False
-
-
-def active_target(op, context, what="the object to bake"):
-    """The :class:`~addon.blender.animation.target.Target` of the active object (reported and None
-    when there is none, or when it is a comparison twin)."""
-    obj = context.active_object
-    if obj is None:
-        op.report({"ERROR"}, f"No active object: select {what}")
-        return None
-    return None if twin_refused(op, obj) else Target(obj)
+def report_result(op, result):
+    """Report an operation's result: its refusal alone when refused (returns ``{'CANCELLED'}``),
+    else its warnings (returns None: the operator goes on to report what it did)."""
+    if result.refused:
+        report_problems(op, [result.refusal])
+        return {"CANCELLED"}
+    report_problems(op, result.problems)
+    return None
 
 
 def file_path_options():
@@ -69,43 +53,35 @@ def bone_names(op):
     return [b.name for b in op.bones] if hasattr(op, "bones") else []
 
 
-def _bone_targets(obj, names):
-    if obj.type != "ARMATURE":
-        raise ValueError(f"'{obj.name}' is a {obj.type.lower()}, not an armature: bones are named on an armature")
-    missing = [n for n in names if obj.pose.bones.get(n) is None]
-    if missing:
-        raise ValueError(f"'{obj.name}' has no bone {missing[0]!r}")
-    return [BoneTarget(obj, n) for n in dict.fromkeys(names)]
+class TargetOperator:
+    """Mixin of the operators that work on the active object's targets: the ``bones`` a script
+    names, and :meth:`targets` (resolved by :func:`addon.blender.operations.targets.resolve`)."""
+
+    # what the user is to select when nothing is active ("No active object: select ...")
+    target_what = "the object to bake"
+
+    bones: bpy.props.CollectionProperty(
+        type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
+        description="Bones of the active armature to work on (a script's; default: Pose Mode's active bone)")
+
+    def targets(self, context, compared=False):
+        """The targets (a list), or None after the refusal's ERROR report. ``compared``: the compared
+        target of a comparison (a twin stands for its source)."""
+        obj = context.active_object
+        if compared:
+            found = operation_targets.compared(obj, bone_names(self), self.target_what)
+        else:
+            found = operation_targets.resolve(obj, bone_names(self), getattr(self, "selected_bones", False),
+                                              self.target_what)
+        if isinstance(found, Problem):
+            report_problems(self, [found])
+            return None
+        return found
 
 
-def operation_targets(op, context, selected=False, what="the object to bake"):
-    """The targets an operator works on (reported and None when there are none):
+class SelectedBonesOperator(TargetOperator):
+    """:class:`TargetOperator` that works on every selected bone in Pose Mode when asked."""
 
-    the bones named by ``op.bones`` on the active armature; in Pose Mode the active bone
-    (``selected``: every selected bone of the active armature); for an object carried by a
-    bone, the bone of its chain that turns it; else the active object.
-    """
-    obj = context.active_object
-    if obj is None:
-        op.report({"ERROR"}, f"No active object: select {what}")
-        return None
-    if twin_refused(op, obj):
-        return None
-    names = bone_names(op)
-    try:
-        if names:
-            return _bone_targets(obj, names)
-        if obj.type == "ARMATURE" and obj.mode == "POSE":
-            if selected:
-                bones = selected_bones(obj)
-                if not bones:
-                    raise ValueError(f"no bones of '{obj.name}' are selected: select the bones to work on")
-                return [BoneTarget(obj, pb) for pb in bones]
-            active = obj.data.bones.active
-            if active is None or obj.pose.bones.get(active.name) is None:
-                raise ValueError(f"'{obj.name}' has no active bone: click the bone to work on")
-            return [BoneTarget(obj, active.name)]
-        carrier = carried_target(obj)            # a camera on a bone: the bone that turns it
-    except ValueError as exc:
-        return report_error(op, exc) and None
-    return [carrier or Target(obj)]
+    selected_bones: bpy.props.BoolProperty(
+        name="Selected Bones", default=False, options={"SKIP_SAVE"},
+        description="In Pose Mode: work on every selected bone of the active armature (one undo step)")

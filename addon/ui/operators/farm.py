@@ -4,7 +4,8 @@ import bpy
 
 from ... import files, options
 from ...blender.output import farm
-from . import file_path_options, report_error
+from ...blender.operations.result import problem_of
+from . import file_path_options, report_problems
 
 __all__ = ["QFLIGHT_OT_compose_prepared"]
 
@@ -36,6 +37,7 @@ class QFLIGHT_OT_compose_prepared(bpy.types.Operator):
                                         self.frame_end if given("frame_end") else None,
                                         self.show_speed if given("show_speed") else None)
         except (ValueError, RuntimeError, OSError) as exc:
-            return report_error(self, exc)
+            report_problems(self, [problem_of(exc)])
+            return {"CANCELLED"}
         self.report({"INFO"}, f"Wrote {out}")
         return {"FINISHED"}

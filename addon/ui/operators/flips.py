@@ -2,32 +2,29 @@
 
 import bpy
 
-from ...blender.stack.flips import fix_flips
-from ..properties import QFLIGHT_PG_bone_name
-from . import operation_targets, poll_active_object, report_error
+from ...blender.operations import flips as flips_op
+from . import TargetOperator, poll_active_object, report_result
 
 __all__ = ["QFLIGHT_OT_fix_flips", "graph_channel_menu"]
 
 
-class QFLIGHT_OT_fix_flips(bpy.types.Operator):
+class QFLIGHT_OT_fix_flips(TargetOperator, bpy.types.Operator):
     """Make the object's own W, X, Y, Z keys continuous by sign alone (each key the same rotation, its handles following it), so Blender's own curves stop turning the long way round"""
     bl_idname = "qflight.fix_flips"
     bl_label = "Fix Quaternion Flips"
     bl_options = {"REGISTER", "UNDO"}
-    bones: bpy.props.CollectionProperty(
-        type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-        description="Bones of the active armature to fix (a script's or the CLI's; default: Pose Mode's active bone)")
+    target_what = "the object whose quaternion keys to fix"
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        targets = operation_targets(self, context, what="the object whose quaternion keys to fix")
+        targets = self.targets(context)
         if targets is None:
             return {"CANCELLED"}
-        try:
-            fixed = [(t, fix_flips(t)) for t in targets]
-        except ValueError as exc:
-            return report_error(self, exc)
-        for target, frames in fixed:
+        result = flips_op.op(targets)
+        cancelled = report_result(self, result)
+        if cancelled:
+            return cancelled
+        for target, frames in zip(result.targets, result.frames):
             what = f"'{target.name}'" + (f" bone '{target.bone_name}'" if target.kind == "BONE" else "")
             if frames:
                 shown = ", ".join(f"{f:g}" for f in frames[:12]) + (", …" if len(frames) > 12 else "")

@@ -3,10 +3,11 @@
 import bpy
 
 from ... import options
-from ...blender.poses import capture, placing
+from ...blender.operations import capture as capture_op
+from ...blender.operations.result import problem_of
+from ...blender.poses import placing
 from ...blender.stack.checks import editable_problem
-from . import operation_targets, poll_active_object, report_error, report_problems
-from ..properties import QFLIGHT_PG_bone_name
+from . import SelectedBonesOperator, TargetOperator, poll_active_object, report_problems, report_result
 
 __all__ = ["QFLIGHT_OT_capture_keys", "QFLIGHT_OT_add_key", "QFLIGHT_OT_remove_key",
            "QFLIGHT_OT_jump_to_key"]
@@ -35,34 +36,28 @@ def _index(op, settings):
         return None
 
 
-class QFLIGHT_OT_capture_keys(bpy.types.Operator):
+class QFLIGHT_OT_capture_keys(SelectedBonesOperator, bpy.types.Operator):
     """Turn the object's existing animation into key poses: one per frame holding a rotation or location key"""
     bl_idname = "qflight.capture_keys"
     bl_label = "Capture Key Poses"
     bl_options = {"REGISTER", "UNDO"}
-    selected_bones: bpy.props.BoolProperty(
-        name="Selected Bones", default=False, options={"SKIP_SAVE"},
-        description="In Pose Mode: capture every selected bone of the active armature")
-    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-                                        description="Bones of the active armature to capture")
+    target_what = "the object to capture"
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        targets = operation_targets(self, context, self.selected_bones, "the object to capture")
+        targets = self.targets(context)
         if targets is None:
             return {"CANCELLED"}
-        warnings, counts = [], []
-        try:
-            counts = capture.capture_all(targets, warnings)
-        except ValueError as exc:
-            return report_error(self, exc)
-        report_problems(self, warnings)
-        for target, n in zip(targets, counts):
+        result = capture_op.op(targets)
+        cancelled = report_result(self, result)
+        if cancelled:
+            return cancelled
+        for target, n in zip(result.targets, result.counts):
             self.report({"INFO"}, f"Captured {n} key pose{'s' if n != 1 else ''} from '{target.name}'")
         return {"FINISHED"}
 
 
-class QFLIGHT_OT_add_key(bpy.types.Operator):
+class QFLIGHT_OT_add_key(TargetOperator, bpy.types.Operator):
     """Add a key pose at the current frame from the object's transform or from the 3D view"""
     bl_idname = "qflight.add_key"
     bl_label = "Add Key Pose"
@@ -77,12 +72,11 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
         description="Aim at the Flight tab's Aim At object with a level horizon")
     frame: bpy.props.FloatProperty(**options.KEY_FRAME.op_prop(
         name="Frame", description=f"Frame of the pose (default: the current frame); {options.KEY_FRAME.accepted}"))
-    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-                                        description="The bone of the active armature to add the pose to (one)")
+    target_what = "the object to add a key pose to"
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        targets = operation_targets(self, context, what="the object to add a key pose to")
+        targets = self.targets(context)
         if targets is None:
             return {"CANCELLED"}
         frame = self.frame if self.properties.is_property_set("frame") else context.scene.frame_current
@@ -103,25 +97,25 @@ class QFLIGHT_OT_add_key(bpy.types.Operator):
                 quat = placing.aimed_rotation(target, location, aim)
             replaced = placing.add_pose(target, frame, location, quat)
         except ValueError as exc:
-            return report_error(self, exc)
+            report_problems(self, [problem_of(exc)])
+            return {"CANCELLED"}
         verb = "Replaced the key pose" if replaced else "Added a key pose"
         self.report({"INFO"}, f"{verb} at frame {frame:g} ({len(target.settings.keys)} in all)")
         return {"FINISHED"}
 
 
-class QFLIGHT_OT_remove_key(bpy.types.Operator):
+class QFLIGHT_OT_remove_key(TargetOperator, bpy.types.Operator):
     """Remove the selected key pose"""
     bl_idname = "qflight.remove_key"
     bl_label = "Remove Key Pose"
     bl_options = {"REGISTER", "UNDO"}
 
     index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to remove (-1: the active one)")
-    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-                                        description="The bone of the active armature whose pose to remove (one)")
+    target_what = "the object whose key pose to remove"
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        targets = operation_targets(self, context, what="the object whose key pose to remove")
+        targets = self.targets(context)
         if targets is None:
             return {"CANCELLED"}
         problem = editable_problem(targets[0])
@@ -139,19 +133,18 @@ class QFLIGHT_OT_remove_key(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class QFLIGHT_OT_jump_to_key(bpy.types.Operator):
+class QFLIGHT_OT_jump_to_key(TargetOperator, bpy.types.Operator):
     """Go to the frame of the selected key pose"""
     bl_idname = "qflight.jump_to_key"
     bl_label = "Jump to Key Pose"
     bl_options = {"REGISTER"}
 
     index: bpy.props.IntProperty(name="Index", default=-1, description="Pose to go to (-1: the active one)")
-    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-                                        description="The bone of the active armature whose pose to go to (one)")
+    target_what = "the object whose key pose to go to"
     poll = classmethod(poll_active_object)
 
     def execute(self, context):
-        targets = operation_targets(self, context, what="the object whose key pose to go to")
+        targets = self.targets(context)
         if targets is None:
             return {"CANCELLED"}
         s = targets[0].settings

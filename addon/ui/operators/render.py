@@ -3,15 +3,13 @@
 import bpy
 
 from ... import options
-from ...progress import Progress
-from ...blender.animation.target import Target
 from ...blender.animation.twin_marks import source_of
 from ...blender.compare.twins import PANELS, SMOOTHED, panel_twins
+from ...blender.operations import render as render_op
+from ...blender.operations.result import problem_of
 from ...blender.output import clip
-from ...blender.output.clip import clip_request
-from ...blender.output.report_inputs import clip_labels, clip_speeds
-from . import bone_names, file_path_options, operation_targets, report_error
-from ..properties import QFLIGHT_PG_bone_name
+from ...blender.output.report_inputs import clip_labels
+from . import TargetOperator, file_path_options, report_problems, report_result
 
 __all__ = ["QFLIGHT_OT_render_comparison"]
 
@@ -20,11 +18,12 @@ _ENGINES = (("BLENDER_WORKBENCH", "Workbench", "Fast, headless-friendly solid sh
             ("CYCLES", "Cycles", "Path tracing (slow)"))
 
 
-class QFLIGHT_OT_render_comparison(bpy.types.Operator):
+class QFLIGHT_OT_render_comparison(TargetOperator, bpy.types.Operator):
     """Render the comparison twins side by side into one labelled MP4 (H.264)"""
     bl_idname = "qflight.render_comparison"
     bl_label = "Render Comparison Clip"
     bl_options = {"REGISTER"}
+    target_what = "the compared object"
 
     filepath: bpy.props.StringProperty(name="Output", subtype="FILE_PATH", default="//comparison.mp4",
                                        options=file_path_options(),
@@ -57,9 +56,6 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
                                        description="Show each twin's angular speed under its panel, frame by frame, "
                                                    "with a speed trace and a moving cursor")
 
-    bones: bpy.props.CollectionProperty(type=QFLIGHT_PG_bone_name, options={"SKIP_SAVE"},
-                                        description="The compared bone of the active armature (one)")
-
     _steps = None
     _timer = None
 
@@ -74,79 +70,45 @@ class QFLIGHT_OT_render_comparison(bpy.types.Operator):
             return False
         return True
 
-    def _source(self, context):
-        """The compared target: the active object's (or a twin's source), or a bone's."""
-        obj = context.active_object
-        src = source_of(obj)
-        if src is None:
-            raise ValueError("No active object: select the flight's camera")
-        if src is obj and (obj.type == "ARMATURE" or obj.parent_type == "BONE" or bone_names(self)):
-            targets = operation_targets(self, context, what="the compared object")
-            if targets is None:
-                raise ValueError("no bone to render: select the compared bone")
-            return targets[0]
-        return Target(src)
-
-    def _request(self, context):
-        src = self._source(context)
-        twins = panel_twins(src.name)
-        if not twins:
-            raise ValueError(f"'{src.name}' has no comparison twins: run Compare first")
+    def _options(self):
+        """The clip's options: a property unset means the scene's frame rate, the key poses' range."""
         is_set = self.properties.is_property_set
-        first, last = self.frame_start, self.frame_end
-        if not (is_set("frame_start") and is_set("frame_end")):
-            frames = sorted(p.frame for p in src.settings.keys)
-            if not frames:
-                raise ValueError(f"'{src.name}' has no key poses: capture them, or give a frame range")
-            first = first if is_set("frame_start") else int(frames[0])
-            last = last if is_set("frame_end") else int(frames[-1])
-        sc = context.scene
-        fps = self.fps if is_set("fps") else None
-        # Smoothed is a panel where Compare made its twin (Smooth above 0), and only there
-        panels = [k for k in PANELS if k in self.panels and (k in twins or k != SMOOTHED)]
-        req = clip_request(self.filepath, first, last, self.engine, self.panel_width, self.panel_height, fps,
-                           f"{sc.name}: {src.name}", panels, self.keep_panels, sc)
-        req.validate(twins)
-        if self.show_speed:
-            req.speeds, req.key_frames = clip_speeds({k: twins[k] for k in panels}, first, last, src)
-        return src, twins, req
+        return render_op.ClipOptions(
+            self.filepath, self.engine, self.panel_width, self.panel_height, self.fps if is_set("fps") else None,
+            self.frame_start if is_set("frame_start") else None,
+            self.frame_end if is_set("frame_end") else None, self.keep_panels, tuple(self.panels), self.show_speed)
 
     def execute(self, context):
-        try:
-            src, twins, req = self._request(context)
-        except ValueError as exc:
-            return report_error(self, exc)
-        session = clip.Session(context)
+        targets = self.targets(context, compared=True)
+        if targets is None:
+            return {"CANCELLED"}
         wm = context.window_manager
-        ok = False
-        # headless, the window manager's progress prints nothing: our own line (one updating line on a terminal)
-        shown = Progress(weights=clip.step_frames(req, twins)) if bpy.app.background else None
+
+        def progress(done, total, message):
+            if done == 0:
+                wm.progress_begin(0, total)
+            wm.progress_update(done)
         try:
-            for done, total, message in clip.render_steps(context.scene, twins, clip_labels(src), req):
-                if done == 0:
-                    wm.progress_begin(0, total)
-                wm.progress_update(done)
-                if shown is not None:
-                    shown(done, total, message)
-            ok = True
-        except (ValueError, RuntimeError, OSError) as exc:
-            self.report({"ERROR"}, f"Rendering failed: {exc}")
-            return {"CANCELLED"}
-        except KeyboardInterrupt:                     # Ctrl-C in a terminal: as Esc in the UI
-            self.report({"ERROR"}, "Comparison render interrupted; no output was replaced")
-            return {"CANCELLED"}
+            result = render_op.op(targets, self._options(), progress, context)
         finally:
             wm.progress_end()
-            session.restore(req, ok)
-        self.report({"INFO"}, f"Wrote {req.output}")
+        cancelled = report_result(self, result)
+        if cancelled:
+            return cancelled
+        self.report({"INFO"}, f"Wrote {result.output}")
         return {"FINISHED"}
 
     # Interactive: one step per timer tick, Esc cancels (headless callers use execute).
     def invoke(self, context, event):
+        targets = self.targets(context, compared=True)
+        if targets is None:
+            return {"CANCELLED"}
+        src = targets[0]
         try:
-            src, twins, req = self._request(context)
+            twins, req = render_op.prepare(src, self._options(), context.scene)
         except ValueError as exc:
-            return report_error(self, exc)
+            report_problems(self, [problem_of(exc)])
+            return {"CANCELLED"}
         self._req, self._session = req, clip.Session(context)
         self._steps = clip.render_steps(context.scene, twins, clip_labels(src), req)
         wm = context.window_manager
