@@ -25,7 +25,7 @@ import tempfile
 from .names import shorten_path
 
 __all__ = ["LIMIT", "FILE_SUFFIXES", "METRICS_PLOTS", "blend_relative", "check_output", "check_input",
-           "missing_folders", "Folders", "atomic_path", "atomic_open", "write_text", "copy_file", "is_temporary",
+           "missing_folders", "Folders", "atomic_path", "atomic_open", "write_text", "copy_file",
            "metrics_outputs"]
 
 _TMP_MARK = ".qflight-tmp-"
@@ -231,11 +231,6 @@ class Folders:
         if exc_type is not None:
             self.remove_created()
         return False
-
-
-def is_temporary(name):
-    """True for the names :func:`atomic_path` uses while writing."""
-    return _TMP_MARK in os.path.basename(name)
 
 
 @contextlib.contextmanager

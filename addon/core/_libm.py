@@ -2,7 +2,7 @@
 
 Blender's ``sqrt3d`` and ``solve_cubic`` call the C library's double ``exp``, ``log``,
 ``cos`` and ``acos``. numpy's ufuncs for them run kernels of numpy's own where the CPU
-has them (AVX-512 on x86-64: ../shared/blender-api-notes.md section 15), whose results
+has them (AVX-512 on x86-64: numpy's ``__cpu_dispatch__``), whose results
 differ from the C library's in the last bit now and then; elsewhere they call the C
 library. So a solve runs with :data:`NUMPY` (fast, on whole arrays), and the few values
 whose float32 root the difference could move are solved again with :data:`C`, the C

@@ -1,7 +1,7 @@
 """Blender's keyframe F-curve evaluation (``fcurve.evaluate``), bit for bit, in bulk (numpy only).
 
-As ``fcurve_eval_keyframes`` in ``blenkernel/intern/fcurve.cc`` (../shared/blender-api-notes.md
-section 13): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-4-frame threshold;
+As ``fcurve_eval_keyframes`` in ``blenkernel/intern/fcurve.cc`` (Blender's
+source): float32 keys and times (clamped to ±FLT_MAX); the key search's 1e-4-frame threshold;
 extrapolation; the handle correction; the frame cubic built in float, solved in closed form in
 double (:mod:`._cubic`: first root in [-1e-10, 1.000001], none: 0.0); the value cubic in float, no fused
 multiply-adds (:mod:`._bezier`). Sorted times between keys more than 3e-4 apart, all Bezier (what a

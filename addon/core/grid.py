@@ -9,7 +9,7 @@ import numpy as np
 
 from ._checks import as_key_times
 
-__all__ = ["sample_grid", "grid_size", "sorted_union", "MERGE_EPS"]
+__all__ = ["sample_grid", "sorted_union", "MERGE_EPS"]
 
 # Grid steps closer than this (frames) to a key time are replaced by the key time.
 MERGE_EPS = 1e-6
@@ -23,13 +23,6 @@ def _checked(key_times, per_frame):
     if isinstance(per_frame, bool) or int(per_frame) != per_frame or per_frame < 1:
         raise ValueError(f"per_frame must be a whole number of samples per frame, at least 1, got {per_frame!r}")
     return kt, int(per_frame)
-
-
-def grid_size(key_times, per_frame=1):
-    """Number of samples :func:`sample_grid` returns (an upper bound: close steps merge)."""
-    kt, m = _checked(key_times, per_frame)
-    lo, hi = np.ceil(kt[0] * m - MERGE_EPS), np.floor(kt[-1] * m + MERGE_EPS)
-    return int(max(hi - lo + 1, 0)) + len(kt)
 
 
 def sample_grid(key_times, per_frame=1):

@@ -1,7 +1,7 @@
 """Actions, slots and F-curves on Blender 4.2 (legacy actions) and 4.4+ (slotted actions).
 
 On 5.0 ``Action.fcurves`` is gone; curves live in a channelbag per action slot
-(../shared/blender-api-notes.md section 2). This module finds, assigns, creates and
+(``Action.layers[…].strips[…].channelbag(slot)``, slotted actions from 4.4). This module finds, assigns, creates and
 removes F-curves and actions; writing keys into them is :mod:`.keyframes`, reading
 and evaluating them :mod:`.curves`.
 """

@@ -5,7 +5,7 @@ the pose bone (location, rotation_*, scale; bones have no delta transforms), eac
 channel's data path is ``pose.bones["NAME"].prop`` in the armature's action, the Flight
 settings are ``PoseBone.qflight``. The key pose is the bone's ``matrix_basis`` (its own
 T·R·S in its rest frame); its world matrix is ``armature.matrix_world @ pose_bone.matrix``
-(../shared/blender-api-notes.md section 14).
+(as Blender's ``PoseBone.matrix`` is in armature space).
 """
 
 import bpy

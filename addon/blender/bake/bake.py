@@ -15,7 +15,7 @@ from ... import core
 from ...operation_options import MAX_SAMPLES
 from ...core.paths import interpolate_locations
 from ...core.sparse import location_span_errors, reduce_keys
-from ...problems import raise_refusals
+from ...problems import Problem, raise_refusals, sentences, warning
 from ..animation.keyframes import write_channels
 from ..animation.actions import remove_fcurves
 from ..poses.fingerprint import flight_fingerprint, hand_edit_warning
@@ -32,7 +32,8 @@ STEPS = 2                  # the messages a bake gives its ``progress`` callback
 
 
 class BakeResult:
-    """What a bake wrote: sample and key counts, the measured error, the time and the warnings."""
+    """What a bake wrote: sample and key counts, the measured error, the time and its ``problems``
+    (warnings, :class:`~addon.problems.Problem` values naming what they are about)."""
 
     def __init__(self):
         self.samples = 0
@@ -40,9 +41,18 @@ class BakeResult:
         self.location_keys = 0
         self.max_error_deg = 0.0
         self.seconds = 0.0
-        self.warnings = []
+        self.problems = []
         self.smoothing = None                # Smooth above 0: the figures (smoothed.Smoothing)
         self.unmeasured = None               # (target, RotationKeys) while the error is left to measure
+
+    @property
+    def warnings(self):
+        """The warnings' sentences, in the order they were found."""
+        return sentences(self.problems)
+
+    def warn(self, *found):
+        """Add the warnings ``found`` (Problems or sentences; None is skipped)."""
+        self.problems += [w if isinstance(w, Problem) else warning(w) for w in found if w]
 
 
 def _location(target, plan, frames, locs, t, curve_t, options):
@@ -150,10 +160,10 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     start = prepared or prepare(target, options)
     frames, locs, flight, plan = start.frames, start.locations, start.flight, start.plan
     result = BakeResult()
-    result.warnings += start.notes
+    result.warn(*start.notes)
     if len(frames) == 1:
-        result.warnings.append(f"only one key pose (frame {frames[0]:g}): the bake holds it")
-    result.warnings += [p.sentence for p in raise_refusals(plan.problems)]
+        result.warn(warning(f"only one key pose (frame {frames[0]:g}): the bake holds it", f"frame {frames[0]:g}"))
+    result.warn(*raise_refusals(plan.problems))
     if options.smooth_deg > 0:
         return _bake_smoothed(target, start, options, result, say, t_start)
 
@@ -163,19 +173,17 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     curve_t = flight.curve_times(t)
     loc_keys, p, loc_idx = _location(target, plan, frames, locs, t, curve_t, options)
     n_loc = len(frames) if loc_keys is not None else (len(loc_idx) if p is not None else 0)
-    edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
-    if edited:
-        result.warnings.append(edited)
+    result.warn(hand_edit_warning(target, "this bake replaced those edits (undo brings them back)"))
     say("choosing and writing the rotation keys")
     ensure_flight_action(target, plan.delta)
     rotation, result.max_error_deg = bake_rotation(target, flight, t, options, measure)
-    result.warnings += [p.sentence for p in planner.turn_detours(flight, rotation.tc, rotation.qc)]
+    result.warn(*planner.turn_detours(flight, rotation.tc, rotation.qc))
     if result.max_error_deg is None:
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
-        result.warnings.append(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
-    elif said := dense_off(result.max_error_deg, options, frames):
-        result.warnings.append(said)
+        result.warn(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
+    else:
+        result.warn(dense_off(result.max_error_deg, options, frames))
     location = target.path("location")
     if plan.write_location:                  # a fresh path: no modifier or extrapolation of the user's
         remove_fcurves(target.id, (location,))
@@ -194,14 +202,11 @@ def bake(target, options, progress=None, measure=True, prepared=None):
 
 def _bake_smoothed(target, start, options, result, say, t_start):
     """The rest of :func:`bake` with Smooth above 0 (:mod:`.smoothed`)."""
-    edited = hand_edit_warning(target, "this bake replaced those edits (undo brings them back)")
-    if edited:
-        result.warnings.append(edited)
+    result.warn(hand_edit_warning(target, "this bake replaced those edits (undo brings them back)"))
     say(f"smoothing {len(start.frames)} recorded poses within {options.smooth_deg:g}°")
     ensure_flight_action(target, start.plan.delta)
     figures, result.samples, _ = bake_smoothed(target, start, options)
-    result.warnings += [p.sentence for p in planner.smoothing_departure(options, figures.max_departure_deg,
-                                                                         figures.departure_frame)]
+    result.warn(*planner.smoothing_departure(options, figures.max_departure_deg, figures.departure_frame))
     target.settings.flight_fingerprint = flight_fingerprint(target)
     result.rotation_keys, result.location_keys = figures.rotation_keys, figures.location_keys
     result.max_error_deg, result.smoothing = figures.max_departure_deg, figures

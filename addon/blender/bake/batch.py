@@ -39,8 +39,7 @@ def bake_all(jobs, progress=None):
     for (r, options), error in zip(waiting, measure_errors_deg([r.unmeasured for r, _ in waiting])):
         keys = r.unmeasured[1].keys.x
         r.max_error_deg, r.unmeasured = error, None
-        if said := dense_off(error, options, keys):
-            r.warnings.append(said)
+        r.warn(dense_off(error, options, keys))
     share = (time.perf_counter() - t0) / max(len(waiting), 1)
     for r, _ in waiting:
         r.seconds += share

@@ -1,7 +1,7 @@
 """Sequencer and output settings that differ between Blender 4.2, 4.5 and 5.0.
 
-../shared/blender-api-notes.md sections 0, 5 and 6: strip collection names, the
-``new_effect`` signature, text placement, the video ``media_type`` and EEVEE's id.
+Which differ: strip collection names (``sequences`` → ``strips`` in 5.0), the ``new_effect``
+signature, text placement, the video ``media_type`` and EEVEE's engine id.
 """
 
 import bpy

@@ -6,7 +6,7 @@ R(D · R) · S(scale · delta_scale)`` where ``D`` is the delta rotation in the
 object's rotation mode (``delta_rotation_euler`` in its Euler order, or
 ``delta_rotation_quaternion``); the active action is evaluated on top of the NLA
 tracks beneath it, drivers override the F-curve of their channel, and constraints
-act on the result (../shared/blender-api-notes.md section 12).
+act on the result (Blender's object evaluation order: NLA, action, drivers, constraints).
 """
 
 import numpy as np
