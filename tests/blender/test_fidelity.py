@@ -74,7 +74,7 @@ def test_fidelity(registered, name, tmp_path, capfd):
         assert run("bake", obj) == {"FINISHED"}
         assert_said(capfd.readouterr().out, case.warn)
         assert obj.qflight.is_baked
-        # the delta stays a delta: carried over as the equivalent quaternion delta (README)
+        # the delta stays a delta: carried over as the equivalent quaternion delta (docs/flights.md)
         assert obj.rotation_mode == "QUATERNION"
         assert angle_deg(Quaternion(obj.delta_rotation_quaternion), delta) < 1e-4
         assert rotation_error_deg(world(obj, times), at_keys) < ROT_TOL_DEG

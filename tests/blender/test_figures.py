@@ -64,7 +64,7 @@ def compared(make, **kw):
     return cam, order, json.loads(cam.qflight.comparison), twin_lib.twins_of(cam.name)
 
 
-# What the README promises: "within the margin (default 5°) of ±90°", "Verdicts mention
+# What docs/compare.md promises: "within the margin (default 5°) of ±90°", "Verdicts mention
 # jumps above 0.05°/frame". The test's own values, not the product's constants.
 DEFAULT_MARGIN_DEG, JUMP_MENTIONED = 5.0, 0.05
 

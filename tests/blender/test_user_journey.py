@@ -1,4 +1,4 @@
-"""What a new user meets following the README: the report shows what the export wrote."""
+"""What a new user meets following the README and docs/: the report shows what the export wrote."""
 
 import math
 import os
@@ -54,7 +54,7 @@ def test_compare_help_names_every_file_the_export_writes(registered, tmp_path, c
 
 
 def test_cli_progress_goes_to_stderr_results_to_stdout(tmp_path):
-    """README, Command line: "progress goes to stderr"; stdout keeps the results a script reads."""
+    """docs/cli.md: "progress goes to stderr"; stdout keeps the results a script reads."""
     from test_cli import cli
     blend, compared, clip_path = (str(tmp_path / n) for n in ("o.blend", "c.blend", "c.mp4"))
     assert cli("samples", "build", "orbit", "--output", blend, tmp=tmp_path).returncode == 0
@@ -105,13 +105,21 @@ def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
     assert not saved.exists()
 
 
-README = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "README.md")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 COMMANDS = ("samples", "bake", "compare", "render", "report", "demo", "fix-flips")
 
 
+def _docs_text():
+    """The README and every page of docs/ (the CLI reference is docs/cli.md), one after another."""
+    docs = os.path.join(ROOT, "docs")
+    paths = [os.path.join(ROOT, "README.md")] + sorted(
+        os.path.join(docs, n) for n in os.listdir(docs) if n.endswith(".md"))
+    return "\n".join(open(p, encoding="utf-8").read() for p in paths)
+
+
 def _readme_cli_options():
-    """(command, option) for every CLI option the README shows: the synopsis and every example."""
-    text = open(README, encoding="utf-8").read()
+    """(command, option) for every CLI option the README and docs/ show: the synopsis and every example."""
+    text = _docs_text()
     found = set()
     synopsis = re.search(r"```\nsamples list \|.*?```", text, re.S).group(0)
     command = None
@@ -137,14 +145,14 @@ def test_every_cli_option_the_readme_shows_exists(capsys):
         help_text = capsys.readouterr().out
         accepted = set(re.findall(r"(--[a-z][a-z-]*)", help_text))
         missing = sorted(o for c, o in shown if c == command and o not in accepted)
-        assert not missing, f"README shows `{command}` options its --help does not have: {missing}"
+        assert not missing, f"README or docs/ show `{command}` options its --help does not have: {missing}"
 
 
 def test_every_operator_the_readme_names_is_registered(registered):
-    names = set(re.findall(r"`(?:bpy\.ops\.)?qflight\.([a-z_]+)`", open(README, encoding="utf-8").read()))
+    names = set(re.findall(r"`(?:bpy\.ops\.)?qflight\.([a-z_]+)`", _docs_text()))
     assert len(names) >= 10
     missing = sorted(n for n in names if not hasattr(bpy.types, "QFLIGHT_OT_" + n))
-    assert not missing, f"README names operators that are not registered: {missing}"
+    assert not missing, f"README or docs/ name operators that are not registered: {missing}"
 
 
 def _said_edited(warnings, action_name):

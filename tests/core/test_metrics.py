@@ -115,7 +115,7 @@ def test_claims_in_plain_words_and_like_for_like_timings():
 
 @pytest.mark.parametrize("jump_deg, said", [(0.1, True), (0.03, False)])
 def test_verdicts_mention_jumps_above_the_documented_threshold(jump_deg, said):
-    # README: "Verdicts mention jumps above 0.05°/frame" (the test's value, not the product's constant)
+    # docs/compare.md: "Verdicts mention jumps above 0.05°/frame" (the test's value, not the product's constant)
     w1 = 0.02
     m = measured(lambda t: two_rates(t, w1=w1, w2=w1 + np.radians(jump_deg), axis2=(0, 0, 1)), [0.0, 10.0, 25.0])
     assert m["max_key_velocity_jump_deg_per_frame"] == pytest.approx(jump_deg, rel=1e-6)
