@@ -10,6 +10,7 @@ import textwrap
 import bpy
 
 from ..blender.animation.bone_target import BoneTarget
+from ..blender.animation.target import Target
 from ..blender.animation.twin_marks import source_name
 from ..blender.stack.carrier import carried_target
 from . import panel_state
@@ -91,6 +92,22 @@ def _draw_stack(layout, view):
         box = layout.box()
         for w in view.warnings:
             sentence(box, w, icon="INFO")
+
+
+def _draw_problems(layout, context, obj, target):
+    """The last operation's refusal or warnings on ``target``, each with a button per bone, object,
+    constraint or channel it names (qflight.select_named)."""
+    view = panel_state.problems_view(obj, target, context.view_layer)
+    if not view.items:
+        return
+    box = layout.box()
+    box.label(text=f"Last {view.operation}" if view.operation else "Last operation")
+    for refuses, text, names in view.items:
+        col = box.column()
+        col.alert = refuses
+        sentence(col, text, icon="ERROR" if refuses else "INFO")
+        for icon, name in names:
+            box.operator("qflight.select_named", text=f"Select {name}", icon=icon).name = name
 
 
 def _draw_bake(layout, obj, view):
@@ -193,7 +210,7 @@ def _bone_of(layout, obj):
         return False
 
 
-def _draw_bone(layout, obj, target):
+def _draw_bone(layout, context, obj, target):
     pb = target.owner
     if obj.type == "ARMATURE":
         layout.label(text=f"Bone '{target.bone_name}' of '{obj.name}'", icon="BONE_DATA")
@@ -204,6 +221,7 @@ def _draw_bone(layout, obj, target):
     _draw_keys(layout, pb)
     _draw_stack(layout, stack)
     _draw_bake(layout, pb, stack)
+    _draw_problems(layout, context, obj, target)
     if obj.type == "ARMATURE":
         row = layout.row(align=True)
         row.operator("qflight.capture_keys", text="Capture Selected Bones", icon="IMPORT").selected_bones = True
@@ -223,7 +241,7 @@ def draw_flight(layout, context):
     if bone is False:
         return
     if bone is not None:
-        _draw_bone(layout, obj, bone)
+        _draw_bone(layout, context, obj, bone)
         return
     if obj.type != "CAMERA":
         kind = obj.type.lower().replace("_", " ")
@@ -234,6 +252,7 @@ def draw_flight(layout, context):
     _draw_keys(layout, obj)
     _draw_stack(layout, stack)
     _draw_bake(layout, obj, stack)
+    _draw_problems(layout, context, obj, Target(obj))
     _draw_comparison(layout, obj, stack)
 
 

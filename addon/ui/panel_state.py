@@ -16,12 +16,16 @@ from ..blender.animation.target import Target
 from ..blender.compare.gimbal import near_gimbal_lock
 from ..blender.compare.smoothing import smoothing_sentence
 from ..blender.poses.key_list import key_poses
+from ..blender.operations.result import NAMES_SEP
 from ..blender.stack.planner import plan_bake
+from .operators.select import named
 
-__all__ = ["ComparisonView", "StackView", "comparison_view", "stack_view", "gimbal_warning", "clear"]
+__all__ = ["ComparisonView", "StackView", "ProblemsView", "comparison_view", "stack_view", "problems_view",
+           "gimbal_warning", "clear"]
 
 _comparisons = {}       # object pointer -> (record text, ComparisonView)
 _stacks = {}            # object pointer -> (fingerprint, StackView)
+_problems = {}          # settings owner pointer -> (fingerprint, ProblemsView)
 
 
 class ComparisonView:
@@ -152,7 +156,43 @@ def gimbal_warning(obj):
     return stack_view(obj).gimbal
 
 
+class ProblemsView:
+    """The last operation's problems on a target (``settings.last_problems``): its name, and per
+    problem ``(refuses, sentence, ((kind, name), ...))``, the names qflight.select_named selects."""
+
+    def __init__(self, operation="", items=()):
+        self.operation, self.items = operation, tuple(items)
+
+
+_ICONS = {"BONE": "BONE_DATA", "CONSTRAINT": "CONSTRAINT", "CHANNEL": "GRAPH", "OBJECT": "OBJECT_DATA"}
+
+
+def _problems_of(stored, obj, target, view_layer):
+    items = []
+    for severity, sentence_, names in stored[1]:
+        found = ((n, named(obj, target, n, view_layer)) for n in dict.fromkeys(names.split(NAMES_SEP)) if n)
+        items.append((severity == "REFUSAL", sentence_, tuple((_ICONS[f[0]], n) for n, f in found if f)))
+    return ProblemsView(stored[0], items)
+
+
+def problems_view(obj, target, view_layer):
+    """The :class:`ProblemsView` of ``target`` (of the active object ``obj``), worked out again only
+    when the stored problems, the target's action, drivers or constraints, or the objects change."""
+    s, ad = target.settings, target.animation_data
+    stored = (s.last_operation, tuple((p.severity, p.sentence, p.names) for p in s.last_problems))
+    if not stored[1]:
+        return ProblemsView()
+    fp = (stored, _pointer(target.action), len(ad.drivers) if ad else 0, len(target.owner.constraints),
+          _pointer(obj), len(view_layer.objects) if view_layer else 0)
+    key = target.owner.as_pointer()
+    hit = _problems.get(key)
+    if hit is None or hit[0] != fp:
+        hit = _problems[key] = (fp, _problems_of(stored, obj, target, view_layer))
+    return hit[1]
+
+
 def clear():
     """Forget every cached entry (on unregister, and when a file is loaded)."""
     _comparisons.clear()
     _stacks.clear()
+    _problems.clear()

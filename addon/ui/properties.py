@@ -5,8 +5,8 @@ import bpy
 
 from ..operation_options import BakeOptions, CompareOptions, settings
 
-__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "QFLIGHT_PG_bone_name", "BAKE_SETTINGS", "bake_setting",
-           "compare_setting", "setting_property", "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
+__all__ = ["QFLIGHT_PG_key_pose", "QFLIGHT_PG_object", "QFLIGHT_PG_bone_name", "QFLIGHT_PG_problem", "BAKE_SETTINGS",
+           "bake_setting", "compare_setting", "setting_property", "METHOD_ITEMS", "TIMING_ITEMS", "LOCATION_ITEMS"]
 
 # The bake settings: each declared once, as the metadata of its BakeOptions field (label,
 # description, default, range or menu); the Flight tab's (Object.qflight) and qflight.bake's
@@ -66,6 +66,15 @@ class QFLIGHT_PG_key_pose(bpy.types.PropertyGroup):
         name="Quaternion Flip", default=False,
         description="The source's quaternion keys sit on opposite hemispheres here, so Blender's own "
                     "curves take the long way round; the flight takes the short way")
+
+
+class QFLIGHT_PG_problem(bpy.types.PropertyGroup):
+    """A refusal or warning of the last operation on a target, as the Flight tab shows it"""
+
+    severity: bpy.props.StringProperty(name="Severity", description="REFUSAL (not done) or WARNING (done)")
+    sentence: bpy.props.StringProperty(name="Sentence", description="What the user reads")
+    names: bpy.props.StringProperty(name="Names", description="The bones, objects, constraints, channels or "
+                                    "frames it names, one a line")
 
 
 class QFLIGHT_PG_object(bpy.types.PropertyGroup):
@@ -137,3 +146,7 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
                                           description="Figures of the last Measure")
     comparison: bpy.props.StringProperty(name="Comparison", default="",
                                          description="JSON record of the last Compare (metrics per twin)")
+    last_problems: bpy.props.CollectionProperty(type=QFLIGHT_PG_problem, name="Last Problems",
+                                                description="The refusal or warnings of the last operation")
+    last_operation: bpy.props.StringProperty(name="Last Operation", default="",
+                                             description="The operation the last problems are of")

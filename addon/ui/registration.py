@@ -11,7 +11,8 @@ from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGH
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
 from .operators.flips import QFLIGHT_OT_fix_flips, graph_channel_menu
-from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object
+from .operators.select import QFLIGHT_OT_select_named
+from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object, QFLIGHT_PG_problem
 from . import panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
@@ -21,6 +22,7 @@ __all__ = ["classes", "register", "unregister"]
 classes = (
     QFLIGHT_PG_bone_name,
     QFLIGHT_PG_key_pose,
+    QFLIGHT_PG_problem,
     QFLIGHT_PG_object,
     QFLIGHT_OT_capture_keys,
     QFLIGHT_OT_add_key,
@@ -35,6 +37,7 @@ classes = (
     QFLIGHT_OT_remove_comparison,
     QFLIGHT_OT_render_comparison,
     QFLIGHT_OT_compose_prepared,
+    QFLIGHT_OT_select_named,
     QFLIGHT_OT_add_sample,
     QFLIGHT_MT_add_sample,
     QFLIGHT_UL_key_poses,

@@ -37,6 +37,8 @@ def state(obj, folder):
     out = {a: sorted(i.name for i in getattr(bpy.data, a)) for a in _DATA}
     q = obj.qflight
     for p in q.bl_rna.properties:
+        if p.identifier in ("last_problems", "last_operation"):   # the Problems box: it shows the refusal
+            continue
         v = getattr(q, p.identifier)
         if p.type == "COLLECTION":
             v = [(k.frame, tuple(k.location), tuple(k.rotation)) for k in v]

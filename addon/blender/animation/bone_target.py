@@ -11,6 +11,7 @@ T·R·S in its rest frame); its world matrix is ``armature.matrix_world @ pose_b
 import bpy
 import numpy as np
 
+from ...problems import Refused, refusal
 from .actions import action_fcurves, slot_identifier
 from .target import Target
 from .twin_marks import TWIN_BONE, TWIN_RIG, is_twin, source_of
@@ -69,11 +70,12 @@ class BoneTarget(Target):
 
     def __init__(self, armature, bone):
         if armature is None or armature.type != "ARMATURE":
-            raise ValueError(f"'{getattr(armature, 'name', None)}' is no armature: a bone needs its armature")
+            raise Refused([refusal(f"'{getattr(armature, 'name', None)}' is no armature: a bone needs its armature",
+                                   *([armature.name] if armature is not None else []))])
         name = bone if isinstance(bone, str) else bone.name
         pb = armature.pose.bones.get(name)
         if pb is None:
-            raise ValueError(f"'{armature.name}' has no bone {name!r}")
+            raise Refused([refusal(f"'{armature.name}' has no bone {name!r}", name)])
         self.id = armature
         self.owner = pb
         self.bone_name = name

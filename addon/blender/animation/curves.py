@@ -8,6 +8,7 @@ import numpy as np
 
 from ... import core
 from ...core import fcurve_eval
+from ...problems import Refused, refusal
 from .actions import rotation_path
 from .keyframes import INTERPOLATION_VALUES
 
@@ -163,7 +164,8 @@ def rotations_to_quaternions(path, mode, values, frames):
     if (norms == 0).any():
         f = frames[int(np.argmax(norms == 0))]
         what = "quaternion" if path == "rotation_quaternion" else "axis"
-        raise ValueError(f"the {path} key at frame {f:g} has a zero {what} and is no rotation")
+        raise Refused([refusal(f"the {path} key at frame {f:g} has a zero {what} and is no rotation",
+                               path, f"frame {f:g}")])
     if path == "rotation_quaternion":
         return core.normalize(values)
     return core.from_axis_angle(values[:, 1:], values[:, 0])

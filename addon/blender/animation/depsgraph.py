@@ -12,6 +12,7 @@ import bpy
 import numpy as np
 
 from ... import core
+from ...problems import Refused, refusal
 
 __all__ = ["evaluated_rotations", "evaluated_matrices", "evaluated_values", "evaluated_many"]
 
@@ -67,8 +68,9 @@ def evaluated_rotations(targets, times):
     flat = (scale < 1e-12).any(axis=(-2, -1))
     if flat.any():                                                    # a scale of 0: no rotation to read
         j, i = np.argwhere(flat)[0]
-        raise ValueError(f"the world scale of '{targets[j].name}' is 0 at frame {t[i]:g}, so its rotation there "
-                         "cannot be measured: key a scale that is not 0 (e.g. 0.001) there first")
+        raise Refused([refusal(f"the world scale of '{targets[j].name}' is 0 at frame {t[i]:g}, so its rotation there "
+                               "cannot be measured: key a scale that is not 0 (e.g. 0.001) there first",
+                               targets[j].name, f"frame {t[i]:g}")])
     rot = rot / scale                                                 # columns: M = R S
     rot[..., :, 0] *= np.where(np.linalg.det(rot) < 0, -1.0, 1.0)[..., None]   # mirrored: S has a -1
     quats = core.make_continuous(core.from_matrix(rot)) if len(t) else np.empty((len(targets), 0, 4))

@@ -11,6 +11,7 @@ they ask the target for the path, the owner or the evaluated values.
 
 import numpy as np
 
+from ...problems import Refused, refusal
 from .actions import action_fcurves, rotation_path, slot_identifier
 
 __all__ = ["Target", "target_of"]
@@ -31,7 +32,7 @@ class Target:
 
     def __init__(self, obj):
         if obj is None:
-            raise ValueError("no object to animate: select one")
+            raise Refused([refusal("no object to animate: select one")])
         self.id = obj           # the ID whose animation data (action, NLA, drivers) animates the target
         self.owner = obj        # the struct holding location, rotation_* and the deltas
 

@@ -10,6 +10,8 @@ from contextlib import contextmanager
 
 import bpy
 
+from ...problems import Refused, refusal
+
 __all__ = ["COLLECTION", "TWIN_ACTION", "TWIN_BONE", "mark_twin", "mark_part", "mark_view", "is_twin", "twin_kind", "source_name",
            "source_of", "twins_in", "remove_comparison", "render_only", "render_alone", "TWIN_RIG", "parts_of",
            "carried_camera", "panel_camera"]
@@ -126,7 +128,8 @@ def panel_camera(twin, scene):
         return twin
     camera = carried_camera(twin, scene) or scene.camera
     if camera is None:
-        raise ValueError("the scene has no camera to show the bone's twins from: set the scene camera first")
+        raise Refused([refusal("the scene has no camera to show the bone's twins from: set the scene camera first",
+                               twin.name)])
     return camera
 
 

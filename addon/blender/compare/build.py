@@ -11,7 +11,7 @@ import bpy
 
 from ... import core
 from ...operation_options import BakeOptions
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 from ..animation.actions import ensure_action, remove_fcurves
 from ..animation.keyframes import key_property
 from ..animation.twin_marks import COLLECTION, remove_comparison
@@ -48,7 +48,7 @@ def euler_filter(obj):
     """
     ctx = bpy.context
     if ctx.window is None or ctx.window.screen is None or not ctx.window.screen.areas:
-        raise ValueError("the Euler filter needs a window with an editor area")
+        raise Refused([refusal("the Euler filter needs a window with an editor area")])
     area = ctx.window.screen.areas[0]
     view_layer = ctx.view_layer
     view_layer.update()                    # the twins just removed and added are in its bases
@@ -104,8 +104,8 @@ def build_twins(target, options):
     raise_refusals(planner.compare_problems(target))
     frames, locs, quats, _ = key_poses(target)
     if len(frames) < 2:
-        raise ValueError(f"'{target.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
-                         "Compare needs two or more (capture or add them first)")
+        raise Refused([refusal(f"'{target.name}' has {len(frames)} key pose{'s' if len(frames) != 1 else ''}: "
+                               "Compare needs two or more (capture or add them first)", target.name)])
     # The user's own curves where they are in the twin's mode and are the whole rotation:
     # then the twin is exactly the user's animation (hemisphere flips, hand-edited handles).
     keep = {"EULER": _user_rotation_curves(target, options.euler_order),

@@ -10,7 +10,7 @@ from ...core.metrics import speed_figures
 from ..animation.curves import keyed_rotations
 from ..poses.capture import matrix_poses
 from ..stack import checks, sources
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 
 __all__ = ["measure_flight"]
 
@@ -37,8 +37,8 @@ def measure_flight(target, method, subframes, clamp=None):
     """
     frames, _ = keyed_rotations(target)
     if len(frames) < 2:
-        raise ValueError(f"'{target.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
-                         "key its rotation at two or more frames first")
+        raise Refused([refusal(f"'{target.name}' has {len(frames)} rotation key{'s' if len(frames) != 1 else ''}: "
+                               "key its rotation at two or more frames first", target.name)])
     raise_refusals([checks.evaluation_problem(target)])
     scaled = sources.animated(target, ("scale", "delta_scale"))
     _, quats = matrix_poses(sources.evaluated_basis(target, frames),

@@ -4,7 +4,7 @@ from dataclasses import dataclass, field
 
 from ...problems import Problem, Refused, refusal, refusals, warning, warnings
 
-__all__ = ["Result", "problem_of", "refused", "as_warnings", "REFUSED"]
+__all__ = ["Result", "problem_of", "refused", "as_warnings", "store_problems", "NAMES_SEP", "REFUSED"]
 
 # What the library raises for a refusal (a file error is one too).
 REFUSED = (ValueError, OSError)
@@ -60,3 +60,31 @@ def as_warnings(items, prefix=""):
         p = w if isinstance(w, Problem) else warning(str(w))
         out.append(Problem(p.severity, prefix + p.sentence, p.names) if prefix else p)
     return out
+
+
+NAMES_SEP = "\n"          # between the names of a stored problem (no sentence or name holds a line break)
+
+
+def store_problems(targets, problems, operation=""):
+    """Keep ``problems`` (the last operation's, named ``operation``) on each of ``targets`` for the
+    Flight tab (``settings.last_problems``: severity, sentence, names joined by :data:`NAMES_SEP`).
+    Of several targets' problems, one that starts with another target's name (``'NAME': ``, as
+    :func:`as_warnings` prefixes them) is left off the others. A linked target (or a library
+    override) keeps nothing: its data is not written to."""
+    targets = list(targets)
+    problems = [p if isinstance(p, Problem) else warning(str(p)) for p in problems if p is not None]
+    for target in targets:
+        idb = getattr(target, "id", None)
+        if idb is None or idb.library is not None or idb.override_library is not None:
+            continue                                            # linked: its data is not the file's to write
+        others = tuple(f"'{t.name}': " for t in targets if t != target) if len(targets) > 1 else ()
+        own = [p for p in problems if not (others and p.sentence.startswith(others))]
+        try:
+            s = target.settings
+            s.last_problems.clear()
+            s.last_operation = operation
+            for p in own:
+                item = s.last_problems.add()
+                item.severity, item.sentence, item.names = p.severity, p.sentence, NAMES_SEP.join(p.names)
+        except (AttributeError, TypeError, RuntimeError):      # linked, or no Flight settings registered
+            continue

@@ -10,6 +10,7 @@ import os
 
 import bpy
 
+from ...problems import Refused, refusal
 from ...render.images import save_png
 from ...render.raster import Canvas
 from ..animation.actions import ensure_action
@@ -39,7 +40,8 @@ def compose_strips(sc, lay, folders, work, kinds, labels, frames, title, speeds,
     n, size = len(frames), lay.font
     sp_frames, sp = (None, None) if speeds is None else (list(speeds[0]), speeds[1])
     if sp_frames is not None and sp_frames[:1] + sp_frames[-1:] != frames[:1] + frames[-1:]:
-        raise ValueError(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}")
+        raise Refused([refusal(f"speeds cover frames {sp_frames[0]}-{sp_frames[-1]}, the clip {frames[0]}-{frames[-1]}",
+                               f"frames {sp_frames[0]}-{sp_frames[-1]}", f"frames {frames[0]}-{frames[-1]}")])
     bg, ends = lay.background(kinds, sp, sp_frames, key_frames)
     add_image(sc, "background", save_png(bg, os.path.join(work, "background.png")), 1, 1,
               lay.width / 2, lay.height / 2).frame_final_duration = n

@@ -24,6 +24,7 @@ import tempfile
 import bpy
 
 from ... import files, options
+from ...problems import Refused, refusal
 from ...render.images import png_size
 from ...render.layout import Layout, grid
 from ..animation.twin_marks import panel_camera, render_only
@@ -59,23 +60,24 @@ class ClipRequest:
 
     def validate(self, twins):
         if not twins:
-            raise ValueError("no comparison twins: run Compare first")
+            raise Refused([refusal("no comparison twins: run Compare first")])
         if self.panels is not None:
             unknown = sorted(set(self.panels) - set(twins))
             most = max(len(twins), 2)
             if unknown or not 2 <= len(self.panels) <= most:
-                raise ValueError(f"panels must be 2 to {most} of {', '.join(k.lower() for k in twins)}, "
-                                 f"got {', '.join(p.lower() for p in self.panels) or 'none'}")
+                raise Refused([refusal(f"panels must be 2 to {most} of {', '.join(k.lower() for k in twins)}, "
+                                       f"got {', '.join(p.lower() for p in self.panels) or 'none'}",
+                                       *(p.lower() for p in unknown))])
         if not (1 <= self.fps <= 1000 and self.fps_base > 0):
-            raise ValueError(f"frame rate {self.fps}/{self.fps_base:g} is not a frame rate: fps 1 to 1000, "
-                             "fps_base above 0")
+            raise Refused([refusal(f"frame rate {self.fps}/{self.fps_base:g} is not a frame rate: fps 1 to 1000, "
+                                   "fps_base above 0", "fps", "fps_base")])
         if self.frame_end < self.frame_start:
-            raise ValueError(f"the frame range {self.frame_start}-{self.frame_end} is empty")
+            raise Refused([refusal(f"the frame range {self.frame_start}-{self.frame_end} is empty", "frame_start", "frame_end")])
         if self.panel_width % 2 or self.panel_height % 2 or self.panel_width < 16 or self.panel_height < 16:
-            raise ValueError(f"panel size {self.panel_width}×{self.panel_height} must be even and at "
-                             "least 16 (H.264 needs even sizes)")
+            raise Refused([refusal(f"panel size {self.panel_width}×{self.panel_height} must be even and at "
+                                   "least 16 (H.264 needs even sizes)", "panel_width", "panel_height")])
         if self.engine not in ("BLENDER_WORKBENCH", "CYCLES", eevee_id()):
-            raise ValueError(f"unknown engine {self.engine!r}: use BLENDER_WORKBENCH, EEVEE or CYCLES")
+            raise Refused([refusal(f"unknown engine {self.engine!r}: use BLENDER_WORKBENCH, EEVEE or CYCLES", "engine")])
         files.check_output(self.output, "output", (".mp4",))
         if self.keep_panels:
             kinds = self.panels if self.panels is not None else list(twins)
@@ -83,8 +85,8 @@ class ClipRequest:
                 d = self.panel_dir(kind)
                 files.check_output(d, "panel folder", folder=True)
                 if os.path.isdir(d) and os.listdir(d):
-                    raise ValueError(f"keeping the panels would replace the images in {d}: "
-                                     "move them away or choose another output")
+                    raise Refused([refusal(f"keeping the panels would replace the images in {d}: "
+                                           "move them away or choose another output", d)])
 
 
 def clip_request(output, first, last, engine, width, height, fps, title, panels, keep_panels, scene=None):
@@ -171,7 +173,7 @@ def _render_frames(scene, first, last):
         if first < 0:
             window = bpy.context.window
             if window is None:
-                raise ValueError(f"frames below 0 ({first}) need a window to render in")
+                raise Refused([refusal(f"frames below 0 ({first}) need a window to render in", f"frames {first}-{min(last, -1)}")])
             shown = window.scene
             window.scene = scene
             try:
@@ -207,12 +209,14 @@ def compose(output, kinds, labels, frame_start, frame_end, panel_width, panel_he
     for kind in kinds:
         missing = [f for f in frames if not os.path.isfile(panel_file(output, kind, f, root))]
         if missing:
-            raise ValueError(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
-                             f"({len(missing)} of {n}): render them first")
+            raise Refused([refusal(f"panel {kind.lower()} lacks frames {missing[0]}…{missing[-1]} "
+                                   f"({len(missing)} of {n}): render them first",
+                                   kind.lower(), f"frames {missing[0]}-{missing[-1]}")])
         size = png_size(panel_file(output, kind, frames[0], root))
         if size != (panel_width, panel_height):
-            raise ValueError(f"panel {kind.lower()} was rendered at {size[0]}x{size[1]}, not the clip's "
-                             f"{panel_width}x{panel_height}: compose with the panel size it was prepared with")
+            raise Refused([refusal(f"panel {kind.lower()} was rendered at {size[0]}x{size[1]}, not the clip's "
+                                   f"{panel_width}x{panel_height}: compose with the panel size it was prepared with",
+                                   kind.lower())])
     lay = Layout(len(kinds), panel_width, panel_height, show_speed=speeds is not None)
     old = bpy.data.scenes.get(COMPOSE_SCENE)
     if old is not None:

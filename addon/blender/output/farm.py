@@ -11,6 +11,7 @@ labels and title) and calls :func:`.clip.compose`.
 import bpy
 
 from ... import options
+from ...problems import Refused, refusal
 from ..animation.bone_target import source_target
 from ..animation.twin_marks import render_alone
 from ..compare.twins import PANELS
@@ -46,7 +47,8 @@ def _source(scenes):
     twin = bpy.data.objects.get(sc.get("qflight_panel_twin", "")) or sc.camera
     source = source_target(twin) if twin is not None else None
     if source is None:
-        raise ValueError(f"the panel scene '{sc.name}' shows no comparison twin of an object or bone in this file")
+        raise Refused([refusal(f"the panel scene '{sc.name}' shows no comparison twin of an object or bone "
+                               "in this file", sc.name)])
     home = next((s for s in source.id.users_scene if not s.get("qflight_panel")), None)
     return source, home
 
@@ -55,7 +57,7 @@ def prepared_job_values(output):
     """Job parameter values for the open prepared file and the clip ``output``."""
     scenes = prepared_panels()
     if not scenes:
-        raise ValueError("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")
+        raise Refused([refusal("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")])
     first = next(iter(scenes.values()))
     return {"FrameStart": first.frame_start, "FrameEnd": first.frame_end, "Output": output}, \
         [k.title() for k in scenes]
@@ -70,7 +72,7 @@ def compose_prepared(output, frame_start=None, frame_end=None, show_speed=None):
     """
     scenes = prepared_panels()
     if not scenes:
-        raise ValueError("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")
+        raise Refused([refusal("this file has no panel scenes ('QF Panel …'): prepare it with render --prepare")])
     source, home = _source(scenes)
     sc = next(iter(scenes.values()))
     first = sc.frame_start if frame_start is None else int(frame_start)

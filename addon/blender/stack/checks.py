@@ -12,7 +12,7 @@ import bpy
 from ... import core
 from ...problems import Refused, refusal, warning
 
-__all__ = ["BORROWED_ORDER", "editable_problem", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
+__all__ = ["BORROWED_ORDER", "editable_problem", "linked_problem", "borrowed_order_problem", "animated_delta_problem", "keyed_mode",
            "curve_warnings", "solo_problem", "blended_action_problem", "strip_problem", "time_problem",
            "evaluation_problem", "refuse_unevaluated"]
 
@@ -27,12 +27,20 @@ def _linked(idb):
     return idb is not None and (idb.library is not None or idb.override_library is not None)
 
 
-def editable_problem(target):
-    """A refusal when ``target`` (or an action it uses) must not be written to, or None."""
+def linked_problem(target):
+    """A refusal when ``target``'s own data-block is linked from a library or an override (its
+    settings, key poses included, cannot be written), or None."""
     idb = target.id
     if _linked(idb):
         kind = "linked from a library" if idb.library else "a library override"
         return refusal(f"'{target.name}' is {kind} and cannot be edited: make it local first", target.name)
+    return None
+
+
+def editable_problem(target):
+    """A refusal when ``target`` (or an action it uses) must not be written to, or None."""
+    if (linked := linked_problem(target)) is not None:
+        return linked
     ad = target.animation_data
     if ad is None:
         return None

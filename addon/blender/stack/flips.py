@@ -20,7 +20,7 @@ a strip that is not Replace or Combine at full influence, and a strip action ano
 
 import numpy as np
 
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 from . import planner
 from .original import user_curves
 
@@ -48,7 +48,8 @@ def _layers(target):
         slot = getattr(strip, "action_slot", None)
         by_action.setdefault((strip.action.name_full, slot and slot.identifier), (curves, []))[1].append((track, strip))
     if not by_action:
-        raise ValueError(f"'{target.name}' has no quaternion keys ({target.path(_PATH)} W, X, Y, Z) to fix")
+        raise Refused([refusal(f"'{target.name}' has no quaternion keys ({target.path(_PATH)} W, X, Y, Z) to fix",
+                               target.name)])
     return list(by_action.values())
 
 
@@ -58,13 +59,15 @@ def _negated(target, curves, where):
     found = {fc.array_index: fc for fc in curves}
     missing = [c for i, c in enumerate("WXYZ") if i not in found]
     if missing:
-        raise ValueError(f"'{target.name}' keys {path}{where} without {', '.join(missing)}: "
-                         "Fix Quaternion Flips needs all four of W, X, Y, Z keyed")
+        raise Refused([refusal(f"'{target.name}' keys {path}{where} without {', '.join(missing)}: "
+                               "Fix Quaternion Flips needs all four of W, X, Y, Z keyed",
+                               *(f"{_PATH}[{i}]" for i in sorted(found)))])
     curves = [found[i] for i in range(4)]
     co = [_read(fc, "co") for fc in curves]
     if any(len(c) != len(co[0]) or not np.array_equal(c[0::2], co[0][0::2]) for c in co[1:]):
-        raise ValueError(f"the W, X, Y, Z keys of '{target.name}'{where} are on different frames: "
-                         "Fix Quaternion Flips needs every key on all four")
+        raise Refused([refusal(f"the W, X, Y, Z keys of '{target.name}'{where} are on different frames: "
+                               "Fix Quaternion Flips needs every key on all four",
+                               *(f"{_PATH}[{i}]" for i in range(4)))])
     values = np.stack([c[1::2].astype(np.float64) for c in co], axis=1)            # (n, 4)
     order = np.argsort(co[0][0::2], kind="stable")
     flips = np.einsum("ij,ij->i", values[order][1:], values[order][:-1]) < 0

@@ -9,6 +9,7 @@ glTF-Blender-IO shares its exporter properties in a mixin.
 import bpy
 
 from ...blender.operations import targets as operation_targets
+from ...blender.operations.result import store_problems
 from ...problems import Problem, warning
 from ..properties import QFLIGHT_PG_bone_name
 
@@ -34,7 +35,10 @@ def report_problems(op, problems):
 
 def report_result(op, result):
     """Report an operation's result: its refusal alone when refused (returns ``{'CANCELLED'}``),
-    else its warnings (returns None: the operator goes on to report what it did)."""
+    else its warnings (returns None: the operator goes on to report what it did). Either way they are
+    kept on the targets worked on, for the Flight tab's Problems box."""
+    store_problems(getattr(result, "targets", None) or getattr(op, "_qflight_targets", ()),
+                   [result.refusal] if result.refused else result.problems, op.bl_label)
     if result.refused:
         report_problems(op, [result.refusal])
         return {"CANCELLED"}
@@ -76,6 +80,7 @@ class TargetOperator:
         if isinstance(found, Problem):
             report_problems(self, [found])
             return None
+        self._qflight_targets = found             # what report_result keeps the problems on
         return found
 
 
