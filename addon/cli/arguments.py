@@ -167,6 +167,9 @@ def parser():
     common(b)
     b.add_argument("--bone", action="append", metavar="NAME",
                    help="a bone of --object ARMATURE to bake (repeat for several bones, baked in one step)")
+    b.add_argument("--all-bones", action="store_true",
+                   help="bake every animated bone of --object ARMATURE in one step (their key poses captured "
+                        "first where they have none), with one progress line for the rig")
     _setting(b, BakeOptions, "method")                # each default: the object's own setting
     _setting(b, BakeOptions, "timing")
     _setting(b, BakeOptions, "tolerance_deg", metavar="DEG")
@@ -243,6 +246,8 @@ def check_command_line(args):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
     if args.command not in ("bake", "fix-flips") and len(getattr(args, "bone", None) or ()) > 1:
         raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
+    if getattr(args, "all_bones", False) and args.bone:
+        raise CliError("--all-bones bakes every animated bone: give it or --bone NAME, not both")
     if args.command == "render":
         farm = "--panel" if args.panel else "--compose" if args.compose else "--prepare" if args.prepare else None
         one_shot_only = [flag for flag, on in (("--keep-panels", args.keep_panels), ("--panels", args.panels)) if on]

@@ -11,7 +11,7 @@ from ..names import names_line
 from ..problems import Problem
 from .errors import MESSAGE, CliError
 
-__all__ = ["targets_of", "capturable", "label", "compared_target"]
+__all__ = ["targets_of", "every_animated_bone", "capturable", "label", "compared_target"]
 
 
 def _animated_line(head, animated):
@@ -34,6 +34,20 @@ def targets_of(obj, names, command="bake"):
     if isinstance(found, Problem):
         raise CliError(found.sentence)
     return found
+
+
+def every_animated_bone(obj, command="bake"):
+    """``--all-bones``: a target for every bone of the armature ``obj`` its animation keys (rotation or
+    location), in the armature's order. Raises ``CliError`` for an object that is not an armature or an
+    armature with no animated bones."""
+    if obj.type != "ARMATURE":
+        raise CliError(f"--all-bones: '{obj.name}' is a {obj.type.lower()}, not an armature; give "
+                       f"--object ARMATURE, or leave out --all-bones to {command} the object itself")
+    animated = animated_bones(obj)
+    if not animated:
+        raise CliError(f"--all-bones: '{obj.name}' keys no rotation or location of any bone; key the bones, "
+                       f"then {command} them")
+    return targets_of(obj, animated, command)
 
 
 def capturable(obj, targets):

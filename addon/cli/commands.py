@@ -19,7 +19,7 @@ from ..blender.compare.twins import twins_of
 from ..blender.operations import bake as bake_op, capture as capture_op, compare as compare_op, \
     flips as flips_op, metrics as metrics_op, render as render_op
 from ..samples.flights import SAMPLES
-from .bones import capturable, compared_target, label, targets_of
+from .bones import capturable, compared_target, every_animated_bone, label, targets_of
 from .errors import LINE, CliError, error_line
 from .render import cmd_render
 from .session import checked, object_of, open_blend, operation, output, save_blend, say
@@ -49,11 +49,13 @@ def cmd_bake(args, folders):
                                 subframes=args.subframes, smooth_deg=args.smooth).items() if v is not None}
     open_blend(args)
     obj = object_of(args)
-    targets = targets_of(obj, args.bone)             # the armature's bones, in one step
+    targets = every_animated_bone(obj) if args.all_bones else targets_of(obj, args.bone)   # in one step
     fresh = [t for t in targets if not t.settings.keys]
     if args.bone:
         capturable(obj, fresh)
     if fresh:
+        if len(fresh) > 1:
+            say(f"capturing the key poses of {len(fresh)} bones of '{obj.name}'")
         operation(capture_op.op, fresh)
     baked = operation(bake_op.op, targets, overrides=kw)
     for target, request, result in zip(baked.targets, baked.requests, baked.results):

@@ -140,6 +140,9 @@ def fit_keys(curve, tolerance_deg, must_keep=()):
         guess = 8
         while keep[-1] < hi:
             a = keep[-1]
+            if hi == a + 1:                   # a neighbour: nothing to fit (every frame a key pose)
+                keep.append(hi)
+                continue
             b = _reach(curve, a, hi, tol, guess)
             guess = 2 * (b - a)
             keep.append(b)

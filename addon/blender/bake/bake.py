@@ -97,10 +97,16 @@ def _coarse_frames(frames, fix="keys nearer frame 0 or a larger tolerance keep i
     return f": at frame {far:g} Blender keeps times to 1/{round(1 / step)} of a frame; {fix}" if step >= 2.0 ** -12 else ""
 
 
-def above_tolerance(error_deg, tolerance_deg, frames):
-    """The warning for sparse keys Blender plays farther off than the tolerance (a sentence)."""
-    return f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance" \
-        + _coarse_frames(frames)
+def above_tolerance(error_deg, tolerance_deg, frames, subframes=None):
+    """The warning for sparse keys Blender plays farther off than the tolerance (a sentence).
+    ``subframes``: given where every sample is keyed already (a key pose at every one), so only more
+    samples a frame bring the keys closer (unless far from frame 0, where float32 frames are the reason)."""
+    said = f"Blender plays the keys up to {error_deg:.4f}° off, above the {tolerance_deg:g}° tolerance"
+    coarse = _coarse_frames(frames)
+    if coarse or subframes is None:
+        return said + coarse
+    return (said + f": there is a key at every sample already, and it turns too sharply between them; more "
+            f"Subframes (now {subframes}) keep it closer")
 
 
 class BakeStart:
@@ -181,7 +187,8 @@ def bake(target, options, progress=None, measure=True, prepared=None):
     if result.max_error_deg is None:
         result.unmeasured = (target, rotation)
     elif 0 < options.tolerance_deg < result.max_error_deg:
-        result.warn(above_tolerance(result.max_error_deg, options.tolerance_deg, frames))
+        result.warn(above_tolerance(result.max_error_deg, options.tolerance_deg, frames,
+                                    options.subframes if rotation.every_sample else None))
     else:
         result.warn(dense_off(result.max_error_deg, options, frames))
     location = target.path("location")

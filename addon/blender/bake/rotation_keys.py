@@ -53,10 +53,11 @@ class RotationKeys:
     """What is written: ``keys`` (:class:`addon.core.hermite.BezierKeys`), ``aligned`` (k,)
     bool, the check times ``tc`` (m,) with exact values ``qc`` (m, 4), and timings."""
 
-    def __init__(self, keys, aligned, tc, qc, seconds, fitted=False):
+    def __init__(self, keys, aligned, tc, qc, seconds, fitted=False, every_sample=False):
         self.keys, self.aligned, self.tc, self.qc, self.seconds = keys, aligned, tc, qc, seconds
         self.count = len(keys.x)
         self.fitted = fitted               # chosen by the sparse fit (a tighter fit may choose others)
+        self.every_sample = every_sample   # every candidate keyed: only more Subframes bring it closer
 
 
 def _separate(t, anchors):
@@ -132,6 +133,9 @@ def plan_keys(flight, t, request, less_deg=0.0):
         q, left, right, corners, tc, qc = (curve.q, curve.left, curve.right, curve.corners,
                                            curve.tc, curve.qc)
         keyed = np.searchsorted(t, flight.key_times) if flight.timing == "KEYED" else np.flatnonzero(corners)
+        if len(np.unique(keyed)) >= n:       # a key pose at every candidate (a recording): none can go
+            keys = bezier_keys(t, q, left, right, 1.0, 1.0)
+            return RotationKeys(keys, ~corners, tc, qc, time.perf_counter() - t0, every_sample=True)
         tol = max(request.tolerance_deg - _float32_slack_deg(curve), _FIRST * request.tolerance_deg) - less_deg
         keep, lam_l, lam_r = fit_keys(curve, max(tol, _FLOOR * request.tolerance_deg), keyed)
     else:
@@ -139,7 +143,8 @@ def plan_keys(flight, t, request, less_deg=0.0):
         tc = qc = None
         keep, lam_l, lam_r = slice(None), 1.0, 1.0
     keys = bezier_keys(t[keep], q[keep], left[keep], right[keep], lam_l, lam_r)
-    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0, fitted=tc is not None)
+    return RotationKeys(keys, ~corners[keep], tc, qc, time.perf_counter() - t0, fitted=tc is not None,
+                        every_sample=tc is None)
 
 
 def _float32_slack_deg(curve):
@@ -230,8 +235,8 @@ def bake_rotation(target, flight, t, request, measure=True):
     write_keys(target, plan)
     if plan.tc is None:
         plan.tc, plan.qc = check_values(flight, t, request.subframes)
-    if not measure and request.tolerance_deg <= 0:
-        return plan, None
+    if not measure and (request.tolerance_deg <= 0 or plan.every_sample):
+        return plan, None                          # measured with the other bones (every sample keyed)
     error = measure_error_deg(target, plan)
     if not plan.fitted or error <= request.tolerance_deg:     # every sample keyed: nothing to fit tighter
         return plan, error

@@ -42,6 +42,10 @@ def requests(targets, options=None, overrides=None):
     return list(options)
 
 
+def _kind(targets):
+    return "bones" if all(t.kind == "BONE" for t in targets) else "targets"
+
+
 def _store(target, result):
     """The figures the Flight tab shows for ``target``'s bake."""
     s = target.settings
@@ -64,17 +68,28 @@ def op(targets, options=None, progress=None, overrides=None):
         jobs = list(zip(targets, requests(targets, options, overrides)))
     except REFUSED as exc:
         return refused(BakeOutcome, exc)
-    shown = Progress(steps(targets)) if bpy.app.background else None     # Blender's bar is a no-op headless
+    many = len(targets) > 1
+    # Headless (Blender's bar is a no-op there) one progress line: a step per bone of a rig, else the
+    # bake's own steps.
+    shown = Progress(len(targets) if many else steps(targets)) if bpy.app.background else None
 
     def step(message):
         if progress is not None:
             progress(message)
-        if shown is not None:
+        if shown is not None and not many:
             shown.step(message)
+
+    def started(i, target):
+        if shown is not None and many:
+            shown.step(f"baking {len(targets)} {_kind(targets)}: {target.name}")
     try:
-        results = batch.bake_all(jobs, step)
+        results = batch.bake_all(jobs, step, started)
     except REFUSED as exc:
+        if shown is not None:
+            shown.clear()
         return refused(BakeOutcome, exc)
+    if shown is not None and many:
+        shown.finish(f"baked {len(targets)} {_kind(targets)}")
     problems = []
     for target, result in zip(targets, results):
         _store(target, result)

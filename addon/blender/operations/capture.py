@@ -21,7 +21,7 @@ def op(targets, options=None):
     When one is refused, every target keeps the key poses it had."""
     warnings = []
     try:
-        counts = capture.capture_all(targets, warnings)
+        counts = capture.capture_all(targets, warnings, named=len(targets) > 1)
     except REFUSED as exc:
         return refused(CaptureResult, exc)
     return CaptureResult(problems=as_warnings(warnings), targets=list(targets), counts=list(counts))

@@ -8,7 +8,7 @@ mode (a baked target is read as its user's original animation).
 import numpy as np
 
 from ... import core, options
-from ...problems import Refused, raise_refusals, refusal
+from ...problems import Problem, Refused, raise_refusals, refusal, warning
 from ..animation import depsgraph
 from ..animation.actions import ROTATION_PATHS
 from ..animation.curves import evaluate_channel, rotations_to_quaternions
@@ -35,6 +35,21 @@ def _per_frame(mode, values, frames):
     return int(np.clip(np.ceil(rate / 20.0), 1, max(1, _SWEEP_SPAN // max(frames[-1] - frames[0], 1))))
 
 
+def _sweep_times(mode, values, frames):
+    """The times capture follows the animation at: every frame, and inside each key segment whose
+    channels move faster than 20° a frame :func:`_per_frame` samples a frame (a recording keyed on
+    every frame is read at its keys, not at 10 or more samples a frame over all of it)."""
+    per = _per_frame(mode, values, frames)
+    grid = core.sample_grid(frames, 1)
+    if per == 1:
+        return grid
+    channels = np.asarray(values, dtype=np.float64)[:, :1 if mode == "AXIS_ANGLE" else 3]
+    fast = np.degrees(np.abs(np.diff(channels, axis=0)).max(axis=1) / np.diff(frames)) > 20.0
+    dense = core.sample_grid(frames, per)
+    segment = np.clip(np.searchsorted(frames, dense, side="right") - 1, 0, len(frames) - 2)
+    return np.union1d(grid, dense[fast[segment]])
+
+
 def matrix_poses(m, signs):
     """Locations (n, 3) and unit quaternions (n, 4) of local matrices ``m`` (n, 4, 4), scale
     dropped (a negative scale's mirror too: ``M = T R S`` with S signed by ``signs``, (3,) or
@@ -47,10 +62,18 @@ def _key_frames(target, curves, path):
     """Frames holding a rotation (of the user's mode) or location key; without any, the NLA's keys."""
     # a keyed rotation mode: every rotation channel's keys are poses, and the mode's own keys
     keyed = (*ROTATION_PATHS, "rotation_mode") if checks.keyed_mode(target, curves) else (path,)
-    frames = sorted({float(kp.co[0]) for fc in target.own(curves, *keyed, "location") for kp in fc.keyframe_points})
+    columns = [_key_columns(fc) for fc in target.own(curves, *keyed, "location")]
+    frames = np.unique(np.concatenate(columns)).tolist() if columns else []
     if not frames:                   # everything pushed down into the NLA: its keys, in scene time
         frames = sources.nla_key_times(target, (path, "location"))
     return frames
+
+
+def _key_columns(fc):
+    """The frames of ``fc``'s keys (float32 as stored, read in one call)."""
+    co = np.empty(2 * len(fc.keyframe_points), np.float32)
+    fc.keyframe_points.foreach_get("co", co)
+    return co[0::2].astype(np.float64)
 
 
 def _readable(target, frames, times, basis, signs):
@@ -108,7 +131,7 @@ def _key_times(target):
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)
     span = frames[-1] - frames[0]
-    times = core.sample_grid(frames, _per_frame(mode, values, frames)) if span <= _SWEEP_SPAN else frames
+    times = _sweep_times(mode, values, frames) if span <= _SWEEP_SPAN else frames
     return frames, times, (mode, values, checks.keyed_mode(target, curves))
 
 
@@ -123,13 +146,8 @@ def _store(target, frames, times, locs, quats, keyed, warnings):
     flips = flipped_segments(values) if mode == "QUATERNION" else np.zeros(len(frames), bool)
     kept = encoded_turns(mode, values) & (not keyed_mode)
     vectors[~kept] = 0.0
-    keys = target.settings.keys
-    keys.clear()
-    for f, loc, q, turn, vec, flip in zip(frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns,
-                                          vectors, flips):
-        pose = keys.add()
-        pose.frame, pose.location, pose.rotation, pose.turn_deg = f, tuple(loc), tuple(q), turn
-        pose.turn_vector, pose.flipped = tuple(vec), bool(flip)
+    _set_poses(target.settings.keys, (frames, locs[at_keys], core.make_continuous(quats[at_keys]), turns,
+                                      vectors, flips))
     target.settings.active_key = 0
     if warnings is not None:
         warnings += turn_warnings(frames, turns, quats[at_keys], vectors, flips)
@@ -141,19 +159,35 @@ def _store(target, frames, times, locs, quats, keyed, warnings):
     return len(frames)
 
 
+# The stored fields of a key pose and their widths, as foreach_get/foreach_set read and write them.
+_FIELDS = (("frame", 1), ("location", 3), ("rotation", 4), ("turn_deg", 1), ("turn_vector", 3), ("flipped", 1))
+
+
+def _set_poses(keys, columns):
+    """Replace the key poses ``keys`` by ``columns`` (one array per :data:`_FIELDS` field, K rows),
+    each field written in one call (a recording has a pose at every frame)."""
+    keys.clear()
+    k = len(columns[0])
+    for _ in range(k):
+        keys.add()
+    for (name, _), values in zip(_FIELDS, columns):
+        dtype = bool if name == "flipped" else np.float32
+        keys.foreach_set(name, np.ascontiguousarray(values, dtype=dtype).ravel())
+
+
 def _stored(target):
-    return [(k.frame, tuple(k.location), tuple(k.rotation), k.turn_deg, tuple(k.turn_vector), k.flipped)
-            for k in target.settings.keys], target.settings.active_key
+    keys = target.settings.keys
+    columns = []
+    for name, width in _FIELDS:
+        values = np.empty(len(keys) * width, bool if name == "flipped" else np.float32)
+        keys.foreach_get(name, values)
+        columns.append(values.reshape(-1, width) if width > 1 else values)
+    return columns, target.settings.active_key
 
 
 def _put_back(target, stored):
-    poses, active = stored
-    keys = target.settings.keys
-    keys.clear()
-    for f, loc, q, turn, vec, flip in poses:
-        pose = keys.add()
-        pose.frame, pose.location, pose.rotation, pose.turn_deg = f, loc, q, turn
-        pose.turn_vector, pose.flipped = vec, flip
+    columns, active = stored
+    _set_poses(target.settings.keys, columns)
     target.settings.active_key = active
 
 
@@ -164,25 +198,44 @@ def _one_sweep(targets):
             and not any(t.settings.is_baked or sources.animated(t, ("scale",)) for t in targets))
 
 
-def capture_all(targets, warnings=None):
+def _named(warnings, target, found):
+    """``found`` (a target's warnings) added to ``warnings``, each sentence after the target's name
+    (several bones' warnings say which bone, as the bake's do: a warning is said once)."""
+    for w in found:
+        p = w if isinstance(w, Problem) else warning(str(w))
+        warnings.append(Problem(p.severity, f"'{target.name}': {p.sentence}", p.names))
+
+
+def capture_all(targets, warnings=None, named=False):
     """:func:`capture` each of ``targets`` (several selected bones in one step, read in one pass over
     the frames where they can be); when one is refused, every target's key poses are put back as
-    they were and the refusal is raised. Returns the counts."""
+    they were and the refusal is raised. Returns the counts. ``named``: each warning appended to
+    ``warnings`` names its target (``'NAME': sentence``)."""
+    # A linked target's key poses cannot be written (foreach_set leaves them as they are, silently):
+    # refused before its list is touched.
+    raise_refusals([checks.linked_problem(t) for t in targets])
     stored = [_stored(t) for t in targets]
     counts = []
+    own = (lambda: []) if named and warnings is not None else (lambda: warnings)
     try:
         if _one_sweep(targets):
             keyed = [_key_times(t) for t in targets]              # every refusal before anything is read
             times = np.unique(np.concatenate([k[1] for k in keyed]))
             bases = depsgraph.evaluated_many(targets, times, "matrix_basis", (4, 4))
-            for t, (frames, own, info), basis in zip(targets, keyed, bases):
-                own, basis, signs = _readable(t, frames, own, basis[np.searchsorted(times, own)],
-                                              sources.signed_columns(t))
+            for t, (frames, times_t, info), basis in zip(targets, keyed, bases):
+                times_t, basis, signs = _readable(t, frames, times_t, basis[np.searchsorted(times, times_t)],
+                                                  sources.signed_columns(t))
                 locs, quats = matrix_poses(basis, signs)
-                counts.append(_store(t, frames, own, locs, quats, info, warnings))
+                found = own()
+                counts.append(_store(t, frames, times_t, locs, quats, info, found))
+                if found is not warnings:
+                    _named(warnings, t, found)
         else:
             for t in targets:
-                counts.append(capture(t, warnings))
+                found = own()
+                counts.append(capture(t, found))
+                if found is not warnings:
+                    _named(warnings, t, found)
     except ValueError:
         for t, kept in zip(targets, stored):
             _put_back(t, kept)

@@ -54,7 +54,9 @@ def turn_warnings(frames, turns, quats=None, vectors=None, flips=None):
     flips = np.zeros(len(turns), bool) if flips is None else np.asarray(flips, bool)
     half = apart >= _HALF_TURN_DEG
     out = []
-    for i in range(1, len(turns)):
+    # only the segments one of the sentences below can be about (a recording has thousands)
+    said = flips | half | (turns > 180.0) | (np.nan_to_num(flight, nan=0.0) > 180.0)
+    for i in np.flatnonzero(said[1:]) + 1:
         span = f"frames {frames[i - 1]:g} and {frames[i]:g}"
         long_kept = not np.isnan(flight[i]) and flight[i] > 180.0
         if flips[i]:

@@ -58,9 +58,12 @@ def measure_turns(quats, at_keys):
     turn_deg = np.concatenate([[0.0], np.diff(sums[at_keys])])
     world = np.diff(vec_sums[at_keys], axis=0)
     # a segment with a jump (a keyed rotation mode, Constant keys) says no way round
-    for i, (a, b) in enumerate(zip(at_keys[:-1], at_keys[1:])):
-        if b > a and angles[a:b].max() > _JUMP_DEG:
-            world[i] = 0.0
+    a, b = np.asarray(at_keys[:-1]), np.asarray(at_keys[1:])
+    if len(a) and (b > a).any():
+        # each segment's largest step, angles[a:b], in one call (the odd results, b → next a, unused)
+        padded = np.append(angles, 0.0)
+        largest = np.maximum.reduceat(padded, np.column_stack([a, b]).ravel())[::2]
+        world[(b > a) & (largest > _JUMP_DEG)] = 0.0
     body = core.rotate(quats[at_keys[:-1]] * conj, world) if len(world) else np.zeros((0, 3))
     return turn_deg, np.concatenate([np.zeros((1, 3)), body])
 

@@ -25,7 +25,7 @@ def smoothing_problems(name, options, frames, write_location):
     if options.timing == "CONSTANT_SPEED":
         out.append(warning("Constant Speed timing (and its ease) does not apply with Smooth: the smoothed "
                            "flight keeps the recording's own timing", "timing"))
-    if options.tolerance_deg != TOLERANCE.default:
+    if np.float32(options.tolerance_deg) != np.float32(TOLERANCE.default):     # a setting is stored as float32
         out.append(warning(f"Tolerance {options.tolerance_deg:g}° does not apply with Smooth: the smoothed keys "
                            f"keep within Smooth ({options.smooth_deg:g}°) of the recording", "tolerance_deg"))
     spacing = float(np.diff(frames).mean())

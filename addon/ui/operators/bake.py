@@ -90,6 +90,8 @@ class QFLIGHT_OT_restore_keys(SelectedBonesOperator, bpy.types.Operator):
             return False
         if (obj.type == "ARMATURE" and obj.mode == "POSE") or obj.parent_type == "BONE":
             return True                       # execute names the bone when it has no bake
+        if obj.type == "ARMATURE" and obj.pose is not None and any(pb.qflight.is_baked for pb in obj.pose.bones):
+            return True                       # a script's bones=[...] in Object Mode, as Capture and Bake take
         if not obj.qflight.is_baked:
             cls.poll_message_set("The active object has no bake to restore")
             return False
