@@ -10,12 +10,12 @@ import numpy as np
 
 from .. import core
 
-__all__ = ["Flight", "FLIGHTS", "RIGS", "SAMPLES", "gimbal_dive", "barrel_roll", "flythrough", "orbit",
+__all__ = ["SampleFlight", "FLIGHTS", "RIGS", "SAMPLES", "gimbal_dive", "barrel_roll", "flythrough", "orbit",
            "RECORDINGS", "recording", "recorded_camera", "shoulder_swing", "arm_wave", "camera_crane"]
 
 
-class Flight:
-    """Key poses of a camera flight.
+class SampleFlight:
+    """Key poses of a sample flight (a camera, object or bone keyed at a few poses).
 
     Attributes
     ----------
@@ -52,7 +52,7 @@ def gimbal_dive():
     euler_deg = [(90, 0, 0), (70, 40, 90), (50, 90, 180), (40, 130, 270), (35, 160, 330)]
     locations = [(0, -30, 12), (8, -18, 10), (14, -4, 7), (12, 10, 4), (4, 20, 3)]
     q = core.from_euler(np.radians(euler_deg), "XYZ")
-    return Flight("gimbal_dive", frames, locations, q, "XYZ", gimbal_dive.__doc__.splitlines()[0])
+    return SampleFlight("gimbal_dive", frames, locations, q, "XYZ", gimbal_dive.__doc__.splitlines()[0])
 
 
 def barrel_roll():
@@ -69,7 +69,7 @@ def barrel_roll():
     locations = [(0, -40, 6), (0, -15, 7), (0, 10, 6), (0, 35, 5)]
     level = core.from_euler([np.pi / 2, 0, 0], "XYZ")
     q = core.multiply(level, core.from_axis_angle([0, 0, -1], roll))      # roll about the view axis
-    return Flight("barrel_roll", frames, locations, q, "XYZ", "A barrel roll: more than 180° between "
+    return SampleFlight("barrel_roll", frames, locations, q, "XYZ", "A barrel roll: more than 180° between "
                   "consecutive key poses, keyed in quaternion mode.", key_mode="QUATERNION")
 
 
@@ -81,7 +81,7 @@ def flythrough(n_poses=24):
     ahead = np.roll(locations, -1, axis=0) - locations
     ahead[:, 2] -= 1.5                                  # look slightly down
     q = core.look_at(ahead)
-    return Flight("flythrough", frames, locations, q, "XYZ", flythrough.__doc__.splitlines()[0])
+    return SampleFlight("flythrough", frames, locations, q, "XYZ", flythrough.__doc__.splitlines()[0])
 
 
 def orbit():
@@ -90,7 +90,7 @@ def orbit():
     frames = 1 + 10 * np.arange(len(angles))
     locations = np.stack([18 * np.cos(angles), 18 * np.sin(angles), 6 + np.sin(angles)], axis=1)
     q = core.look_at(np.array([0.0, 0.0, 3.0]) - locations)
-    return Flight("orbit", frames, locations, q, "XYZ", orbit.__doc__.splitlines()[0])
+    return SampleFlight("orbit", frames, locations, q, "XYZ", orbit.__doc__.splitlines()[0])
 
 
 def _recorded_truth(kind, f):
@@ -136,7 +136,7 @@ def recording(kind="shot", n_frames=240, seed=0, jitter_deg=0.15, jitter_locatio
     angle = np.linalg.norm(noise, axis=1)
     axis = noise / np.where(angle > 0, angle, 1.0)[:, None]
     recorded = core.multiply(truth, core.from_axis_angle(axis, angle))
-    flight = Flight(f"recorded_{kind}", f, loc + rng.normal(scale=jitter_location, size=loc.shape), recorded,
+    flight = SampleFlight(f"recorded_{kind}", f, loc + rng.normal(scale=jitter_location, size=loc.shape), recorded,
                     "XYZ", f"A recorded camera ({kind.replace('_', ' ')}): a pose on every frame, with jitter")
     flight.truth_quaternions, flight.truth_locations = truth, loc
     return flight
@@ -173,7 +173,7 @@ def shoulder_swing():
                                  core.from_axis_angle(across / np.linalg.norm(across), np.radians([-150.0]))),
                   *core.from_axis_angle(across / np.linalg.norm(across), np.radians([60.0])),
                   [1.0, 0.0, 0.0, 0.0]])
-    f = Flight("shoulder_swing", frames, np.zeros((5, 3)), q, "XYZ", shoulder_swing.__doc__.splitlines()[0],
+    f = SampleFlight("shoulder_swing", frames, np.zeros((5, 3)), q, "XYZ", shoulder_swing.__doc__.splitlines()[0],
                key_mode="QUATERNION")
     f.bone = "UpperArm"
     return f
@@ -193,7 +193,7 @@ def arm_wave():
                          core.from_axis_angle([0.0, 0.0, 1.0], np.radians([0.0, 20.0, 35.0, -15.0, 0.0])))
     fold = core.multiply(core.from_axis_angle([0.0, 0.0, 1.0], np.radians([0.0, 150.0, 20.0, 140.0, 0.0])),
                          core.from_axis_angle([1.0, 0.0, 0.0], np.radians([0.0, 40.0, -30.0, 60.0, 0.0])))
-    f = Flight("arm_wave", frames, np.zeros((5, 3)), lift, "XYZ", arm_wave.__doc__.splitlines()[0],
+    f = SampleFlight("arm_wave", frames, np.zeros((5, 3)), lift, "XYZ", arm_wave.__doc__.splitlines()[0],
                key_mode="QUATERNION")
     f.bone = "UpperArm"
     f.bones = {"UpperArm": f.quaternions, "Forearm": core.make_continuous(core.normalize(fold))}
@@ -211,7 +211,7 @@ def camera_crane():
     swing = np.radians([0.0, 70.0, 150.0, 220.0, 260.0])
     boom = np.radians([0.0, 25.0, -10.0, 35.0, 5.0])
     q = core.multiply(core.from_axis_angle([0.0, 0.0, 1.0], swing), core.from_axis_angle([1.0, 0.0, 0.0], boom))
-    f = Flight("camera_crane", frames, np.zeros((5, 3)), q, "XYZ", camera_crane.__doc__.splitlines()[0],
+    f = SampleFlight("camera_crane", frames, np.zeros((5, 3)), q, "XYZ", camera_crane.__doc__.splitlines()[0],
                key_mode="QUATERNION")
     f.bone = "Arm"
     return f

@@ -90,9 +90,9 @@ def test_gimbal_dive_euler_whips_round(registered):
 
 def test_near_the_lock_but_off_it_euler_stays_smooth_and_says_so(registered):
     # Roll up to 80°: Blender's compatible Euler curves have nothing to flip.
-    from addon.samples.flights import Flight
+    from addon.samples.flights import SampleFlight
     q = core.from_euler(np.radians([(90, 0, 0), (70, 40, 90), (50, 80, 180), (40, 60, 270)]), "XYZ")
-    flight = Flight("near", [1, 25, 49, 73], np.zeros((4, 3)), q, "XYZ", "")
+    flight = SampleFlight("near", [1, 25, 49, 73], np.zeros((4, 3)), q, "XYZ", "")
     doc, _ = compared(keyed_camera(flight=flight))
     e, s = doc["twins"]["EULER"], doc["twins"]["SQUAD"]
     assert e["gimbal_frame_count"] == 0

@@ -8,7 +8,7 @@ import pytest
 
 from addon import core
 from addon.core import flight as flight_module, sampling
-from addon.samples.flights import Flight as SampleFlight, gimbal_dive
+from addon.samples.flights import SampleFlight, gimbal_dive
 from flight_scene import evaluated_rotations, keyed_camera, run
 
 
