@@ -13,7 +13,7 @@ ready         = $(VENVS)/$(1)/.ready
 BPY_READY    := $(foreach v,$(BPY_VERSIONS),$(call ready,bpy-$(v)))
 export PYTEST_OPTS ?= -q
 
-.PHONY: demo test test-core test-blender test-blender-binary setup build bench sysdeps clean-venvs
+.PHONY: demo test test-core test-blender test-blender-binary setup build bench sysdeps clean-venvs gltf-runtime
 
 demo: $(call ready,bpy-$(DEMO_BPY))
 	$(call py,bpy-$(DEMO_BPY)) -m addon.cli demo --sample gimbal_dive --out out/gimbal_dive
@@ -39,8 +39,13 @@ test-core: $(call ready,core)
 
 # One process per Blender version; every version runs even when an earlier one
 # fails, and the target fails if any did.
-test-blender: $(BPY_READY)
+test-blender: $(BPY_READY) gltf-runtime
 	@bash tools/run_blender_tests.sh $(BPY_VERSIONS)
+
+# three.js and the Khronos glTF Validator, pinned, for tests/blender/test_gltf_runtime.py (needs node/npm;
+# without node the script says so and those tests skip).
+gltf-runtime:
+	@bash tools/gltf_runtime/setup.sh
 
 # With BLENDER=/path/to/blender the same tests also run inside the real binary.
 test-blender-binary:

@@ -5,3 +5,7 @@
 # re-exports nothing.
 if __package__:
     from .addon import register, unregister  # noqa: F401
+
+    def __getattr__(name):       # the glTF exporter's user extension (addon/__init__.py)
+        from . import addon
+        return getattr(addon, name)

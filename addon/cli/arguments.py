@@ -14,6 +14,7 @@ from .. import names, options
 from ..operation_options import BakeOptions, CompareOptions, settings
 from ..samples.flights import FLIGHTS, SAMPLES
 from .errors import LINE, MESSAGE, CliError
+from .gltf import add_parsers as add_gltf_parsers
 
 __all__ = ["parser", "check_command_line", "join_signed"]
 
@@ -228,6 +229,7 @@ def parser():
     d.add_argument("--out", type=_path("--out"), metavar="DIR", help="output folder (default out/SAMPLE)")
     d.add_argument("--panel-size", type=_typed(o.parse_size, "--panel-size"), default=(480, 270),
                    metavar="WxH", help=f"default 480x270; {o.PANEL_SIZE.accepted}")
+    add_gltf_parsers(sub, _path)                     # export-gltf, check-gltf (cli/gltf.py)
     for sp in sub.choices.values():                  # every command: Blender's own log held back or shown
         sp.add_argument("--verbose", action="store_true",
                         help="show Blender's own log (a line per rendered frame, saved file, ...)")
@@ -244,7 +246,8 @@ def check_command_line(args):
                                             limit=MESSAGE, kind="sample"))
         if args.action == "list" and (args.name or args.output):
             raise CliError("samples list takes no NAME and no --output (use samples build NAME --output F.blend)")
-    if args.command not in ("bake", "fix-flips") and len(getattr(args, "bone", None) or ()) > 1:
+    several_bones = ("bake", "fix-flips", "export-gltf", "check-gltf")      # the commands that take --bone again
+    if args.command not in several_bones and len(getattr(args, "bone", None) or ()) > 1:
         raise CliError(f"--bone is given {len(args.bone)} times: {args.command} works on one bone; give --bone once")
     if getattr(args, "all_bones", False) and args.bone:
         raise CliError("--all-bones bakes every animated bone: give it or --bone NAME, not both")

@@ -21,6 +21,7 @@ from ..blender.operations import bake as bake_op, capture as capture_op, compare
 from ..samples.flights import SAMPLES
 from .bones import capturable, compared_target, every_animated_bone, label, targets_of
 from .errors import LINE, CliError, error_line
+from .gltf import COMMANDS as GLTF_COMMANDS
 from .render import cmd_render
 from .session import checked, object_of, open_blend, operation, output, save_blend, say
 
@@ -216,7 +217,7 @@ def cmd_demo(args, folders):
 
 
 _COMMANDS = {"samples": cmd_samples, "bake": cmd_bake, "compare": cmd_compare, "render": cmd_render,
-             "report": cmd_report, "demo": cmd_demo, "fix-flips": cmd_fix_flips}
+             "report": cmd_report, "demo": cmd_demo, "fix-flips": cmd_fix_flips, **GLTF_COMMANDS}
 
 
 def run(args):

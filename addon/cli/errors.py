@@ -5,7 +5,7 @@ from .. import names
 __all__ = ["CliError", "error_line", "LINE", "MESSAGE", "COMMANDS"]
 
 LINE = 200                 # the most characters an error line has
-COMMANDS = ("samples", "bake", "compare", "render", "report", "fix-flips", "demo")
+COMMANDS = ("samples", "bake", "compare", "render", "report", "fix-flips", "demo", "export-gltf", "check-gltf")
 # The most characters of a message: what the longest "qflight COMMAND: error: " leaves of LINE,
 # so a message built to fit (a list cut with "and N more") is never cut again by error_line.
 MESSAGE = LINE - max(len(f"qflight {c}: error: ") for c in COMMANDS)

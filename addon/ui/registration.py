@@ -13,7 +13,7 @@ from .operators.measure import QFLIGHT_OT_measure
 from .operators.flips import QFLIGHT_OT_fix_flips, graph_channel_menu
 from .operators.select import QFLIGHT_OT_select_named
 from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object, QFLIGHT_PG_problem
-from . import panel_state
+from . import gltf_export, panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
 __all__ = ["classes", "register", "unregister"]
@@ -53,9 +53,11 @@ def register():
     bpy.types.PoseBone.qflight = bpy.props.PointerProperty(type=QFLIGHT_PG_object)
     bpy.types.VIEW3D_MT_add.append(menu_func)
     bpy.types.GRAPH_MT_channel.append(graph_channel_menu)
+    gltf_export.register()
 
 
 def unregister():
+    gltf_export.unregister()
     bpy.types.GRAPH_MT_channel.remove(graph_channel_menu)
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity
     del bpy.types.PoseBone.qflight

@@ -103,7 +103,7 @@ RANGES = [
     (["bake", "--method", "LERP"], "bake", "--method 'LERP' is not a method; accepted: SLERP, SQUAD"),
     (["bake", "--tolerance"], "bake", "argument --tolerance: expected one argument"),
     (["bake", "--foo"], None, "unrecognized arguments: --foo"),
-    (["fly"], None, "'fly' is not a command; accepted: samples, bake, compare, render, report, fix-flips, demo"),
+    (["fly"], None, "'fly' is not a command; accepted: samples, bake, compare, render, report, fix-flips, demo, export-gltf, check-gltf"),
     ([], None, "the following arguments are required: command"),
 ]
 

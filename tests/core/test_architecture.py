@@ -26,6 +26,7 @@ LAYERS = {
     "addon.blender.bake": 6,
     "addon.blender.compare": 7,
     "addon.blender.output": 8,
+    "addon.blender.gltf": 8,         # glTF export of the flights: the exporter's hooks, the file checked
     "addon.blender.operations": 9,   # what the operators and the CLI share: above compare/output
     "addon.samples": 10, "addon.samples.scenes": 10,
     "addon.ui": 11,
