@@ -76,3 +76,19 @@ def test_output_refusals_name_the_setting_and_the_panels():
     assert p.sentence.startswith("frame rate 0/1 is not a frame rate") and p.names == ("fps", "fps_base")
     p = refused(ClipRequest("/tmp/x.mp4", 1, 10, panels=["SLERP", "BEZIER"]).validate, twins)
     assert p.names == ("bezier",)
+
+
+def test_bake_and_pose_refusals_name_the_target_and_the_frame():
+    from addon.blender.bake import bake as bake_lib, flight_action
+    from addon.blender.poses import capture, key_list
+    from addon.operation_options import BakeOptions
+    empty = bpy.data.objects.new("Empty Cam", None)
+    bpy.context.scene.collection.objects.link(empty)
+    p = refused(bake_lib.prepare, Target(empty), BakeOptions())                 # no key poses yet
+    assert p.sentence.startswith("'Empty Cam' has no key poses") and p.names == ("Empty Cam",)
+    assert refused(capture.capture, Target(empty)).names == ("Empty Cam",)      # nothing keyed
+    assert refused(flight_action.restore, Target(empty)).names == ("Empty Cam",)
+    cam = keyed_camera("Zero")
+    pose = cam.qflight.keys.add()
+    pose.frame, pose.rotation = 12.5, (0.0, 0.0, 0.0, 0.0)
+    assert refused(key_list.key_poses_with_turns, Target(cam)).names == ("frame 12.5",)

@@ -15,7 +15,7 @@ from ... import core
 from ...operation_options import MAX_SAMPLES
 from ...core.paths import interpolate_locations
 from ...core.sparse import location_span_errors, reduce_keys
-from ...problems import Problem, raise_refusals, sentences, warning
+from ...problems import Problem, Refused, raise_refusals, refusal, sentences, warning
 from ..animation.keyframes import write_channels
 from ..animation.actions import remove_fcurves
 from ..poses.fingerprint import flight_fingerprint, hand_edit_warning
@@ -130,13 +130,14 @@ def prepare(target, options):
     raise_refusals([checks.editable_problem(target)])          # before reading anything else
     frames, locs, quats, turns, notes = key_poses_with_turns(target)
     if len(frames) == 0:
-        raise ValueError(f"'{target.name}' has no key poses: capture them from its animation "
-                         "or add them first")
+        raise Refused([refusal(f"'{target.name}' has no key poses: capture them from its animation "
+                               "or add them first", target.name)])
     span = frames[-1] - frames[0]
     n = int(round(span * options.subframes)) + 1
     if n > MAX_SAMPLES:
-        raise ValueError(f"the key range spans {span:g} frames; at {options.subframes} sample(s) per frame "
-                         f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write")
+        raise Refused([refusal(f"the key range spans {span:g} frames; at {options.subframes} sample(s) per frame "
+                               f"that is {n:,} samples, more than the {MAX_SAMPLES:,} a bake may write",
+                               f"frames {frames[0]:g}-{frames[-1]:g}", "subframes")])
     plan = planner.plan_bake(target, locs)
     if options.smooth_deg > 0:
         planner.plan_smoothing(target, plan, options, frames)

@@ -7,7 +7,7 @@ user and remembered in the target's settings.
 
 import bpy
 
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 from ..animation.actions import assign_action, remove_fcurves
 from ..animation.twin_marks import remove_comparison
 from ..stack import checks
@@ -48,7 +48,7 @@ def restore(target):
     flight action (:func:`.bone_action.copy_back`); the last one gives the armature its action back."""
     s, o = target.settings, target.owner
     if not s.is_baked:
-        raise ValueError(f"'{target.name}' has no bake to restore")
+        raise Refused([refusal(f"'{target.name}' has no bake to restore", target.name)])
     raise_refusals([checks.editable_problem(target)])
     original, flight = s.original_action, s.flight_action
     if target.kind == "BONE" and baked_siblings(target):

@@ -10,6 +10,7 @@ import numpy as np
 
 from ... import core
 from ...core import gltf_curves as gc
+from ...problems import Refused, refusal
 
 __all__ = ["GltfFile", "read", "glb_to_embedded_gltf"]
 
@@ -26,7 +27,7 @@ def read(path):
     folder = os.path.dirname(os.path.abspath(path))
     if data[:4] == b"glTF":
         if len(data) < 20:
-            raise ValueError(f"{path}: a truncated .glb")
+            raise Refused([refusal(f"{path}: a truncated .glb", path)])
         length, kind = struct.unpack_from("<II", data, 12)
         doc = json.loads(data[20:20 + length].decode("utf-8"))
         rest = data[20 + length:]
@@ -35,9 +36,9 @@ def read(path):
     try:
         doc = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):
-        raise ValueError(f"{path}: is neither a .glb nor a .gltf (JSON) file") from None
+        raise Refused([refusal(f"{path}: is neither a .glb nor a .gltf (JSON) file", path)]) from None
     if not isinstance(doc, dict) or "asset" not in doc:
-        raise ValueError(f"{path}: is JSON but no glTF (no asset)")
+        raise Refused([refusal(f"{path}: is JSON but no glTF (no asset)", path)])
     return GltfFile(doc, folder, None)
 
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import bpy
 
 from ... import files
-from ...problems import refusal, warning
+from ...problems import Refused, refusal, warning
 from ..gltf import checker, extension, gltf_file
 from ..gltf.flights import scene_flights
 from .result import REFUSED, Result, refused
@@ -63,7 +63,7 @@ def _chosen(targets):
     picked = [f for f in flights if f.target in targets]
     missing = [t for t in targets if t not in [f.target for f in picked]]
     if missing:
-        raise ValueError(f"'{missing[0].name}' has no baked flight to export: bake it first")
+        raise Refused([refusal(f"'{missing[0].name}' has no baked flight to export: bake it first", missing[0].name)])
     return picked
 
 

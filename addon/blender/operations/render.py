@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import bpy
 
-from ...problems import refusal
+from ...problems import Refused, refusal
 from ...progress import Progress
 from ..compare.twins import PANELS, SMOOTHED, panel_twins
 from ..output import clip
@@ -45,12 +45,12 @@ def prepare(target, options, scene=None):
     ``ValueError`` with the reason."""
     twins = panel_twins(target.name)
     if not twins:
-        raise ValueError(f"'{target.name}' has no comparison twins: run Compare first")
+        raise Refused([refusal(f"'{target.name}' has no comparison twins: run Compare first", target.name)])
     first, last = options.frame_start, options.frame_end
     if first is None or last is None:
         frames = sorted(p.frame for p in target.settings.keys)
         if not frames:
-            raise ValueError(f"'{target.name}' has no key poses: capture them, or give a frame range")
+            raise Refused([refusal(f"'{target.name}' has no key poses: capture them, or give a frame range", target.name)])
         first = int(frames[0]) if first is None else first
         last = int(frames[-1]) if last is None else last
     sc = scene or bpy.context.scene

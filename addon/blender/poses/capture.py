@@ -122,11 +122,11 @@ def _key_times(target):
     path, length = target.rotation_path(mode)
     frames = _key_frames(target, curves, path)
     if not frames:
-        raise ValueError(f"'{target.name}' has no rotation or location keys to capture")
+        raise Refused([refusal(f"'{target.name}' has no rotation or location keys to capture", target.name)])
     outside = [f for f in (min(frames), max(frames)) if not options.KEY_FRAME.lo <= f <= options.KEY_FRAME.hi]
     if outside:
-        raise ValueError(f"'{target.name}' has keys at frame {outside[0]:.10g}, outside the frames Blender plays "
-                         f"({options.KEY_FRAME.accepted}): move its keys inside")
+        raise Refused([refusal(f"'{target.name}' has keys at frame {outside[0]:.10g}, outside the frames Blender "
+                               f"plays ({options.KEY_FRAME.accepted}): move its keys inside", f"frame {outside[0]:.10g}")])
     values = evaluate_channel(target, path, length, frames, curves)
     rotations_to_quaternions(path, mode, values, np.array(frames))   # raises on no rotation
     frames = np.array(frames)

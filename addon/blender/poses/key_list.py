@@ -4,6 +4,7 @@ import numpy as np
 
 from ... import core
 from ...core.turns import wind_keys
+from ...problems import Refused, refusal
 from .turns import flip_warning
 
 __all__ = ["POSE_FIELDS", "copy_key_poses", "key_poses", "key_poses_with_turns", "turn_warnings", "flight_turns_deg"]
@@ -109,11 +110,13 @@ def key_poses_with_turns(target):
     nan = ~(np.isfinite(quats).all(axis=1) & np.isfinite(locs).all(axis=1) & np.isfinite(frames))
     if nan.any():
         i = int(np.argmax(nan))
-        raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a value that is not a number")
+        raise Refused([refusal(f"key pose {i + 1} (frame {frames[i]:g}) has a value that is not a number",
+                               f"frame {frames[i]:g}")])
     zero = ~quats.any(axis=1)
     if zero.any():
         i = int(np.argmax(zero))
-        raise ValueError(f"key pose {i + 1} (frame {frames[i]:g}) has a zero rotation quaternion")
+        raise Refused([refusal(f"key pose {i + 1} (frame {frames[i]:g}) has a zero rotation quaternion",
+                               f"frame {frames[i]:g}")])
     order = np.argsort(frames, kind="stable")
     frames, locs, quats, turns = frames[order], locs[order], quats[order], turns[order]
     vectors, flips = vectors[order], flips[order]

@@ -3,7 +3,7 @@
 import numpy as np
 
 from ... import core
-from ...problems import raise_refusals
+from ...problems import Refused, raise_refusals, refusal
 from ..stack import checks, sources
 from .capture import matrix_poses
 
@@ -48,7 +48,7 @@ def aimed_rotation(target, location, aim):
     eye = world[:3, 3]
     goal = np.array(aim.matrix_world.translation, dtype=np.float64)
     if np.linalg.norm(goal - eye) < 1e-9:
-        raise ValueError(f"'{aim.name}' is at the camera's position: there is nothing to aim at")
+        raise Refused([refusal(f"'{aim.name}' is at the camera's position: there is nothing to aim at", aim.name)])
     world[:3, :3] = core.to_matrix(core.look_at(goal - eye))
     return _pose_of_matrix(world_to_local(target, world))[1]
 
