@@ -65,6 +65,7 @@ bench: $(call ready,bench)
 	$(call py,bench) bench/bench_smooth.py
 	$(call py,bench) bench/bench_metrics.py
 	$(call py,bench) bench/bench_compose.py
+	$(call py,bench) bench/bench_gltf.py
 
 clean-venvs:
 	rm -rf $(VENVS)

@@ -105,7 +105,7 @@ def _flush_all():
 
 def classify(line):
     """``"info"``, ``"error"``, ``"warning"``, ``"frame"`` (the per-frame log), ``"blank"`` or ``"other"``."""
-    if line.startswith("Info: "):
+    if line.startswith(("Info: ", "INFO ")):      # an operator's report; the glTF exporter's print('INFO', ...)
         return "info"
     if line.startswith("Error: "):
         return "error"

@@ -32,6 +32,7 @@ def test_export_then_check(baked_blend):
     m = re.search(r"exported Rig:Arm: (\d+) CUBICSPLINE rotation keys, largest angle to Blender ([\d.]+)°.*"
                   r" 0 opposite-hemisphere neighbours \(the stock exporter: (\d+) samples\)", r.stdout)
     assert m, r.stdout
+    assert all(line.startswith("exported ") for line in r.stdout.splitlines()), r.stdout   # only the results
     assert int(m.group(1)) == 12 and float(m.group(2)) < 0.001 and int(m.group(3)) == 97
     assert out.read_bytes()[:4] == b"glTF" and "wrote" in r.stderr and "Extracting primitive" not in r.stdout + r.stderr
     c = run_cli(["check-gltf", str(out), "--blend", str(baked)], user)

@@ -178,3 +178,32 @@ def test_the_exporter_sidebar_section_is_registered_and_removed(tmp_path):
         addon.unregister()
     assert layouts is None or "Quaternion Flight" not in layouts
     assert not hasattr(bpy.types.Scene, "qflight_gltf")
+
+
+def test_linear_keeps_a_chain_of_flights_within_the_tolerance_in_world_space(registered, tmp_path, monkeypatch):
+    """arm_wave: the Forearm's world rotation carries the UpperArm's Linear error too; each keeps its
+    share, and the export says so where a file plays farther off than the tolerance."""
+    from addon.blender.gltf import extension
+    scene, rig = build_sample("arm_wave", bpy.context.scene)
+    bpy.context.window.scene = scene
+    targets = targets_lib.resolve(rig, ["UpperArm", "Forearm"])
+    assert not bake_op.op(targets, None).refused
+    tol = targets[1].settings.tolerance_deg
+    path = str(tmp_path / "arm_wave.glb")
+    result = gltf_op.op([], gltf_op.GltfOptions(path, linear=True))
+    assert not result.problems, result.problems
+    assert {c.name for c in result.checks} == {t.name for t in targets}
+    g = gltf_file.read(path)
+    fps = scene.render.fps / scene.render.fps_base
+    frames = _frames(targets[1:])
+    node = g.find_node("Forearm")
+    anim = g.animation_of(node, f"{rig.name} Flight")
+    m = g.world_matrices(node, anim, frames / fps)
+    ours = np.array([tuple(Matrix(r[:3, :3].tolist()).to_quaternion()) for r in m])
+    assert gltf_curves.angle_deg(ours, blender_world(scene, "Forearm", "BONE", frames)).max() < tol
+    # each flight keeping the whole tolerance: the chain adds up past it, and the export says so
+    monkeypatch.setattr(extension, "_chain", lambda flight, flights: 1)
+    again = gltf_op.op([], gltf_op.GltfOptions(str(tmp_path / "alone.glb"), linear=True))
+    said = [p.sentence for p in again.problems]
+    worst = max(c.largest_deg for c in again.checks)
+    assert worst > tol and any("the file plays up to" in s and f"above {tol:g}°" in s for s in said), said

@@ -106,7 +106,7 @@ def test_an_empty_object_name_is_refused_not_read_as_the_camera(tmp_path):
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-COMMANDS = ("samples", "bake", "compare", "render", "report", "demo", "fix-flips")
+COMMANDS = ("samples", "bake", "compare", "render", "report", "demo", "fix-flips", "export-gltf", "check-gltf")
 
 
 def _docs_text():

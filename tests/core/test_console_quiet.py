@@ -80,7 +80,8 @@ def test_verbose_passes_everything_but_the_report_echoes_in_order():
     ("00:00.263  blend | Read blend: x", "frame"), ('Read blend: "/tmp/x.blend"', "frame"),
     ("Read blend x", "other"),
     ("Saved copy as x", "other"), ("Framerate: 24", "other"), ("Time to go", "other"),
-    ("   ", "blank"), ('Info: Saved "x.blend"', "info"), ("Warning: w", "warning"), ("Error: e", "error"),
+    ("   ", "blank"), ('Info: Saved "x.blend"', "info"),
+    ("INFO Draco mesh compression is available, use library at /x/libextern_draco.so", "info"), ("Warning: w", "warning"), ("Error: e", "error"),
 ])
 def test_classify(line, kind):
     assert console.classify(line) == kind

@@ -174,7 +174,9 @@ class glTF2ExportUserExtension:
         tol = flight.tolerance_deg if flight.tolerance_deg > 0 else 0.001
         frames = np.union1d(np.linspace(x[0], x[-1], int(round((x[-1] - x[0]) * LINEAR_PER_FRAME)) + 1), x)
         values = core.normalize(flight.played(frames))
-        keep = gc.linear_samples(frames, values, 0.9 * tol, np.searchsorted(frames, x))
+        # a bone's world rotation carries its parent flights' sample errors too: each keeps its share
+        keep = gc.linear_samples(frames, values, 0.9 * tol / _chain(flight, self._flights()),
+                                 np.searchsorted(frames, x))
         v, _, _ = gc.make_continuous_keys(turn(values[keep]))
         self._replace(sampler, frames[keep] / fps, gc.to_gltf_order(v), "LINEAR")
         entry.update(written=True, mode="LINEAR", keys=len(keep),
@@ -185,6 +187,15 @@ class glTF2ExportUserExtension:
         sampler.input = _accessor(sampler.input, np.asarray(times).reshape(-1, 1), with_bounds=True)
         sampler.output = _accessor(sampler.output, np.asarray(data).reshape(-1, 4))
         sampler.interpolation = interpolation
+
+
+def _chain(flight, flights):
+    """How many of ``flights`` turn ``flight``'s world rotation: itself and those of its parent bones."""
+    t = flight.target
+    if t.kind != "BONE":
+        return 1
+    nodes = {f.node for f in flights}
+    return 1 + sum((t.id.name, p.name) in nodes for p in t.id.pose.bones[t.bone_name].parent_recursive)
 
 
 def draw_panel(context, layout):

@@ -133,7 +133,30 @@ def op(targets, options):
     for entry in written:
         if not entry["written"] or entry["note"].startswith("refitted"):
             problems.append(warning(f"'{entry['name']}': {entry['note']}"))
+    problems += _off(flights, written, checks)
     return GltfResult(problems=problems, path=path, checks=checks, written=written, animation_bytes=size)
+
+
+# CUBICSPLINE from the flight's own keys plays Blender's curve to float32 rounding: above this, say so.
+EXACT_DEG = 0.001
+
+
+def _off(flights, written, checks):
+    """A warning for each flight the written file plays farther from Blender than promised: Linear
+    above the bake's tolerance, CUBICSPLINE above :data:`EXACT_DEG` (never a silent difference)."""
+    tolerance = {f.name: (f.tolerance_deg if f.tolerance_deg > 0 else EXACT_DEG) for f in flights}
+    # Linear samples and refitted keys keep within the bake's tolerance; the flight's own keys are exact
+    within = {e["name"]: tolerance[e["name"]] if e.get("mode") == "LINEAR" or e["note"].startswith("refitted")
+              else EXACT_DEG for e in written if e["written"]}
+    out = []
+    for c in checks:
+        if c.largest_deg is None or c.name not in within:
+            continue
+        bound = within[c.name]
+        if c.largest_deg > bound:
+            out.append(warning(f"'{c.name}': the file plays up to {c.largest_deg:.4f}° off Blender at frame "
+                               f"{c.worst_frame:g}, above {bound:g}°", c.name, f"frame {c.worst_frame:g}"))
+    return out
 
 
 def check_op(targets, options):
