@@ -135,6 +135,7 @@ def _draw_bake(layout, obj, view):
     restore = row.row(align=True)
     restore.enabled = s.is_baked
     restore.operator("qflight.restore_keys", icon="LOOP_BACK")
+    layout.operator("qflight.live", text="Live: on" if s.live else "Live", icon="REC", depress=s.live)
     if s.is_baked:
         box = layout.box()
         box.label(text=f"Baked: {s.last_keys} keys for {s.last_samples} samples", icon="KEYFRAME")

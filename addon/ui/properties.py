@@ -126,6 +126,12 @@ class QFLIGHT_PG_object(bpy.types.PropertyGroup):
         description="Digest of the rotation and location keys the last bake wrote (to notice keys set by hand)")
     is_baked: bpy.props.BoolProperty(name="Baked", default=False,
                                      description="The flight is baked and Restore can put the original back")
+    live: bpy.props.BoolProperty(name="Live", default=False,
+                                 description="Key as usual: your keys stay in your action and the flight, "
+                                             "playing from the NLA, is re-baked shortly after each edit")
+    live_fingerprint: bpy.props.StringProperty(
+        name="Live Fingerprint", default="", options={"HIDDEN"},
+        description="Digest of the keys and settings the live flight was last re-baked from")
 
     # Results shown in the panel.
     last_keys: bpy.props.IntProperty(name="Keys Written", description="Rotation keys per channel of the last bake")

@@ -11,9 +11,10 @@ from .operators.keys import (QFLIGHT_OT_add_key, QFLIGHT_OT_capture_keys, QFLIGH
                              QFLIGHT_OT_remove_key)
 from .operators.measure import QFLIGHT_OT_measure
 from .operators.flips import QFLIGHT_OT_fix_flips, graph_channel_menu
+from .operators.live import QFLIGHT_OT_live
 from .operators.select import QFLIGHT_OT_select_named
 from .properties import QFLIGHT_PG_bone_name, QFLIGHT_PG_key_pose, QFLIGHT_PG_object, QFLIGHT_PG_problem
-from . import gltf_export, panel_state
+from . import gltf_export, live_handlers, panel_state
 from .panel import QFLIGHT_PT_flight, QFLIGHT_UL_key_poses
 
 __all__ = ["classes", "register", "unregister"]
@@ -30,6 +31,7 @@ classes = (
     QFLIGHT_OT_jump_to_key,
     QFLIGHT_OT_bake,
     QFLIGHT_OT_restore_keys,
+    QFLIGHT_OT_live,
     QFLIGHT_OT_measure,
     QFLIGHT_OT_fix_flips,
     QFLIGHT_OT_compare,
@@ -54,9 +56,11 @@ def register():
     bpy.types.VIEW3D_MT_add.append(menu_func)
     bpy.types.GRAPH_MT_channel.append(graph_channel_menu)
     gltf_export.register()
+    live_handlers.register()
 
 
 def unregister():
+    live_handlers.unregister()
     gltf_export.unregister()
     bpy.types.GRAPH_MT_channel.remove(graph_channel_menu)
     bpy.types.VIEW3D_MT_add.remove(menu_func)            # by identity

@@ -12,6 +12,7 @@ from ..animation.actions import assign_action, remove_fcurves
 from ..animation.twin_marks import remove_comparison
 from ..stack import checks
 from .bone_action import baked_siblings, copy_back, ensure_bone_flight_action, new_flight_action
+from .live import unpark
 
 __all__ = ["ensure_flight_action", "restore"]
 
@@ -50,6 +51,8 @@ def restore(target):
     if not s.is_baked:
         raise Refused([refusal(f"'{target.name}' has no bake to restore", target.name)])
     raise_refusals([checks.editable_problem(target)])
+    unpark(target)                               # Live off: the ordinary baked layout first
+    s.live = False
     original, flight = s.original_action, s.flight_action
     if target.kind == "BONE" and baked_siblings(target):
         copy_back(target)
