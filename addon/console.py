@@ -51,6 +51,11 @@ _FRAME_LOG = re.compile(r"""^(?:
     | (?:[\d:.]+\s+blend\s+\|\s)?Read\sblend:\s   # a .blend opened (5.0 timestamps it too)
 )""", re.X)
 
+# An operator's report is "Info: ..."; the glTF exporter prints print('INFO', ...), and on every export
+# says whether its Draco mesh compression library is there ("ERROR ... not available" on 4.2's wheel),
+# which no export of ours asks for.
+_DRACO = re.compile(r"^(?:INFO|ERROR) Draco mesh compression is ")
+
 _settings = {"verbose": False, "log": None}
 _recent = collections.deque(maxlen=TAIL)      # held-back lines of the current outermost capture
 _state = {"depth": 0, "failed_tail": [], "warned": set()}
@@ -105,7 +110,7 @@ def _flush_all():
 
 def classify(line):
     """``"info"``, ``"error"``, ``"warning"``, ``"frame"`` (the per-frame log), ``"blank"`` or ``"other"``."""
-    if line.startswith(("Info: ", "INFO ")):      # an operator's report; the glTF exporter's print('INFO', ...)
+    if line.startswith(("Info: ", "INFO ")) or _DRACO.match(line):
         return "info"
     if line.startswith("Error: "):
         return "error"

@@ -11,7 +11,8 @@ from bpy.app.handlers import persistent
 
 from ..blender.operations import live as live_op
 
-__all__ = ["DELAY_S", "scheduled", "on_depsgraph_update", "run_refresh", "register", "unregister"]
+__all__ = ["DELAY_S", "scheduled", "on_depsgraph_update", "on_load", "run_refresh", "sync", "register",
+           "unregister"]
 
 DELAY_S = 0.15            # "shortly after the edit": one re-bake for a burst of updates (a drag)
 scheduled = {"count": 0}  # how many times the handler scheduled a re-bake (tests read it)
@@ -46,12 +47,33 @@ def on_depsgraph_update(scene, depsgraph=None):
         bpy.app.timers.register(run_refresh, first_interval=DELAY_S)
 
 
+def sync():
+    """The depsgraph handler there exactly while the open file has a live target: a file without Live
+    runs no Python on its depsgraph updates (a render's frames included, where a Ctrl-C landing in a
+    handler would be printed and lost instead of stopping the render)."""
+    handlers = bpy.app.handlers.depsgraph_update_post
+    want = bool(live_op.live_targets())
+    if want and on_depsgraph_update not in handlers:
+        handlers.append(on_depsgraph_update)
+    elif not want and on_depsgraph_update in handlers:
+        handlers.remove(on_depsgraph_update)
+
+
+@persistent
+def on_load(*_):
+    """After a file is opened: the handler if it has live targets."""
+    sync()
+
+
 def register():
-    if on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
-        bpy.app.handlers.depsgraph_update_post.append(on_depsgraph_update)
+    if on_load not in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.append(on_load)
+    sync()
 
 
 def unregister():
+    if on_load in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(on_load)
     if on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
     if bpy.app.timers.is_registered(run_refresh):

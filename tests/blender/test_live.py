@@ -198,14 +198,26 @@ def test_one_undo_takes_an_edit_and_its_rebake_back(registered):
     assert_flies_squad_through(ob, KEYS)
 
 
-def test_the_handler_comes_and_goes_with_the_add_on():
+def test_the_handler_runs_only_while_the_file_has_a_live_target(tmp_path):
     import addon
+    handlers = bpy.app.handlers.depsgraph_update_post
     addon.register()
     try:
-        assert live_handlers.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post
+        assert live_handlers.on_depsgraph_update not in handlers          # a file without Live: no Python
+        ob = keyed()
+        live_on(ob)
+        assert live_handlers.on_depsgraph_update in handlers
+        path = str(tmp_path / "live.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=path)
+        assert run("live", ob) == {"FINISHED"} and not ob.qflight.live    # off again: gone
+        assert live_handlers.on_depsgraph_update not in handlers
+        bpy.ops.wm.open_mainfile(filepath=path)                           # a live file opened: back
+        assert live_handlers.on_depsgraph_update in handlers
+        bpy.ops.wm.read_homefile(use_empty=True)
+        assert live_handlers.on_depsgraph_update not in handlers
     finally:
         addon.unregister()
-    assert live_handlers.on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post
+    assert live_handlers.on_depsgraph_update not in handlers and live_handlers.on_load not in bpy.app.handlers.load_post
 
 
 def test_the_saved_file_plays_the_flight_without_the_add_on(tmp_path):

@@ -81,7 +81,9 @@ def test_verbose_passes_everything_but_the_report_echoes_in_order():
     ("Read blend x", "other"),
     ("Saved copy as x", "other"), ("Framerate: 24", "other"), ("Time to go", "other"),
     ("   ", "blank"), ('Info: Saved "x.blend"', "info"),
-    ("INFO Draco mesh compression is available, use library at /x/libextern_draco.so", "info"), ("Warning: w", "warning"), ("Error: e", "error"),
+    ("INFO Draco mesh compression is available, use library at /x/libextern_draco.so", "info"),
+    ("ERROR Draco mesh compression is not available because library could not be found at /x.so", "info"),
+    ("ERROR something else", "other"), ("Warning: w", "warning"), ("Error: e", "error"),
 ])
 def test_classify(line, kind):
     assert console.classify(line) == kind

@@ -3,6 +3,7 @@
 import bpy
 
 from ...blender.operations import live as live_op
+from .. import live_handlers
 from . import TargetOperator, poll_active_object, report_result
 
 __all__ = ["QFLIGHT_OT_live"]
@@ -22,6 +23,7 @@ class QFLIGHT_OT_live(TargetOperator, bpy.types.Operator):
             return {"CANCELLED"}
         on = not all(t.settings.live for t in targets)
         result = live_op.op(targets, on=on)
+        live_handlers.sync()                     # the depsgraph handler only while the file has live targets
         cancelled = report_result(self, result)
         if cancelled:
             return cancelled
