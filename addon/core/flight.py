@@ -22,7 +22,7 @@ from .derivatives import check_side, evaluate_with_derivative, rate_of_turn
 from . import ease
 from .rotation import angle_between
 from .sampling import evaluate, prepare_segments, segment_tracks
-from .turns import as_turns, segment_detours
+from .turns import segment_detours
 
 __all__ = ["Flight", "TIMINGS"]
 
@@ -79,7 +79,7 @@ class Flight:
             raise ValueError(f"unknown timing {timing!r}: use one of {', '.join(TIMINGS)}")
         self.ease_in, self.ease_out = ease.check_ease(ease_in, ease_out)
         self.keys, self.key_times = q, kt
-        self.turns = as_turns(turns, len(q))
+        self.turns = None if turns is None else np.asarray(turns, dtype=np.float64)   # checked above
         self.method, self.clamp, self.timing = method, bool(clamp), timing
         self._logs, self._long = L, long
         self._tracks = segment_tracks(q, kt, L, long, method, self.clamp) if len(q) > 1 else None

@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass, field
 
+from ..stack import checks
 from ...problems import Problem, Refused, refusal, refusals, warning, warnings
 
 __all__ = ["Result", "problem_of", "refused", "as_warnings", "store_problems", "NAMES_SEP", "REFUSED"]
@@ -74,8 +75,7 @@ def store_problems(targets, problems, operation=""):
     targets = list(targets)
     problems = [p if isinstance(p, Problem) else warning(str(p)) for p in problems if p is not None]
     for target in targets:
-        idb = getattr(target, "id", None)
-        if idb is None or idb.library is not None or idb.override_library is not None:
+        if getattr(target, "id", None) is None or checks.linked_problem(target) is not None:
             continue                                            # linked: its data is not the file's to write
         others = tuple(f"'{t.name}': " for t in targets if t != target) if len(targets) > 1 else ()
         own = [p for p in problems if not (others and p.sentence.startswith(others))]
